@@ -1,0 +1,30 @@
+# mesotile: view-dependent displacement mapping for game engines.
+cmake_minimum_required(VERSION 3.25)
+project(mesotile VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every executable lands in build/bin/ (tests included), libraries in build/lib/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+option(MESOTILE_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(MESOTILE_BUILD_TESTS "Build the tests" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(MesotileDependencies)
+include(MesotileTargets)
+
+enable_testing()
+add_subdirectory(engine)
+add_subdirectory(samples)
+if(MESOTILE_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

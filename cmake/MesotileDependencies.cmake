@@ -1,0 +1,40 @@
+# All third-party dependencies, found once, with the Debian 12 workarounds recorded next to them
+# (see ../shared/docs/PLATFORM.md). scripts/deps.sh installs the packages.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)      # targets OpenMeshCore, OpenMeshTools (no namespace)
+find_package(TinyGLTF REQUIRED)      # TinyGLTF::TinyGLTF; never define TINYGLTF_IMPLEMENTATION
+find_package(glfw3 3.3 REQUIRED)
+find_package(TBB QUIET)
+
+# libepoxy ships no CMake config. It loads libEGL / libGL at run time, so no -lEGL / -lGL.
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+
+# OpenImageIO: Debian's exported target lists an opencv4 include folder that does not exist
+# without libopencv-dev, which breaks the generate step. Drop that path from the target.
+find_package(OpenImageIO 2.4 REQUIRED)
+get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+if(_oiio_inc)
+  list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
+  set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+endif()
+
+# OpenSubdiv: Debian's OpenSubdivConfig names a libosdCPU.a that is not shipped, so
+# find_package(OpenSubdiv) fails. Find the header and shared libraries ourselves.
+find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/version.h REQUIRED)
+find_library(OPENSUBDIV_CPU_LIBRARY NAMES osdCPU REQUIRED)
+if(NOT TARGET OpenSubdiv::osdCPU)
+  add_library(OpenSubdiv::osdCPU SHARED IMPORTED)
+  set_target_properties(OpenSubdiv::osdCPU PROPERTIES
+    IMPORTED_LOCATION "${OPENSUBDIV_CPU_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${OPENSUBDIV_INCLUDE_DIR}")
+endif()
+
+if(MESOTILE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()

@@ -1,0 +1,40 @@
+// The triangle mesh every other module exchanges: indexed triangles with per-vertex attributes.
+// Conventions (../shared/docs/DESIGN.md section 2): right-handed, Y up, metres; tangents as glTF
+// (xyz along +u, w = handedness so that B = cross(N, T) * w).
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mesotile::geometry {
+
+struct Bounds {
+  glm::vec3 min{std::numeric_limits<float>::max()};
+  glm::vec3 max{std::numeric_limits<float>::lowest()};
+
+  bool empty() const { return min.x > max.x; }
+  void extend(const glm::vec3& p) { min = glm::min(min, p); max = glm::max(max, p); }
+  void extend(const Bounds& b) { if (!b.empty()) { extend(b.min); extend(b.max); } }
+  glm::vec3 center() const { return 0.5f * (min + max); }
+  float radius() const { return 0.5f * glm::length(max - min); }  // of the bounding sphere
+};
+
+struct TriangleMesh {
+  std::string name;
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;   // unit, per vertex
+  std::vector<glm::vec4> tangents;  // per vertex, may be empty
+  std::vector<glm::vec2> uvs;       // per vertex, may be empty
+  std::vector<std::uint32_t> indices;  // three per triangle, counter-clockwise seen from outside
+
+  std::size_t vertex_count() const { return positions.size(); }
+  std::size_t triangle_count() const { return indices.size() / 3; }
+  Bounds bounds() const;
+  // Applies an affine transform to positions, and its inverse transpose to normals / tangents.
+  void transform(const glm::mat4& matrix);
+};
+
+}  // namespace mesotile::geometry

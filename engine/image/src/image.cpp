@@ -1,0 +1,69 @@
+#include <mesotile/core/error.h>
+#include <mesotile/image/image.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace mesotile {
+
+Image read_image(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(ErrorId::FileNotFound, path.string(), "image file does not exist");
+  auto input = OIIO::ImageInput::open(path.string());
+  if (!input) throw Error(ErrorId::ImageRead, path.string(), "cannot read image: " + OIIO::geterror(), "an image file OpenImageIO can read (PNG, JPEG, EXR, TIFF, ...)");
+  const OIIO::ImageSpec& spec = input->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+    throw Error(ErrorId::ImageRead, path.string(), "image has no pixels", "width, height and channels > 0");
+  Image image(spec.width, spec.height, spec.nchannels);
+  if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
+    throw Error(ErrorId::ImageRead, path.string(), "cannot decode pixels: " + input->geterror());
+  input->close();
+  return image;
+}
+
+float linear_to_srgb(float x) {
+  x = std::clamp(x, 0.0f, 1.0f);
+  return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
+}
+
+float srgb_to_linear(float x) {
+  x = std::clamp(x, 0.0f, 1.0f);
+  return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f);
+}
+
+Image encode_srgb(const Image& linear) {
+  Image out = linear;
+  for (std::size_t i = 0; i < out.pixels.size(); ++i) {
+    const bool alpha = linear.channels == 4 && i % 4 == 3;
+    if (!alpha) out.pixels[i] = linear_to_srgb(out.pixels[i]);
+  }
+  return out;
+}
+
+static void write_with_oiio(const fs::path& path, const Image& image, OIIO::TypeDesc format) {
+  MESOTILE_ASSERT(image.width > 0 && image.height > 0 && image.channels > 0, "writing an empty image");
+  MESOTILE_ASSERT(image.pixels.size() == std::size_t(image.width) * image.height * image.channels, "pixel count");
+  write_file_atomic_with(path, [&](const fs::path& temp) {
+    auto output = OIIO::ImageOutput::create(temp.string());
+    if (!output) throw Error(ErrorId::ImageWrite, path.string(), "no writer for this extension: " + OIIO::geterror());
+    OIIO::ImageSpec spec(image.width, image.height, image.channels, format);
+    if (format == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
+    if (!output->open(temp.string(), spec) ||
+        !output->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()) || !output->close())
+      throw Error(ErrorId::ImageWrite, path.string(), "cannot write image: " + output->geterror());
+  });
+}
+
+void write_png8(const fs::path& path, const Image& image) { write_with_oiio(path, image, OIIO::TypeDesc::UINT8); }
+void write_exr(const fs::path& path, const Image& image) { write_with_oiio(path, image, OIIO::TypeDesc::FLOAT); }
+
+void write_image(const fs::path& path, const Image& image) {
+  const std::string ext = path.extension().string();
+  if (ext == ".png") return write_png8(path, image);
+  if (ext == ".exr") return write_exr(path, image);
+  throw Error(ErrorId::UnsupportedFormat, path.string(), "unsupported image extension '" + ext + "'", ".png or .exr");
+}
+
+}  // namespace mesotile

@@ -1,0 +1,47 @@
+// C++ mirrors of the uniform blocks in shaders/common/frame.glsl. std140: every member is a
+// vec4 or mat4, so the C++ layout equals the GLSL one; the static_asserts keep them from
+// drifting, and a GL test compares the sizes with GL_UNIFORM_BLOCK_DATA_SIZE.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <cstddef>
+
+namespace mesotile::render {
+
+struct FrameUniforms {  // std140, block "Frame", binding MT_UBO_FRAME
+  glm::mat4 view;
+  glm::mat4 projection;
+  glm::mat4 view_projection;
+  glm::vec4 camera_position;
+  glm::vec4 light_direction;
+  glm::vec4 light_color;
+  glm::vec4 viewport;
+};
+static_assert(sizeof(FrameUniforms) == 256, "FrameUniforms must match the std140 block Frame");
+
+struct ObjectUniforms {  // std140, block "Object", binding MT_UBO_OBJECT
+  glm::mat4 model;
+  glm::mat4 normal_matrix;
+  glm::vec4 albedo;
+  glm::vec4 shading;  // ambient, specular, shininess, checker squares per UV unit
+};
+static_assert(sizeof(ObjectUniforms) == 160, "ObjectUniforms must match the std140 block Object");
+
+// A uniform buffer holding one T, bound to a fixed binding point.
+class UniformBuffer {
+ public:
+  UniformBuffer(std::size_t size, unsigned binding);
+  ~UniformBuffer();
+  UniformBuffer(const UniformBuffer&) = delete;
+  UniformBuffer& operator=(const UniformBuffer&) = delete;
+  void update(const void* data, std::size_t size) const;  // uploads and binds
+  template <typename T> void update(const T& value) const { update(&value, sizeof(T)); }
+
+ private:
+  unsigned buffer_ = 0;
+  unsigned binding_ = 0;
+  std::size_t size_ = 0;
+};
+
+}  // namespace mesotile::render

@@ -1,0 +1,59 @@
+#include <mesotile/core/error.h>
+#include <mesotile/render/gpu_mesh.h>
+
+#include <common/bindings.h>
+#include <epoxy/gl.h>
+
+#include <cstddef>
+
+namespace mesotile::render {
+namespace {
+struct Vertex {
+  glm::vec3 position;
+  glm::vec3 normal;
+  glm::vec4 tangent;
+  glm::vec2 uv;
+};
+}  // namespace
+
+GpuMesh::GpuMesh(const geometry::TriangleMesh& mesh) : bounds_(mesh.bounds()) {
+  MESOTILE_ASSERT(mesh.normals.size() == mesh.positions.size(), "mesh without per-vertex normals");
+  std::vector<Vertex> vertices(mesh.vertex_count());
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    vertices[i].position = mesh.positions[i];
+    vertices[i].normal = mesh.normals[i];
+    vertices[i].tangent = i < mesh.tangents.size() ? mesh.tangents[i] : glm::vec4(1, 0, 0, 1);
+    vertices[i].uv = i < mesh.uvs.size() ? mesh.uvs[i] : glm::vec2(0);
+  }
+  index_count_ = int(mesh.indices.size());
+  glCreateBuffers(1, &vertex_buffer_);
+  glNamedBufferStorage(vertex_buffer_, GLsizeiptr(vertices.size() * sizeof(Vertex)), vertices.data(), 0);
+  glCreateBuffers(1, &index_buffer_);
+  glNamedBufferStorage(index_buffer_, GLsizeiptr(mesh.indices.size() * sizeof(std::uint32_t)), mesh.indices.data(), 0);
+
+  glCreateVertexArrays(1, &vao_);
+  glVertexArrayVertexBuffer(vao_, 0, vertex_buffer_, 0, sizeof(Vertex));
+  glVertexArrayElementBuffer(vao_, index_buffer_);
+  auto attribute = [&](GLuint location, GLint size, std::size_t offset) {
+    glEnableVertexArrayAttrib(vao_, location);
+    glVertexArrayAttribFormat(vao_, location, size, GL_FLOAT, GL_FALSE, GLuint(offset));
+    glVertexArrayAttribBinding(vao_, location, 0);
+  };
+  attribute(MT_ATTRIB_POSITION, 3, offsetof(Vertex, position));
+  attribute(MT_ATTRIB_NORMAL, 3, offsetof(Vertex, normal));
+  attribute(MT_ATTRIB_TANGENT, 4, offsetof(Vertex, tangent));
+  attribute(MT_ATTRIB_UV, 2, offsetof(Vertex, uv));
+}
+
+GpuMesh::~GpuMesh() {
+  glDeleteVertexArrays(1, &vao_);
+  glDeleteBuffers(1, &vertex_buffer_);
+  glDeleteBuffers(1, &index_buffer_);
+}
+
+void GpuMesh::draw() const {
+  glBindVertexArray(vao_);
+  glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
+}
+
+}  // namespace mesotile::render

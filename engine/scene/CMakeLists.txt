@@ -1,0 +1,3 @@
+mesotile_add_module(scene
+  SOURCES src/camera.cpp
+  PUBLIC_DEPS mesotile::geometry)

@@ -1,0 +1,5 @@
+foreach(sample capture bake game bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sample}/CMakeLists.txt)
+    add_subdirectory(${sample})
+  endif()
+endforeach()

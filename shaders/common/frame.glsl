@@ -1,0 +1,21 @@
+// Per-frame uniforms. std140; mirrored by mesotile::render::FrameUniforms (frame_uniforms.h),
+// whose size is checked with static_assert there and against GL_UNIFORM_BLOCK_DATA_SIZE in tests.
+#pragma once
+#include "bindings.h"
+
+layout(std140, binding = MT_UBO_FRAME) uniform Frame {
+  mat4 u_view;
+  mat4 u_projection;
+  mat4 u_view_projection;
+  vec4 u_camera_position;  // xyz: world-space eye
+  vec4 u_light_direction;  // xyz: unit, from the surface toward the light
+  vec4 u_light_color;      // rgb: colour times intensity
+  vec4 u_viewport;         // width, height, 1/width, 1/height
+};
+
+layout(std140, binding = MT_UBO_OBJECT) uniform Object {
+  mat4 u_model;
+  mat4 u_normal_matrix;    // inverse transpose of the model matrix's 3x3 part, in a mat4
+  vec4 u_albedo;           // linear rgb, a unused
+  vec4 u_shading;          // x: ambient, y: specular, z: shininess, w: checker squares per UV unit (0: none)
+};

@@ -1,0 +1,3 @@
+mesotile_add_test(mesotile-frame-tests LABEL frame
+  SOURCES builtin_scene_frame_test.cpp
+  DEPS mesotile::render)

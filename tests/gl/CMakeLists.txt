@@ -1,0 +1,12 @@
+mesotile_add_test(mesotile-gl-tests LABEL gl
+  SOURCES context_test.cpp shader_program_test.cpp builtin_scene_test.cpp
+  DEPS mesotile::render PkgConfig::EPOXY)
+# The headless path with DISPLAY unset, through the shipped program; and its errors.
+add_test(NAME gl.capture_headless_without_display
+  COMMAND env -u DISPLAY $<TARGET_FILE:mesotile-capture> --size 64x48 --out ${PROJECT_BINARY_DIR}/tests/scratch/capture/headless.png
+          --depth ${PROJECT_BINARY_DIR}/tests/scratch/capture/headless.exr)
+add_test(NAME gl.capture_bad_size_is_a_clear_error
+  COMMAND sh -c "\"$0\" --size 12 --out x.png 2>&1; test $? -eq 1" $<TARGET_FILE:mesotile-capture>)
+set_tests_properties(gl.capture_bad_size_is_a_clear_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "error\\[command-line\\]: --size '12' \\(expected: WxH")
+set_tests_properties(gl.capture_headless_without_display gl.capture_bad_size_is_a_clear_error PROPERTIES LABELS gl)

@@ -15,23 +15,56 @@
 namespace mesotile {
 
 // X-macro: identifier, stable name printed in messages and documented in docs/ERRORS.md.
-#define MESOTILE_ERROR_IDS(X)                        \
+// One list per area, so that each module's ids stay together.
+#define MESOTILE_ERROR_IDS_CORE(X)                   \
   X(FileNotFound, "file-not-found")                  \
   X(FileUnreadable, "file-unreadable")               \
   X(FileWriteFailed, "file-write-failed")            \
   X(ParseError, "parse-error")                       \
   X(InvalidValue, "invalid-value")                   \
   X(UnsupportedFormat, "unsupported-format")         \
+  X(CommandLine, "command-line")                     \
+  X(Cancelled, "cancelled")
+
+#define MESOTILE_ERROR_IDS_IMAGE(X)                  \
+  X(ImageRead, "image-read")                         \
+  X(ImageWrite, "image-write")                       \
+  X(ImageMismatch, "image-mismatch")
+
+// engine/geometry and engine/scene (glTF, meshes, scene files).
+#define MESOTILE_ERROR_IDS_SCENE(X)                  \
+  X(GltfParse, "gltf-parse")                         \
+  X(GltfInvalid, "gltf-invalid")                     \
+  X(GltfUnsupported, "gltf-unsupported")             \
+  X(MeshInvalid, "mesh-invalid")                     \
+  X(SceneInvalid, "scene-invalid")
+
+// engine/vdm and engine/material (configs, height maps, bake, atlas files).
+#define MESOTILE_ERROR_IDS_MATERIAL(X)               \
+  X(ConfigUnknownKey, "config-unknown-key")          \
+  X(ConfigType, "config-type")                       \
+  X(ConfigRange, "config-range")                     \
+  X(ConfigMissingKey, "config-missing-key")          \
+  X(HeightMapInvalid, "height-map-invalid")          \
+  X(MemoryBudget, "memory-budget")                   \
+  X(AtlasCorrupt, "atlas-corrupt")                   \
+  X(AtlasVersion, "atlas-version")
+
+// engine/render (GL, shaders).
+#define MESOTILE_ERROR_IDS_RENDER(X)                 \
   X(IncludeNotFound, "include-not-found")            \
   X(IncludeCycle, "include-cycle")                   \
   X(ShaderCompile, "shader-compile")                 \
   X(ShaderLink, "shader-link")                       \
   X(GLContext, "gl-context")                         \
-  X(GLFramebuffer, "gl-framebuffer")                 \
-  X(ImageRead, "image-read")                         \
-  X(ImageWrite, "image-write")                       \
-  X(ImageMismatch, "image-mismatch")                 \
-  X(CommandLine, "command-line")
+  X(GLFramebuffer, "gl-framebuffer")
+
+#define MESOTILE_ERROR_IDS(X)   \
+  MESOTILE_ERROR_IDS_CORE(X)    \
+  MESOTILE_ERROR_IDS_IMAGE(X)   \
+  MESOTILE_ERROR_IDS_SCENE(X)   \
+  MESOTILE_ERROR_IDS_MATERIAL(X) \
+  MESOTILE_ERROR_IDS_RENDER(X)
 
 enum class ErrorId {
 #define MESOTILE_ERROR_ENUM(id, name) id,

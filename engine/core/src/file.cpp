@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
 namespace mesotile {
 namespace {
@@ -40,9 +41,11 @@ std::vector<std::uint8_t> read_binary_file(const fs::path& path) { return read_b
 
 fs::path temporary_path_for(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
+  // A stream rather than string operator+: g++ 12 reports a false -Wrestrict on the latter.
+  std::ostringstream name;
+  name << '.' << path.stem().string() << ".tmp-" << ::getpid() << '-' << counter++ << path.extension().string();
   fs::path temp = path;
-  temp.replace_filename("." + path.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                        std::to_string(counter++) + path.extension().string());
+  temp.replace_filename(name.str());
   return temp;
 }
 

@@ -1,4 +1,4 @@
-foreach(sample capture bake game bench)
+foreach(sample capture compare bake game bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sample}/CMakeLists.txt)
     add_subdirectory(${sample})
   endif()

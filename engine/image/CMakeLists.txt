@@ -1,4 +1,4 @@
 mesotile_add_module(image
-  SOURCES src/image.cpp src/compare.cpp
+  SOURCES src/image.cpp src/compare.cpp src/fidelity.cpp
   PUBLIC_DEPS mesotile::core
   PRIVATE_DEPS OpenImageIO::OpenImageIO)

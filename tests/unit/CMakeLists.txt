@@ -2,7 +2,7 @@ mesotile_add_test(mesotile-unit-core LABEL unit
   SOURCES core/error_test.cpp core/log_test.cpp core/file_test.cpp
   DEPS mesotile::core)
 mesotile_add_test(mesotile-unit-image LABEL unit
-  SOURCES image/image_test.cpp image/compare_test.cpp
+  SOURCES image/image_test.cpp image/compare_test.cpp image/fidelity_test.cpp
   DEPS mesotile::image)
 mesotile_add_test(mesotile-unit-render LABEL unit
   SOURCES render/shader_source_test.cpp render/camera_test.cpp

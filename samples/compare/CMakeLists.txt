@@ -1,0 +1,1 @@
+mesotile_add_executable(mesotile-compare SOURCES main.cpp DEPS mesotile::image CLI11::CLI11)

@@ -1,0 +1,75 @@
+#include <mesotile/core/error.h>
+#include <mesotile/image/fidelity.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace mesotile;
+
+namespace {
+Image disc_mask(int size, double cx, double cy, double r) {
+  Image m(size, size, 1);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) m.at(x, y, 0) = std::hypot(x + 0.5 - cx, y + 0.5 - cy) <= r ? 1.0f : 0.0f;
+  return m;
+}
+Image colored(const Image& mask, float inside) {
+  Image c(mask.width, mask.height, 3);
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x)
+      for (int k = 0; k < 3; ++k) c.at(x, y, k) = mask.at(x, y, 0) > 0.5f ? inside : 0.0f;
+  return c;
+}
+}  // namespace
+
+TEST(Fidelity, IdenticalRendersAreExact) {
+  const Image m = disc_mask(64, 32, 32, 20);
+  const auto f = measure_fidelity(colored(m, 0.5f), colored(m, 0.5f), m, m);
+  EXPECT_EQ(f.mask_iou, 1.0);
+  EXPECT_EQ(f.mean_color_error, 0.0);
+  EXPECT_EQ(f.silhouette_distance_p99, 0.0);
+}
+
+// Concentric discs of radii 20 and 18: IoU = 18^2 / 20^2 = 0.81 up to pixelisation; every outline
+// pixel is about 2 px from the other outline.
+TEST(Fidelity, ConcentricDiscsGiveAnalyticIouAndDistance) {
+  const Image a = disc_mask(128, 64, 64, 20), b = disc_mask(128, 64, 64, 18);
+  const auto f = measure_fidelity(colored(a, 0.5f), colored(b, 0.5f), a, b);
+  EXPECT_NEAR(f.mask_iou, 0.81, 0.02);
+  EXPECT_NEAR(f.silhouette_distance_p99, 2.0, 1.0);
+  EXPECT_GE(f.silhouette_distance_p99, 1.0);
+  // Colour differs (0.5 against 0) only on the ring between the discs: ring / union = 1 - IoU.
+  EXPECT_NEAR(f.mean_color_error, 0.5 * (1.0 - f.mask_iou), 1e-9);
+}
+
+TEST(Fidelity, ShiftedMaskDistanceEqualsTheShift) {
+  // A square moved 5 px right: outline distances are 0 on the overlapping top/bottom edges and 5
+  // on the left/right edges; the maximum is exactly 5.
+  Image a(64, 64, 1), b(64, 64, 1);
+  for (int y = 20; y < 40; ++y)
+    for (int x = 20; x < 40; ++x) {
+      a.at(x, y, 0) = 1.0f;
+      b.at(x + 5, y, 0) = 1.0f;
+    }
+  const auto f = measure_fidelity(colored(a, 1.0f), colored(b, 1.0f), a, b);
+  EXPECT_DOUBLE_EQ(f.silhouette_distance_max, 5.0);
+  EXPECT_NEAR(f.mask_iou, 300.0 / 500.0, 1e-12);  // 15x20 overlap over a 25x20 union
+}
+
+TEST(Fidelity, SizeMismatchIsAnError) {
+  try {
+    measure_fidelity(Image(4, 4, 3), Image(5, 4, 3), {}, {});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), ErrorId::ImageMismatch);
+  }
+}
+
+TEST(Fidelity, ContactSheetPlacesImagesSideBySide) {
+  const Image sheet = contact_sheet({Image(3, 2, 3, 0.0f), Image(5, 2, 3, 0.5f)}, 2, 1.0f);
+  EXPECT_EQ(sheet.width, 10);
+  EXPECT_EQ(sheet.at(2, 1, 0), 0.0f);
+  EXPECT_EQ(sheet.at(3, 1, 0), 1.0f);  // gap
+  EXPECT_EQ(sheet.at(5, 0, 0), 0.5f);
+}

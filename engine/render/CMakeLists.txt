@@ -1,7 +1,7 @@
 # The GL layer: the only module that includes GL headers (libepoxy), and only in src/.
 mesotile_add_module(render
   SOURCES src/context.cpp src/shader_preprocessor.cpp src/shader_program.cpp src/framebuffer.cpp
-          src/gpu_mesh.cpp src/uniform_buffer.cpp src/builtin_scene.cpp src/capture.cpp
+          src/gpu_mesh.cpp src/texture.cpp src/uniform_buffer.cpp src/builtin_scene.cpp src/surface_renderer.cpp src/capture.cpp
   PUBLIC_DEPS mesotile::image mesotile::scene
   PRIVATE_DEPS PkgConfig::EPOXY glfw)
 # shaders/common/bindings.h is shared by C++ and GLSL.

@@ -8,8 +8,19 @@
 #define MT_ATTRIB_NORMAL 1
 #define MT_ATTRIB_TANGENT 2
 #define MT_ATTRIB_UV 3
+#define MT_ATTRIB_CURVATURE 4   // (k11, k12, k22) in the corner's tangent frame, 1/metres
+#define MT_ATTRIB_TILE_SCALE 5  // metres per UV unit (|dP/du|, geometric mean of u and v)
 
 #define MT_UBO_FRAME 0
 #define MT_UBO_OBJECT 1
+#define MT_UBO_SURFACE 2
+
+// Texture units.
+#define MT_TEX_ALBEDO 0
+#define MT_TEX_NORMAL 1
+#define MT_TEX_HEIGHT 2
+#define MT_TEX_VDM 3
+#define MT_TEX_VDM_AUX 4
+#define MT_TEX_SHADOW 5
 
 #endif

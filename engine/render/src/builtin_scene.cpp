@@ -29,15 +29,7 @@ BuiltinScene::BuiltinScene(const BuiltinSceneOptions& options)
 }
 
 void BuiltinScene::draw(const scene::Camera& camera, const scene::DirectionalLight& light, int width, int height) const {
-  const float aspect = float(width) / float(height);
-  FrameUniforms frame{};
-  frame.view = camera.view();
-  frame.projection = camera.projection(aspect);
-  frame.view_projection = frame.projection * frame.view;
-  frame.camera_position = glm::vec4(camera.eye, 1.0f);
-  frame.light_direction = glm::vec4(glm::normalize(light.direction), 0.0f);
-  frame.light_color = glm::vec4(light.color * light.intensity, 1.0f);
-  frame.viewport = {float(width), float(height), 1.0f / float(width), 1.0f / float(height)};
+  const FrameUniforms frame = make_frame_uniforms(camera, light, width, height);
   frame_ubo_.update(frame);
 
   glClearColor(options_.clear_color.r, options_.clear_color.g, options_.clear_color.b, 1.0f);

@@ -35,7 +35,8 @@ Framebuffer::Framebuffer(const FramebufferDesc& desc) : desc_(desc) {
                 "1 to " + std::to_string(max_samples) + " on this GL");
 
   glCreateTextures(GL_TEXTURE_2D, 1, &color_texture_);
-  glTextureStorage2D(color_texture_, 1, GL_RGBA16F, desc.width, desc.height);
+  const GLenum color_format = desc.float32 ? GL_RGBA32F : GL_RGBA16F;
+  glTextureStorage2D(color_texture_, 1, color_format, desc.width, desc.height);
   glCreateTextures(GL_TEXTURE_2D, 1, &depth_texture_);
   glTextureStorage2D(depth_texture_, 1, GL_DEPTH_COMPONENT32F, desc.width, desc.height);
 
@@ -46,7 +47,7 @@ Framebuffer::Framebuffer(const FramebufferDesc& desc) : desc_(desc) {
 
   if (desc.samples > 1) {
     glCreateRenderbuffers(1, &color_msaa_);
-    glNamedRenderbufferStorageMultisample(color_msaa_, desc.samples, GL_RGBA16F, desc.width, desc.height);
+    glNamedRenderbufferStorageMultisample(color_msaa_, desc.samples, color_format, desc.width, desc.height);
     glCreateRenderbuffers(1, &depth_msaa_);
     glNamedRenderbufferStorageMultisample(depth_msaa_, desc.samples, GL_DEPTH_COMPONENT32F, desc.width, desc.height);
     glCreateFramebuffers(1, &draw_fbo_);

@@ -13,6 +13,8 @@ struct Vertex {
   glm::vec3 normal;
   glm::vec4 tangent;
   glm::vec2 uv;
+  glm::vec3 curvature;  // (k11, k12, k22); zero when the mesh has none (flat)
+  float tile_scale;     // metres per UV unit; 1 when the mesh has none
 };
 }  // namespace
 
@@ -24,6 +26,8 @@ GpuMesh::GpuMesh(const geometry::TriangleMesh& mesh) : bounds_(mesh.bounds()) {
     vertices[i].normal = mesh.normals[i];
     vertices[i].tangent = i < mesh.tangents.size() ? mesh.tangents[i] : glm::vec4(1, 0, 0, 1);
     vertices[i].uv = i < mesh.uvs.size() ? mesh.uvs[i] : glm::vec2(0);
+    vertices[i].curvature = glm::vec3(0.0f);
+    vertices[i].tile_scale = 1.0f;
   }
   index_count_ = int(mesh.indices.size());
   glCreateBuffers(1, &vertex_buffer_);
@@ -43,6 +47,8 @@ GpuMesh::GpuMesh(const geometry::TriangleMesh& mesh) : bounds_(mesh.bounds()) {
   attribute(MT_ATTRIB_NORMAL, 3, offsetof(Vertex, normal));
   attribute(MT_ATTRIB_TANGENT, 4, offsetof(Vertex, tangent));
   attribute(MT_ATTRIB_UV, 2, offsetof(Vertex, uv));
+  attribute(MT_ATTRIB_CURVATURE, 3, offsetof(Vertex, curvature));
+  attribute(MT_ATTRIB_TILE_SCALE, 1, offsetof(Vertex, tile_scale));
 }
 
 GpuMesh::~GpuMesh() {

@@ -10,7 +10,8 @@ namespace mesotile::render {
 struct FramebufferDesc {
   int width = 0;
   int height = 0;
-  int samples = 1;  // 1: no MSAA
+  int samples = 1;         // 1: no MSAA
+  bool float32 = false;    // RGBA32F colour instead of RGBA16F (exact debug outputs)
 };
 
 class Framebuffer {

@@ -28,6 +28,27 @@ struct ObjectUniforms {  // std140, block "Object", binding MT_UBO_OBJECT
 };
 static_assert(sizeof(ObjectUniforms) == 160, "ObjectUniforms must match the std140 block Object");
 
+struct SurfaceUniforms {  // std140, block "Surface", binding MT_UBO_SURFACE (shaders/surface/surface_common.glsl)
+  glm::vec4 geometry;  // depth (tile units), repeat (tiles per UV unit), tile aspect (height / width), POM steps
+  glm::vec4 shading;   // ambient, specular, shininess, model (0 Blinn-Phong, 1 metallic-roughness)
+  glm::vec4 pbr;       // metallic, roughness, normal-map scale, self-shadows (0 off, 1 hard, 2 soft)
+  glm::vec4 albedo;    // rgb factor
+  glm::vec4 debug;     // debug view (0 shaded, 1 hit tile coordinates and depth), shadow bias (tile units)
+};
+static_assert(sizeof(SurfaceUniforms) == 80, "SurfaceUniforms must match the std140 block Surface");
+
+}  // namespace mesotile::render
+
+namespace mesotile::scene {
+struct Camera;
+struct DirectionalLight;
+}  // namespace mesotile::scene
+
+namespace mesotile::render {
+
+// The frame block for a camera, a light and a viewport of width x height pixels.
+FrameUniforms make_frame_uniforms(const scene::Camera& camera, const scene::DirectionalLight& light, int width, int height);
+
 // A uniform buffer holding one T, bound to a fixed binding point.
 class UniformBuffer {
  public:

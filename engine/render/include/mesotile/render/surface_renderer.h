@@ -1,0 +1,61 @@
+// Draws meshes with a mesostructure material in one of the comparison modes of DESIGN 7.
+// `normal` and `pom` need only the material's maps; `vdm` adds the baked atlas (issue 5).
+#pragma once
+
+#include <mesotile/render/gpu_mesh.h>
+#include <mesotile/render/shader_program.h>
+#include <mesotile/render/texture.h>
+#include <mesotile/render/uniforms.h>
+#include <mesotile/scene/camera.h>
+
+#include <memory>
+#include <optional>
+#include <string_view>
+
+namespace mesotile::render {
+
+enum class SurfaceMode { Normal, Pom };
+const char* surface_mode_name(SurfaceMode mode);
+std::optional<SurfaceMode> parse_surface_mode(std::string_view name);
+
+enum class DebugView { None, TileCoordinates };  // TileCoordinates: rgb = hit tile x, y and depth (tile units)
+
+// Textures of a material; a missing one is replaced by a neutral 1x1 texture (white albedo, flat
+// normal, height 1 = the reference surface).
+struct SurfaceMaps {
+  const Texture* albedo = nullptr;  // SRGB8_A8
+  const Texture* normal = nullptr;  // RGBA8, glTF convention
+  const Texture* height = nullptr;  // R8 / R16F / R32F, H in [0, 1]
+};
+
+struct SurfaceParams {
+  float depth = 0.05f;       // tile units (DESIGN 2)
+  float repeat = 1.0f;       // tiles per UV unit
+  float tile_aspect = 1.0f;  // tile height / width
+  int pom_steps = 32;
+  float ambient = 0.1f, specular = 0.2f, shininess = 32.0f;
+  bool metallic_roughness = false;
+  float metallic = 0.0f, roughness = 0.6f, normal_scale = 1.0f;
+  int self_shadows = 1;      // 0 off, 1 hard, 2 soft
+  float shadow_bias = 0.0f;  // tile units
+  glm::vec3 albedo_factor{1.0f};
+};
+
+class SurfaceRenderer {
+ public:
+  SurfaceRenderer();  // throws Error when a shader does not build
+  // Sets the frame block for this camera, light and viewport; clears nothing.
+  void begin_frame(const scene::Camera& camera, const scene::DirectionalLight& light, int width, int height);
+  void draw(const GpuMesh& mesh, const glm::mat4& model, const SurfaceMaps& maps, const SurfaceParams& params,
+            SurfaceMode mode, DebugView debug = DebugView::None);
+  // Rebuilds every program from disk; failed ones keep their last good version.
+  bool reload_shaders();
+  ShaderProgram& program(SurfaceMode mode);
+
+ private:
+  std::unique_ptr<ShaderProgram> normal_, pom_;
+  UniformBuffer frame_ubo_, object_ubo_, surface_ubo_;
+  Texture white_, flat_normal_, top_height_;
+};
+
+}  // namespace mesotile::render

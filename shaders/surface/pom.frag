@@ -1,0 +1,63 @@
+#version 450 core
+// Mode `pom`: parallax occlusion mapping as Godot, Unity and Unreal ship it (Tatarchuk 2006,
+// "Dynamic parallax occlusion mapping with approximate soft shadows"): a fixed number of depth
+// layers along the tangent-space view ray through the height map, the hit refined by
+// intersecting the last two samples linearly, then a shadow march toward the light.
+#include "surface_common.glsl"
+
+layout(depth_greater) out float gl_FragDepth;
+
+void main() {
+  TangentFrame f = surface_frame();
+  vec2 tile0 = v_in.uv * REPEAT;
+  vec2 dx = dFdx(tile0), dy = dFdy(tile0);
+  vec3 eye_to_fragment = normalize(v_in.world_position - u_camera_position.xyz);
+  vec3 r = to_tile_space(f, eye_to_fragment);  // r.z < 0: into the surface
+  float steps = max(u_surface_geometry.w, 1.0);
+  vec2 slope = r.xy / max(-r.z, 1e-3);          // tile units of travel per unit of depth
+  float layer = DEPTH / steps;
+
+  // Layers z = 0, layer, 2 layer, ... depth: the first with z >= delta(p(z)) is below the surface.
+  float z = 0.0, prev_z = 0.0, prev_gap = 0.0;
+  float gap = mesostructure_depth(tile0, dx, dy);  // delta - z: > 0 while above the surface
+  for (int i = 0; i < int(steps) && gap > 0.0; ++i) {
+    prev_z = z;
+    prev_gap = gap;
+    z += layer;
+    gap = mesostructure_depth(tile0 + slope * z, dx, dy) - z;
+  }
+  // Linear refinement between the last sample above and the first below the surface.
+  float z_hit = gap > 0.0 ? z : (prev_gap > 0.0 ? mix(prev_z, z, prev_gap / (prev_gap - gap)) : z);
+  vec2 hit = tile0 + slope * z_hit;
+
+  // Self-shadow: march from the hit toward the light; shadowed where the height field rises
+  // above the light ray (less depth than the ray has there).
+  float lit = 1.0;
+  vec3 l = to_tile_space(f, u_light_direction.xyz);
+  if (u_surface_pbr.w > 0.5 && l.z > 0.0 && z_hit > 0.0) {
+    float shadow_steps = max(steps * 0.5, 1.0);
+    vec2 light_slope = l.xy / max(l.z, 1e-3);
+    float dz = z_hit / shadow_steps;
+    float worst = 0.0;
+    for (float zs = z_hit - dz; zs > 0.0; zs -= dz) {
+      float rise = zs - mesostructure_depth(hit + light_slope * (z_hit - zs), dx, dy) - u_surface_debug.y;
+      worst = max(worst, rise);
+    }
+    lit = u_surface_pbr.w > 1.5 ? 1.0 - smoothstep(0.0, 4.0 * layer, worst) : (worst > 0.0 ? 0.0 : 1.0);
+  } else if (l.z <= 0.0) {
+    lit = 0.0;
+  }
+
+  // Depth of the hit point: it lies z_hit / cos(theta) tile units along the ray.
+  float tile_length = v_in.tile_scale / REPEAT;  // metres per tile
+  vec3 world_hit = v_in.world_position + eye_to_fragment * (z_hit / max(-r.z, 1e-3)) * tile_length;
+  vec4 clip = u_view_projection * vec4(world_hit, 1.0);
+  gl_FragDepth = clamp(0.5 * clip.z / clip.w + 0.5, gl_FragCoord.z, 1.0);
+
+  vec3 v = -eye_to_fragment;
+  if (u_surface_debug.x > 0.5) {
+    o_color = vec4(hit, z_hit, 1.0);
+    return;
+  }
+  o_color = vec4(shade_surface(f, hit, dx, dy, v, lit), 1.0);
+}

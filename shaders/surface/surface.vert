@@ -1,0 +1,31 @@
+#version 450 core
+// Vertex stage shared by every surface mode (normal, pom, vdm): world position, the tangent
+// frame, UV, and for VDM the curvature tensor and tile scale (DESIGN 5).
+#include "../common/frame.glsl"
+
+layout(location = MT_ATTRIB_POSITION) in vec3 a_position;
+layout(location = MT_ATTRIB_NORMAL) in vec3 a_normal;
+layout(location = MT_ATTRIB_TANGENT) in vec4 a_tangent;
+layout(location = MT_ATTRIB_UV) in vec2 a_uv;
+layout(location = MT_ATTRIB_CURVATURE) in vec3 a_curvature;
+layout(location = MT_ATTRIB_TILE_SCALE) in float a_tile_scale;
+
+out SurfaceVarying {
+  vec3 world_position;
+  vec3 normal;
+  vec4 tangent;
+  vec2 uv;
+  vec3 curvature;
+  float tile_scale;
+} v_out;
+
+void main() {
+  vec4 world = u_model * vec4(a_position, 1.0);
+  v_out.world_position = world.xyz;
+  v_out.normal = mat3(u_normal_matrix) * a_normal;
+  v_out.tangent = vec4(mat3(u_model) * a_tangent.xyz, a_tangent.w);
+  v_out.uv = a_uv;
+  v_out.curvature = a_curvature;
+  v_out.tile_scale = a_tile_scale;
+  gl_Position = u_view_projection * world;
+}

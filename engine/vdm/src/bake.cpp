@@ -1,0 +1,345 @@
+// The VDM bake. DESIGN section 3, in two marchers:
+// * march_reference: the formulas evaluated at fixed steps of t, bisection at the crossing.
+// * the production bake: the trajectory (s(t), depth(t)) of a ray depends on theta and c only, not
+//   on the texel or the azimuth, so it is computed once per (theta, c) with adaptive steps (at most
+//   `march_step` height-map pixels of arc and a quarter of the maximal depth per step) and every
+//   texel and azimuth then only samples the height field along it; the crossing is refined by
+//   Illinois regula falsi on the exact formulas (exact for a linear crossing, e.g. constant depth).
+#include <mesotile/core/error.h>
+#include <mesotile/vdm/bake.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <numbers>
+#include <sstream>
+#include <thread>
+
+namespace mesotile::vdm {
+
+RayPoint ray_point(double t, double theta, double c) {
+  const double u = t * std::sin(theta);
+  const double w = t * std::cos(theta);
+  if (c == 0.0) return {u, w};
+  if (c > 0.0) {  // convex: centre at depth R
+    const double R = 1.0 / c;
+    const double r = std::hypot(u, R - w);
+    return {R * std::atan2(u, R - w), R - r};
+  }
+  const double R = -1.0 / c;  // concave: centre at height R
+  const double r = std::hypot(u, R + w);
+  return {R * std::atan2(u, R + w), r - R};
+}
+
+namespace {
+
+constexpr double kHalfPi = std::numbers::pi / 2.0;
+
+// How far a ray must travel: to depth m (the deepest point of the field) where that is reached
+// (a guaranteed hit), else to where a convex ray leaves the shell (t = 2 R cos(theta)).
+struct RayExtent {
+  double t_end = 0;
+  bool guaranteed_hit = true;
+};
+
+RayExtent ray_extent(double theta, double c, double m) {
+  const double ct = std::cos(theta);
+  if (m <= 0.0) return {0.0, true};
+  if (c == 0.0) return {m / ct, true};
+  if (c > 0.0) {
+    const double R = 1.0 / c;
+    if (R * (1.0 - std::sin(theta)) >= m) {
+      const double disc = std::max(0.0, R * R * ct * ct - 2.0 * R * m + m * m);
+      return {R * ct - std::sqrt(disc), true};
+    }
+    return {2.0 * R * ct, false};
+  }
+  const double R = -1.0 / c;
+  return {-R * ct + std::sqrt(R * R * ct * ct + 2.0 * R * m + m * m), true};
+}
+
+double depth_below(const HeightField& field, double depth, double x, double y) {
+  return depth * (1.0 - field.sample(x, y));
+}
+
+// f(t) = ray depth - delta(position): >= 0 once the ray is inside the mesostructure.
+struct RayFunction {
+  const HeightField& field;
+  double depth, x, y, theta, cphi, sphi, c;
+  double operator()(double t) const {
+    const RayPoint p = ray_point(t, theta, c);
+    return p.depth - depth_below(field, depth, x + p.s * cphi, y + p.s * sphi);
+  }
+};
+
+}  // namespace
+
+RayResult march_reference(const HeightField& field, double depth, double x, double y, double theta, double phi,
+                          double c, double step) {
+  MESOTILE_ASSERT(step > 0.0, "reference march step");
+  const RayFunction f{field, depth, x, y, theta, std::cos(phi), std::sin(phi), c};
+  const double m = depth * (1.0 - field.min_value());
+  const RayExtent extent = ray_extent(theta, c, m);
+  double t_prev = 0.0, f_prev = f(0.0);
+  if (f_prev >= 0.0) return {0.0, true};
+  double best_t = 0.0, best_f = f_prev;
+  const long steps = std::max(1L, long(std::ceil(extent.t_end / step)));
+  for (long k = 1; k <= steps; ++k) {
+    const double t = k == steps ? extent.t_end : double(k) * step;
+    double ft = f(t);
+    if (k == steps && extent.guaranteed_hit) ft = std::max(ft, 0.0);  // depth m reached: rounding only
+    if (ft >= 0.0) {
+      double a = t_prev, b = t;
+      for (int i = 0; i < 200 && b - a > 1e-13; ++i) {
+        const double mid = 0.5 * (a + b);
+        (f(mid) >= 0.0 ? b : a) = mid;
+      }
+      return {0.5 * (a + b), true};
+    }
+    if (ft > best_f) best_f = ft, best_t = t;
+    t_prev = t;
+    f_prev = ft;
+  }
+  return {best_t, false};  // a convex miss: filled with the distance of closest approach
+}
+
+namespace {
+
+struct Trajectory {
+  double theta = 0, c = 0;
+  bool guaranteed_hit = true;
+  std::vector<double> t, s, depth;
+};
+
+Trajectory make_trajectory(double theta, double c, double m, double step_s, double step_depth) {
+  Trajectory tr;
+  tr.theta = theta;
+  tr.c = c;
+  const RayExtent extent = ray_extent(theta, c, m);
+  tr.guaranteed_hit = extent.guaranteed_hit;
+  const double st = std::sin(theta), ct = std::cos(theta);
+  double t = 0.0;
+  for (;;) {
+    const RayPoint p = ray_point(t, theta, c);
+    tr.t.push_back(t);
+    tr.s.push_back(p.s);
+    tr.depth.push_back(p.depth);
+    if (t >= extent.t_end) break;
+    // Rates of arc position and depth along the ray (derivatives of the DESIGN 3 formulas).
+    double ds = st, dd = ct;
+    if (c != 0.0) {
+      const double R = 1.0 / std::abs(c);
+      const double u = t * st, w = t * ct;
+      if (c > 0.0) {
+        const double r2 = u * u + (R - w) * (R - w);
+        ds = R * (st * (R - w) + u * ct) / r2;
+        dd = ((R - w) * ct - u * st) / std::sqrt(r2);
+      } else {
+        const double r2 = u * u + (R + w) * (R + w);
+        ds = R * R * st / r2;
+        dd = (u * st + (R + w) * ct) / std::sqrt(r2);
+      }
+    }
+    double dt = std::min(step_s / std::max(std::abs(ds), 1e-12), step_depth / std::max(std::abs(dd), 1e-12));
+    dt = std::max(dt, 1e-9);
+    t = t + dt >= extent.t_end || tr.t.size() > (std::size_t(1) << 22) ? extent.t_end : t + dt;
+  }
+  return tr;
+}
+
+RayResult march_trajectory(const Trajectory& tr, const HeightField& field, double depth, double x, double y,
+                           double cphi, double sphi) {
+  const std::size_t n = tr.t.size();
+  double f_prev = 0.0, best_f = -1e300, best_t = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double s = tr.s[k];
+    double f = tr.depth[k] - depth_below(field, depth, x + s * cphi, y + s * sphi);
+    if (k + 1 == n && tr.guaranteed_hit) f = std::max(f, 0.0);
+    if (f >= 0.0) {
+      if (k == 0) return {0.0, true};
+      const RayFunction fn{field, depth, x, y, tr.theta, cphi, sphi, tr.c};
+      double a = tr.t[k - 1], fa = f_prev, b = tr.t[k], fb = f;
+      double t = b;
+      int side = 0;
+      for (int i = 0; i < 12; ++i) {
+        if (fb - fa <= 0.0) break;
+        t = b - fb * (b - a) / (fb - fa);
+        if (!(t > a && t < b)) { t = std::clamp(t, a, b); break; }
+        const double ft = fn(t);
+        if (std::abs(ft) <= 1e-13 * (depth + 1.0)) break;
+        if (ft < 0.0) {
+          a = t, fa = ft;
+          if (side == -1) fb *= 0.5;
+          side = -1;
+        } else {
+          b = t, fb = ft;
+          if (side == 1) fa *= 0.5;
+          side = 1;
+        }
+        if (b - a < 1e-13) break;
+      }
+      return {t, true};
+    }
+    if (f > best_f) best_f = f, best_t = tr.t[k];
+    f_prev = f;
+  }
+  return {best_t, false};
+}
+
+// theta_max refinement grid of a convex slice: every angle up to asin(1 - m c) surely hits (the ray
+// reaches depth R (1 - sin(theta)) >= m), so only [theta_lo, pi/2) is searched.
+struct ThetaMaxGrid {
+  double theta_lo = kHalfPi;
+  std::vector<Trajectory> rays;  // angle theta_lo + (pi/2 - theta_lo) * f / kFine
+  static constexpr int kFine = 64;
+  double angle(int f) const { return theta_lo + (kHalfPi - theta_lo) * double(f) / kFine; }
+};
+
+void validate(const BakeParameters& p, const HeightField& field) {
+  auto fail = [](const std::string& what, const std::string& expected) {
+    throw Error(ErrorId::InvalidValue, "", "bake parameter " + what, expected);
+  };
+  if (field.width() <= 0) fail("height field is empty", "a height field");
+  if (p.texels < 1 || p.polar_angles < 2 || p.azimuths < 1 || p.curvatures < 1) fail("count out of range", "texels >= 1, polar_angles >= 2, azimuths >= 1, curvatures >= 1");
+  if (!(p.depth > 0.0)) fail("depth", "depth > 0");
+  if (!(p.max_polar_angle_deg > 0.0 && p.max_polar_angle_deg < 90.0)) fail("max_polar_angle", "(0, 90) degrees");
+  if (!(p.curvature_max >= 0.0) || p.depth * p.curvature_max >= 1.0) fail("curvature_max", "0 <= curvature_max < 1 / depth");
+  if (!(p.march_step > 0.0)) fail("march_step", "> 0");
+}
+
+}  // namespace
+
+std::uint64_t bake_ray_count(const TableDimensions& dims) { return dims.samples(); }
+
+ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p, const BakeOptions& options) {
+  validate(p, field);
+  const TableDimensions dims = table_dimensions(p, field.width(), field.height());
+  check_memory_budget(dims, p.compression_rank, options.memory_budget_bytes);
+  const auto start = std::chrono::steady_clock::now();
+
+  ViewDependentTable table;
+  table.dims = dims;
+  table.aspect = field.aspect();
+  table.depth = p.depth;
+  table.max_polar_angle = p.max_polar_angle_deg * std::numbers::pi / 180.0;
+  table.curvature_max = p.curvature_max;
+  table.theta = polar_angle_samples(dims.n_theta, table.max_polar_angle);
+  table.phi = azimuth_samples(dims.n_phi);
+  table.curvature = curvature_samples(dims.n_c, p.curvature_max);
+  table.distance.assign(dims.samples(), 0.0f);
+  table.coverage.assign(dims.samples(), 0);
+  table.theta_max.assign(dims.theta_max_samples(), float(kHalfPi));
+
+  const double m = p.depth * (1.0 - field.min_value());
+  const double step_s = p.march_step / field.width();
+  const double step_depth = std::max(m, 1e-9) / 4.0;
+  std::vector<Trajectory> rays;  // [c][theta]
+  std::vector<ThetaMaxGrid> grids(std::size_t(dims.n_c));
+  for (int ci = 0; ci < dims.n_c; ++ci) {
+    const double c = table.curvature[std::size_t(ci)];
+    for (int ti = 0; ti < dims.n_theta; ++ti)
+      rays.push_back(make_trajectory(table.theta[std::size_t(ti)], c, m, step_s, step_depth));
+    if (c > 0.0 && m > 0.0) {
+      ThetaMaxGrid& g = grids[std::size_t(ci)];
+      g.theta_lo = std::asin(std::max(0.0, 1.0 - m * c));
+      for (int f = 0; f < ThetaMaxGrid::kFine; ++f) g.rays.push_back(make_trajectory(g.angle(f), c, m, step_s, step_depth));
+    }
+  }
+
+  const std::uint64_t items = std::uint64_t(dims.n_c) * dims.n_phi * dims.ny;  // one texel row each
+  const std::uint64_t rays_per_item = std::uint64_t(dims.nx) * dims.n_theta;
+  std::atomic<std::uint64_t> next{0}, done{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex mutex;
+  std::condition_variable finished;
+  int running = 0;
+
+  auto work = [&] {
+    try {
+      for (;;) {
+        if (failed.load(std::memory_order_relaxed)) break;
+        if (options.cancel && options.cancel->load(std::memory_order_relaxed)) break;
+        const std::uint64_t item = next.fetch_add(1);
+        if (item >= items) break;
+        const int y = int(item % dims.ny);
+        const int pi = int(item / dims.ny % dims.n_phi);
+        const int ci = int(item / (std::uint64_t(dims.ny) * dims.n_phi));
+        const double cphi = std::cos(table.phi[std::size_t(pi)]), sphi = std::sin(table.phi[std::size_t(pi)]);
+        const ThetaMaxGrid& grid = grids[std::size_t(ci)];
+        for (int x = 0; x < dims.nx; ++x) {
+          const double tx = table.texel_x(x), ty = table.texel_y(y);
+          int last_hit = -1, first_miss = dims.n_theta;
+          for (int ti = 0; ti < dims.n_theta; ++ti) {
+            const Trajectory& tr = rays[std::size_t(ci) * dims.n_theta + ti];
+            const RayResult r = march_trajectory(tr, field, p.depth, tx, ty, cphi, sphi);
+            const std::size_t i = table.index(x, y, ti, pi, ci);
+            table.distance[i] = float(r.distance);
+            table.coverage[i] = r.hit ? 1 : 0;
+            if (r.hit && first_miss == dims.n_theta) last_hit = ti;
+            if (!r.hit && first_miss == dims.n_theta) first_miss = ti;
+          }
+          if (grid.rays.empty()) continue;  // flat or concave: every ray hits, theta_max = pi/2
+          // Bracket [lo hits, hi misses] on the fine grid, narrowed by the coarse samples.
+          int lo = 0, hi = ThetaMaxGrid::kFine;  // hi == kFine: "pi/2" (a virtual miss)
+          const double span = kHalfPi - grid.theta_lo;
+          if (last_hit >= 0 && table.theta[std::size_t(last_hit)] > grid.theta_lo)
+            lo = std::clamp(int(std::floor((table.theta[std::size_t(last_hit)] - grid.theta_lo) / span * ThetaMaxGrid::kFine)), 0, ThetaMaxGrid::kFine - 1);
+          if (first_miss < dims.n_theta)
+            hi = std::clamp(int(std::ceil((table.theta[std::size_t(first_miss)] - grid.theta_lo) / span * ThetaMaxGrid::kFine)), lo + 1, ThetaMaxGrid::kFine);
+          while (hi - lo > 1) {
+            const int mid = (lo + hi) / 2;
+            const RayResult r = march_trajectory(grid.rays[std::size_t(mid)], field, p.depth, tx, ty, cphi, sphi);
+            (r.hit ? lo : hi) = mid;
+          }
+          const double theta_hit = grid.angle(lo);
+          const double theta_miss = hi == ThetaMaxGrid::kFine ? kHalfPi : grid.angle(hi);
+          table.theta_max[table.theta_max_index(x, y, pi, ci)] =
+              float(hi == ThetaMaxGrid::kFine ? kHalfPi : 0.5 * (theta_hit + theta_miss));
+        }
+        done.fetch_add(rays_per_item, std::memory_order_relaxed);
+      }
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
+    std::lock_guard lock(mutex);
+    --running;
+    finished.notify_all();
+  };
+
+  int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  threads = int(std::min<std::uint64_t>(std::uint64_t(threads), std::max<std::uint64_t>(1, items)));
+  std::vector<std::thread> pool;
+  {
+    std::lock_guard lock(mutex);
+    running = threads;
+  }
+  for (int i = 0; i < threads; ++i) pool.emplace_back(work);
+  const std::uint64_t total = bake_ray_count(dims);
+  auto report = [&] {
+    if (!options.progress) return;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    options.progress(BakeProgress{done.load(), total, elapsed});
+  };
+  {
+    std::unique_lock lock(mutex);
+    while (running > 0) {
+      finished.wait_for(lock, std::chrono::milliseconds(100));
+      lock.unlock();
+      report();
+      lock.lock();
+    }
+  }
+  for (auto& t : pool) t.join();
+  report();
+  if (error) std::rethrow_exception(error);
+  if (options.cancel && options.cancel->load()) throw Error(ErrorId::Cancelled, "", "bake cancelled");
+  return table;
+}
+
+}  // namespace mesotile::vdm

@@ -1,0 +1,93 @@
+// SVD by the Gram matrix: the table matrix A (rows (x, y, phi), columns (theta, c)) is tall and
+// thin (columns = n_theta * n_c <= a few hundred), so the right singular vectors are the
+// eigenvectors of A^T A (accumulated in double over blocks of rows) and W = A E. This is the
+// same factorisation as a thin SVD, much cheaper, and deterministic.
+#include <mesotile/core/error.h>
+#include <mesotile/vdm/compression.h>
+
+#include <common/atlas_layout.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+
+namespace mesotile::vdm {
+
+CompressedTable compress_table(const ViewDependentTable& table, int rank) {
+  const std::size_t rows = table.dims.rows(), cols = table.dims.columns();
+  MESOTILE_ASSERT(rank >= 0 && std::size_t(rank) <= cols, "compression rank must be in [0, columns]");
+  MESOTILE_ASSERT(table.distance.size() == rows * cols, "table size");
+  const Eigen::Map<const Eigen::MatrixXf> A(table.distance.data(), Eigen::Index(rows), Eigen::Index(cols));
+
+  constexpr Eigen::Index kBlock = 4096;
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(Eigen::Index(cols), Eigen::Index(cols));
+  for (Eigen::Index r0 = 0; r0 < Eigen::Index(rows); r0 += kBlock) {
+    const Eigen::Index n = std::min(kBlock, Eigen::Index(rows) - r0);
+    const Eigen::MatrixXd block = A.middleRows(r0, n).cast<double>();
+    gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
+  }
+  gram = gram.selfadjointView<Eigen::Lower>();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
+  const Eigen::VectorXd values = eigen.eigenvalues();  // ascending
+  Eigen::MatrixXd E(Eigen::Index(cols), rank);
+  CompressedTable out;
+  out.rank = rank;
+  out.rows = rows;
+  out.columns = cols;
+  for (Eigen::Index i = Eigen::Index(cols) - 1; i >= 0; --i) out.singular_values.push_back(std::sqrt(std::max(0.0, values(i))));
+  for (int k = 0; k < rank; ++k) {
+    Eigen::VectorXd v = eigen.eigenvectors().col(Eigen::Index(cols) - 1 - k);
+    Eigen::Index arg;
+    v.cwiseAbs().maxCoeff(&arg);
+    if (v(arg) < 0) v = -v;  // a fixed sign, so the same table always gives the same bytes
+    E.col(k) = v;
+  }
+  out.components.resize(std::size_t(rank) * cols);
+  for (int k = 0; k < rank; ++k)
+    for (std::size_t c = 0; c < cols; ++c) out.components[std::size_t(k) * cols + c] = float(E(Eigen::Index(c), k));
+  out.weights.resize(std::size_t(rank) * rows);
+  for (Eigen::Index r0 = 0; r0 < Eigen::Index(rows); r0 += kBlock) {
+    const Eigen::Index n = std::min(kBlock, Eigen::Index(rows) - r0);
+    const Eigen::MatrixXd W = A.middleRows(r0, n).cast<double>() * E;
+    for (int k = 0; k < rank; ++k)
+      for (Eigen::Index r = 0; r < n; ++r) out.weights[std::size_t(k) * rows + std::size_t(r0 + r)] = float(W(r, k));
+  }
+  return out;
+}
+
+std::uint64_t raw_atlas_bytes(const TableDimensions& d) {
+  return std::uint64_t(d.n_c) * MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi) * MT_ATLAS_SLICE_HEIGHT(d.ny, d.n_theta) * (2 + 1);
+}
+
+CompressionReport measure_compression(const ViewDependentTable& table, const CompressedTable& compressed) {
+  const TableDimensions& d = table.dims;
+  CompressionReport rep;
+  rep.rank = compressed.rank;
+  rep.raw_bytes = raw_atlas_bytes(d);
+  rep.theta_max_bytes = std::uint64_t(d.n_c) * MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi) * MT_ATLAS_PATCH_HEIGHT(d.ny) * 2;
+  rep.compressed_bytes = std::uint64_t(compressed.rank) * MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi) * MT_ATLAS_PATCH_HEIGHT(d.ny) * 4 +
+                         std::uint64_t(compressed.rank) * compressed.columns * 4;
+  double sum2 = 0, worst = 0;
+  for (std::size_t c = 0; c < compressed.columns; ++c)
+    for (std::size_t r = 0; r < compressed.rows; ++r) {
+      const double e = double(compressed.reconstruct(r, c)) - table.distance[c * compressed.rows + r];
+      sum2 += e * e;
+      worst = std::max(worst, std::abs(e));
+    }
+  const double n = double(compressed.rows * compressed.columns);
+  rep.rms_error = n > 0 ? std::sqrt(sum2 / n) : 0;
+  rep.max_error = worst;
+  rep.rms_fraction = rep.rms_error / table.depth;
+  rep.max_fraction = rep.max_error / table.depth;
+  double total = 0, kept = 0;
+  for (std::size_t k = 0; k < compressed.singular_values.size(); ++k) {
+    const double e = compressed.singular_values[k] * compressed.singular_values[k];
+    total += e;
+    if (int(k) < compressed.rank) kept += e;
+  }
+  rep.energy_kept = total > 0 ? kept / total : 1.0;
+  return rep;
+}
+
+}  // namespace mesotile::vdm

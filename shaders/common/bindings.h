@@ -14,6 +14,7 @@
 #define MT_UBO_FRAME 0
 #define MT_UBO_OBJECT 1
 #define MT_UBO_SURFACE 2
+#define MT_UBO_VDM 3
 
 // Texture units.
 #define MT_TEX_ALBEDO 0

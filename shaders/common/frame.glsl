@@ -11,7 +11,15 @@ layout(std140, binding = MT_UBO_FRAME) uniform Frame {
   vec4 u_light_direction;  // xyz: unit, from the surface toward the light
   vec4 u_light_color;      // rgb: colour times intensity
   vec4 u_viewport;         // width, height, 1/width, 1/height
+  mat4 u_light_view_projection;  // world -> the shadow map's clip space
+  vec4 u_view_direction;   // xyz: the view direction of an orthographic projection; w: 1 if orthographic
+  vec4 u_shadow;           // x: shadow map on, y: depth bias (light clip units), z: 1 / shadow map size
 };
+
+// Unit direction of the ray from the eye through world point p.
+vec3 view_ray(vec3 p) {
+  return u_view_direction.w > 0.5 ? u_view_direction.xyz : normalize(p - u_camera_position.xyz);
+}
 
 layout(std140, binding = MT_UBO_OBJECT) uniform Object {
   mat4 u_model;

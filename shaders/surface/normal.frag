@@ -6,10 +6,10 @@ void main() {
   TangentFrame f = surface_frame();
   vec2 tile = v_in.uv * REPEAT;
   vec2 dx = dFdx(tile), dy = dFdy(tile);
-  vec3 v = normalize(u_camera_position.xyz - v_in.world_position);
+  vec3 v = -view_ray(v_in.world_position);
   if (u_surface_debug.x > 0.5) {
     o_color = vec4(tile, 0.0, 1.0);
     return;
   }
-  o_color = vec4(shade_surface(f, tile, dx, dy, v, 1.0), 1.0);
+  o_color = vec4(shade_surface(f, tile, dx, dy, v, shadow_visibility(v_in.world_position)), 1.0);
 }

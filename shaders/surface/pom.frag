@@ -11,7 +11,7 @@ void main() {
   TangentFrame f = surface_frame();
   vec2 tile0 = v_in.uv * REPEAT;
   vec2 dx = dFdx(tile0), dy = dFdy(tile0);
-  vec3 eye_to_fragment = normalize(v_in.world_position - u_camera_position.xyz);
+  vec3 eye_to_fragment = view_ray(v_in.world_position);
   vec3 r = to_tile_space(f, eye_to_fragment);  // r.z < 0: into the surface
   float steps = max(u_surface_geometry.w, 1.0);
   vec2 slope = r.xy / max(-r.z, 1e-3);          // tile units of travel per unit of depth
@@ -53,6 +53,10 @@ void main() {
   vec3 world_hit = v_in.world_position + eye_to_fragment * (z_hit / max(-r.z, 1e-3)) * tile_length;
   vec4 clip = u_view_projection * vec4(world_hit, 1.0);
   gl_FragDepth = clamp(0.5 * clip.z / clip.w + 0.5, gl_FragCoord.z, 1.0);
+#ifdef MT_SHADOW_PASS
+  return;  // casting into the shadow map: the displaced depth is all that counts
+#endif
+  lit *= shadow_visibility(world_hit);
 
   vec3 v = -eye_to_fragment;
   if (u_surface_debug.x > 0.5) {

@@ -27,6 +27,21 @@ in SurfaceVarying {
 
 layout(location = 0) out vec4 o_color;  // linear
 
+layout(binding = MT_TEX_SHADOW) uniform sampler2DShadow u_shadow_map;
+
+// Visibility of world point p from the light through the shadow map: 3x3 percentage-closer
+// filtering (Reeves et al. 1987). 1 where there is no shadow map or p is outside it.
+float shadow_visibility(vec3 p) {
+  if (u_shadow.x < 0.5) return 1.0;
+  vec4 clip = u_light_view_projection * vec4(p, 1.0);
+  vec3 q = clip.xyz / clip.w * 0.5 + 0.5;
+  if (any(lessThan(q, vec3(0.0))) || any(greaterThan(q, vec3(1.0)))) return 1.0;
+  float sum = 0.0;
+  for (int j = -1; j <= 1; ++j)
+    for (int i = -1; i <= 1; ++i) sum += texture(u_shadow_map, vec3(q.xy + vec2(i, j) * u_shadow.z, q.z - u_shadow.y));
+  return sum / 9.0;
+}
+
 #define DEPTH (u_surface_geometry.x)
 #define REPEAT (u_surface_geometry.y)
 #define TILE_ASPECT (u_surface_geometry.z)

@@ -1,5 +1,5 @@
 mesotile_add_test(mesotile-gl-tests LABEL gl
-  SOURCES context_test.cpp shader_program_test.cpp builtin_scene_test.cpp surface_modes_test.cpp
+  SOURCES context_test.cpp shader_program_test.cpp builtin_scene_test.cpp surface_modes_test.cpp vdm_render_test.cpp
   DEPS mesotile::render PkgConfig::EPOXY)
 # The headless path with DISPLAY unset, through the shipped program; and its errors.
 add_test(NAME gl.capture_headless_without_display

@@ -14,7 +14,7 @@ struct Vertex {
   glm::vec4 tangent;
   glm::vec2 uv;
   glm::vec3 curvature;  // (k11, k12, k22); zero when the mesh has none (flat)
-  float tile_scale;     // metres per UV unit; 1 when the mesh has none
+  float tile_scale;     // metres per UV unit; 1 when the mesh has none (geometry::prepare_surface fills both)
 };
 }  // namespace
 
@@ -26,8 +26,8 @@ GpuMesh::GpuMesh(const geometry::TriangleMesh& mesh) : bounds_(mesh.bounds()) {
     vertices[i].normal = mesh.normals[i];
     vertices[i].tangent = i < mesh.tangents.size() ? mesh.tangents[i] : glm::vec4(1, 0, 0, 1);
     vertices[i].uv = i < mesh.uvs.size() ? mesh.uvs[i] : glm::vec2(0);
-    vertices[i].curvature = glm::vec3(0.0f);
-    vertices[i].tile_scale = 1.0f;
+    vertices[i].curvature = i < mesh.curvatures.size() ? mesh.curvatures[i] : glm::vec3(0.0f);
+    vertices[i].tile_scale = i < mesh.tile_scales.size() && mesh.tile_scales[i] > 0.0f ? mesh.tile_scales[i] : 1.0f;
   }
   index_count_ = int(mesh.indices.size());
   glCreateBuffers(1, &vertex_buffer_);

@@ -7,9 +7,10 @@
 namespace mesotile::render {
 namespace {
 
-std::unique_ptr<ShaderProgram> surface_program(const char* name, const char* fragment) {
-  return std::make_unique<ShaderProgram>(
-      ShaderProgramDesc{name, {{ShaderStage::Vertex, "surface/surface.vert"}, {ShaderStage::Fragment, fragment}}, {}});
+std::unique_ptr<ShaderProgram> surface_program(const char* name, const char* fragment, bool caster = false) {
+  return std::make_unique<ShaderProgram>(ShaderProgramDesc{
+      name, {{ShaderStage::Vertex, "surface/surface.vert"}, {ShaderStage::Fragment, fragment}},
+      caster ? std::vector<std::string>{"MT_SHADOW_PASS 1"} : std::vector<std::string>{}});
 }
 
 Texture constant_texture(TextureFormat format, glm::vec4 value) {
@@ -25,40 +26,79 @@ const char* surface_mode_name(SurfaceMode mode) {
   switch (mode) {
     case SurfaceMode::Normal: return "normal";
     case SurfaceMode::Pom: return "pom";
+    case SurfaceMode::Vdm: return "vdm";
   }
   return "?";
+}
+
+const char* debug_view_name(DebugView view) {
+  switch (view) {
+    case DebugView::None: return "none";
+    case DebugView::TileCoordinates: return "tile";
+    case DebugView::Coverage: return "coverage";
+    case DebugView::Distance: return "distance";
+    case DebugView::Curvature: return "curvature";
+    case DebugView::Theta: return "theta";
+  }
+  return "?";
+}
+
+std::optional<DebugView> parse_debug_view(std::string_view name) {
+  for (auto view : {DebugView::None, DebugView::TileCoordinates, DebugView::Coverage, DebugView::Distance,
+                    DebugView::Curvature, DebugView::Theta})
+    if (name == debug_view_name(view)) return view;
+  return std::nullopt;
 }
 
 std::optional<SurfaceMode> parse_surface_mode(std::string_view name) {
   if (name == "normal") return SurfaceMode::Normal;
   if (name == "pom") return SurfaceMode::Pom;
+  if (name == "vdm") return SurfaceMode::Vdm;
   return std::nullopt;
 }
 
 SurfaceRenderer::SurfaceRenderer()
     : normal_(surface_program("surface/normal", "surface/normal.frag")),
       pom_(surface_program("surface/pom", "surface/pom.frag")),
+      vdm_(surface_program("surface/vdm", "surface/vdm.frag")),
+      depth_caster_(surface_program("surface/depth (shadow caster)", "surface/depth.frag", true)),
+      pom_caster_(surface_program("surface/pom (shadow caster)", "surface/pom.frag", true)),
+      vdm_caster_(surface_program("surface/vdm (shadow caster)", "surface/vdm.frag", true)),
       frame_ubo_(sizeof(FrameUniforms), MT_UBO_FRAME),
       object_ubo_(sizeof(ObjectUniforms), MT_UBO_OBJECT),
       surface_ubo_(sizeof(SurfaceUniforms), MT_UBO_SURFACE),
+      vdm_ubo_(sizeof(VdmUniforms), MT_UBO_VDM),
       white_(constant_texture(TextureFormat::RGBA8, glm::vec4(1.0f))),
       flat_normal_(constant_texture(TextureFormat::RGBA8, glm::vec4(0.5f, 0.5f, 1.0f, 1.0f))),
       top_height_(constant_texture(TextureFormat::R8, glm::vec4(1.0f))) {}
 
-ShaderProgram& SurfaceRenderer::program(SurfaceMode mode) { return mode == SurfaceMode::Pom ? *pom_ : *normal_; }
+ShaderProgram& SurfaceRenderer::program(SurfaceMode mode, Pass pass) {
+  const bool caster = pass == Pass::Shadow;
+  switch (mode) {
+    case SurfaceMode::Pom: return caster ? *pom_caster_ : *pom_;
+    case SurfaceMode::Vdm: return caster ? *vdm_caster_ : *vdm_;
+    default: return caster ? *depth_caster_ : *normal_;
+  }
+}
 
 bool SurfaceRenderer::reload_shaders() {
   const bool a = normal_->reload();
   const bool b = pom_->reload();
-  return a && b;
+  const bool c = vdm_->reload();
+  const bool d = depth_caster_->reload();
+  const bool e = pom_caster_->reload();
+  const bool f = vdm_caster_->reload();
+  return a && b && c && d && e && f;
 }
 
 void SurfaceRenderer::begin_frame(const scene::Camera& camera, const scene::DirectionalLight& light, int width, int height) {
   frame_ubo_.update(make_frame_uniforms(camera, light, width, height));
 }
 
+void SurfaceRenderer::begin_frame(const FrameUniforms& frame) { frame_ubo_.update(frame); }
+
 void SurfaceRenderer::draw(const GpuMesh& mesh, const glm::mat4& model, const SurfaceMaps& maps, const SurfaceParams& p,
-                           SurfaceMode mode, DebugView debug) {
+                           SurfaceMode mode, DebugView debug, Pass pass) {
   ObjectUniforms object{};
   object.model = model;
   object.normal_matrix = glm::mat4(glm::transpose(glm::inverse(glm::mat3(model))));
@@ -69,15 +109,26 @@ void SurfaceRenderer::draw(const GpuMesh& mesh, const glm::mat4& model, const Su
   surface.shading = {p.ambient, p.specular, p.shininess, p.metallic_roughness ? 1.0f : 0.0f};
   surface.pbr = {p.metallic, p.roughness, p.normal_scale, float(p.self_shadows)};
   surface.albedo = glm::vec4(p.albedo_factor, 1.0f);
-  surface.debug = {debug == DebugView::TileCoordinates ? 1.0f : 0.0f, p.shadow_bias, 0.0f, 0.0f};
+  surface.debug = {float(int(debug)), p.shadow_bias, 0.0f, 0.0f};
   surface_ubo_.update(surface);
   (maps.albedo ? *maps.albedo : white_).bind(MT_TEX_ALBEDO);
   (maps.normal ? *maps.normal : flat_normal_).bind(MT_TEX_NORMAL);
   (maps.height ? *maps.height : top_height_).bind(MT_TEX_HEIGHT);
+  if (mode == SurfaceMode::Vdm) {
+    MESOTILE_ASSERT(maps.vdm, "vdm mode without a baked table");
+    vdm_ubo_.update(maps.vdm->uniforms(p.vdm));
+    maps.vdm->bind();
+  }
+  const bool blend = pass == Pass::Color && mode == SurfaceMode::Vdm && p.vdm.silhouettes == 2;
+  if (blend) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  }
   glEnable(GL_DEPTH_TEST);
   glEnable(GL_CULL_FACE);
-  program(mode).use();
+  program(mode, pass).use();
   mesh.draw();
+  if (blend) glDisable(GL_BLEND);
 }
 
 }  // namespace mesotile::render

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <mesotile/render/gpu_mesh.h>
+#include <mesotile/render/gpu_vdm_table.h>
 #include <mesotile/render/shader_program.h>
 #include <mesotile/render/texture.h>
 #include <mesotile/render/uniforms.h>
@@ -14,11 +15,15 @@
 
 namespace mesotile::render {
 
-enum class SurfaceMode { Normal, Pom };
+enum class SurfaceMode { Normal, Pom, Vdm };
 const char* surface_mode_name(SurfaceMode mode);
 std::optional<SurfaceMode> parse_surface_mode(std::string_view name);
 
-enum class DebugView { None, TileCoordinates };  // TileCoordinates: rgb = hit tile x, y and depth (tile units)
+// Debug views (rgb): TileCoordinates = hit tile x, y and depth (tile units); Coverage, Distance
+// (d / 4 depth), Curvature (red convex, green concave, c x 4), Theta (theta / 90 degrees): vdm only.
+enum class DebugView { None = 0, TileCoordinates = 1, Coverage = 2, Distance = 3, Curvature = 4, Theta = 5 };
+const char* debug_view_name(DebugView view);
+std::optional<DebugView> parse_debug_view(std::string_view name);
 
 // Textures of a material; a missing one is replaced by a neutral 1x1 texture (white albedo, flat
 // normal, height 1 = the reference surface).
@@ -26,6 +31,7 @@ struct SurfaceMaps {
   const Texture* albedo = nullptr;  // SRGB8_A8
   const Texture* normal = nullptr;  // RGBA8, glTF convention
   const Texture* height = nullptr;  // R8 / R16F / R32F, H in [0, 1]
+  const GpuViewDependentTable* vdm = nullptr;  // required by SurfaceMode::Vdm
 };
 
 struct SurfaceParams {
@@ -39,6 +45,7 @@ struct SurfaceParams {
   int self_shadows = 1;      // 0 off, 1 hard, 2 soft
   float shadow_bias = 0.0f;  // tile units
   glm::vec3 albedo_factor{1.0f};
+  VdmOptions vdm;
 };
 
 class SurfaceRenderer {
@@ -46,15 +53,20 @@ class SurfaceRenderer {
   SurfaceRenderer();  // throws Error when a shader does not build
   // Sets the frame block for this camera, light and viewport; clears nothing.
   void begin_frame(const scene::Camera& camera, const scene::DirectionalLight& light, int width, int height);
+  void begin_frame(const FrameUniforms& frame);
+  // Draws with shading (Pass::Color) or as a shadow caster (Pass::Shadow: depth only, displaced
+  // for vdm and pom) into whatever framebuffer is bound.
+  enum class Pass { Color, Shadow };
   void draw(const GpuMesh& mesh, const glm::mat4& model, const SurfaceMaps& maps, const SurfaceParams& params,
-            SurfaceMode mode, DebugView debug = DebugView::None);
+            SurfaceMode mode, DebugView debug = DebugView::None, Pass pass = Pass::Color);
   // Rebuilds every program from disk; failed ones keep their last good version.
   bool reload_shaders();
-  ShaderProgram& program(SurfaceMode mode);
+  ShaderProgram& program(SurfaceMode mode, Pass pass = Pass::Color);
 
  private:
-  std::unique_ptr<ShaderProgram> normal_, pom_;
-  UniformBuffer frame_ubo_, object_ubo_, surface_ubo_;
+  std::unique_ptr<ShaderProgram> normal_, pom_, vdm_;
+  std::unique_ptr<ShaderProgram> depth_caster_, pom_caster_, vdm_caster_;
+  UniformBuffer frame_ubo_, object_ubo_, surface_ubo_, vdm_ubo_;
   Texture white_, flat_normal_, top_height_;
 };
 

@@ -17,8 +17,11 @@ struct FrameUniforms {  // std140, block "Frame", binding MT_UBO_FRAME
   glm::vec4 light_direction;
   glm::vec4 light_color;
   glm::vec4 viewport;
+  glm::mat4 light_view_projection;
+  glm::vec4 view_direction;  // xyz, w = 1 for an orthographic projection
+  glm::vec4 shadow;          // on, depth bias, 1 / size
 };
-static_assert(sizeof(FrameUniforms) == 256, "FrameUniforms must match the std140 block Frame");
+static_assert(sizeof(FrameUniforms) == 352, "FrameUniforms must match the std140 block Frame");
 
 struct ObjectUniforms {  // std140, block "Object", binding MT_UBO_OBJECT
   glm::mat4 model;

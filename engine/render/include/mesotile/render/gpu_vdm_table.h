@@ -1,0 +1,53 @@
+// The baked VDM table on the GPU: the raw atlas of shaders/common/atlas_layout.h as a 2D array
+// texture (RG16F: d in tile units, coverage), one layer per curvature slice, and its uniform block.
+//
+// Why a 2D array and not a 3D texture: a 3D texture would interpolate c in hardware (4 fetches
+// instead of 8), but its mip chain halves the curvature axis too, averaging slices of different
+// curvature; minification needs mips in (x, y) only. Layers keep c exact at every mip level.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <cstddef>
+#include <memory>
+
+namespace mesotile::vdm {
+struct ViewDependentTable;
+}
+
+namespace mesotile::render {
+
+struct VdmUniforms {  // std140, block "ViewDependentTable", binding MT_UBO_VDM (shaders/surface/vdm_lookup.glsl)
+  glm::vec4 dims;      // nx, ny, n_theta, n_phi
+  glm::vec4 sampling;  // n_c, theta_end (radians), c_max (tile units), tile aspect
+  glm::vec4 atlas;     // slice width, slice height (texels), max mip level, 0
+  glm::vec4 options;   // silhouettes (0 off, 1 hard, 2 soft), curvature on, LOD fade distance (m), fade band (m)
+};
+static_assert(sizeof(VdmUniforms) == 64, "VdmUniforms must match the std140 block ViewDependentTable");
+
+struct VdmOptions {
+  int silhouettes = 1;           // 0 off, 1 hard (discard), 2 soft (coverage as alpha)
+  bool curvature = true;         // use the curvature slices (false: the c = 0 slice only)
+  float lod_fade_distance = 0;   // metres; 0: never fade to normal mapping
+  float lod_fade_band = 1.0f;    // metres over which the fade happens
+};
+
+class Texture;
+
+class GpuViewDependentTable {
+ public:
+  explicit GpuViewDependentTable(const vdm::ViewDependentTable& table);
+  ~GpuViewDependentTable();
+  GpuViewDependentTable(const GpuViewDependentTable&) = delete;
+  GpuViewDependentTable& operator=(const GpuViewDependentTable&) = delete;
+
+  VdmUniforms uniforms(const VdmOptions& options) const;
+  void bind() const;
+  std::size_t gpu_bytes() const;
+
+ private:
+  VdmUniforms base_{};
+  std::unique_ptr<Texture> atlas_;
+};
+
+}  // namespace mesotile::render

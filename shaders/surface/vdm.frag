@@ -1,0 +1,84 @@
+#version 450 core
+// Mode `vdm`: view-dependent displacement mapping (Wang et al. 2003), DESIGN section 5, one
+// fixed-cost lookup per pixel plus one for the self-shadow.
+#include "surface_common.glsl"
+#include "vdm_lookup.glsl"
+
+layout(depth_greater) out float gl_FragDepth;
+
+void main() {
+  TangentFrame f = surface_frame();
+  vec2 tile0 = v_in.uv * REPEAT;
+  vec2 dx = dFdx(tile0), dy = dFdy(tile0);
+  vec3 eye_to_fragment = view_ray(v_in.world_position);
+  vec3 v = -eye_to_fragment;
+  float tile_length = v_in.tile_scale / REPEAT;  // metres per tile (DESIGN 2: s)
+  float distance_to_eye = length(v_in.world_position - u_camera_position.xyz);
+
+  // Beyond the fade distance: normal mapping (minification; DESIGN 5.8).
+  float fade = u_vdm_options.z > 0.0 ? clamp((distance_to_eye - u_vdm_options.z) / max(u_vdm_options.w, 1e-3), 0.0, 1.0) : 0.0;
+  if (fade >= 1.0) {
+    gl_FragDepth = gl_FragCoord.z;
+    o_color = vec4(shade_surface(f, tile0, dx, dy, v, shadow_visibility(v_in.world_position)), 1.0);
+    return;
+  }
+
+  // 1. The view ray in tile space.
+  vec3 r = to_tile_space(f, eye_to_fragment);
+  float theta = acos(clamp(-r.z, -1.0, 1.0));
+  float phi = atan(r.y, r.x);
+  float c = u_vdm_options.y > 0.5 ? normal_curvature(v_in.curvature, phi) * tile_length : 0.0;
+
+  // 2. Lookup; 3. silhouette.
+  VdmSample hit = vdm_lookup(tile0, theta, phi, c, dx, dy);
+  float alpha = 1.0;
+  if (u_vdm_options.x > 0.5) {
+    if (hit.coverage < 0.5 && fade <= 0.0) discard;
+    if (u_vdm_options.x > 1.5) alpha = clamp(hit.coverage * 2.0 - 0.5, 0.0, 1.0);
+  }
+
+  // 4. The hit point: arc position and depth along the circle of curvature c.
+  vec2 along = vdm_ray_point(hit.d, theta, c);
+  vec2 azimuth = vec2(cos(phi), sin(phi));
+  vec2 tile_hit = tile0 + along.x * azimuth;
+  float depth_hit = along.y;
+
+  // 6. Self-shadow: the light ray enters the reference surface upstream of the hit and must
+  // travel l = depth_hit / cos(theta_L) to reach it; shadowed when the table says it stops sooner.
+  float lit = 1.0;
+  vec3 l = to_tile_space(f, u_light_direction.xyz);
+  if (l.z <= 0.0) {
+    lit = 0.0;
+  } else if (u_surface_pbr.w > 0.5 && depth_hit > 0.0) {
+    float theta_l = acos(clamp(l.z, -1.0, 1.0));
+    float phi_l = atan(-l.y, -l.x);  // direction of travel of the light ray
+    float c_l = u_vdm_options.y > 0.5 ? normal_curvature(v_in.curvature, phi_l) * tile_length : 0.0;
+    vec2 entry = tile_hit - depth_hit * tan(theta_l) * vec2(cos(phi_l), sin(phi_l));
+    float path = depth_hit / max(cos(theta_l), 1e-3);
+    float d_l = vdm_lookup(entry, theta_l, phi_l, c_l, dx, dy).d;
+    float blocked = path - d_l - u_surface_debug.y;
+    lit = u_surface_pbr.w > 1.5 ? 1.0 - smoothstep(0.0, 0.02 * DEPTH + 1e-4, blocked) : (blocked > 0.0 ? 0.0 : 1.0);
+  }
+
+  // 7. Depth of the hit: P + r d s (d is the straight distance along the ray, flat or curved).
+  vec3 world_hit = v_in.world_position + eye_to_fragment * hit.d * tile_length;
+  vec4 clip = u_view_projection * vec4(world_hit, 1.0);
+  gl_FragDepth = clamp(0.5 * clip.z / clip.w + 0.5, gl_FragCoord.z, 1.0);
+#ifdef MT_SHADOW_PASS
+  return;  // casting into the shadow map: the displaced depth is all that counts
+#endif
+  lit *= shadow_visibility(world_hit);
+
+  if (u_surface_debug.x > 0.5) {
+    // Debug views: 1 hit tile coordinates and depth, 2 coverage, 3 d, 4 curvature along the view, 5 theta.
+    if (u_surface_debug.x < 1.5) o_color = vec4(tile_hit, depth_hit, 1.0);
+    else if (u_surface_debug.x < 2.5) o_color = vec4(vec3(hit.coverage), 1.0);
+    else if (u_surface_debug.x < 3.5) o_color = vec4(vec3(hit.d / max(DEPTH * 4.0, 1e-6)), 1.0);
+    else if (u_surface_debug.x < 4.5) o_color = vec4(max(c, 0.0), max(-c, 0.0), 0.0, 1.0) * 4.0;
+    else o_color = vec4(vec3(theta / 1.5707963), 1.0);
+    return;
+  }
+  vec3 color = shade_surface(f, tile_hit, dx, dy, v, lit);
+  if (fade > 0.0) color = mix(color, shade_surface(f, tile0, dx, dy, v, 1.0), fade);
+  o_color = vec4(color, alpha);
+}

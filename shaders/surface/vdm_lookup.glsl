@@ -1,0 +1,91 @@
+// Lookup of the baked view-dependent distance table (DESIGN 3 to 5) in the raw atlas layout of
+// common/atlas_layout.h: a 2D array texture, one layer per curvature slice, each layer n_phi x
+// n_theta patches of the texel grid with wrapped gutters; r = d (tile units), g = coverage.
+#pragma once
+#include "atlas_layout.h"
+
+layout(std140, binding = MT_UBO_VDM) uniform ViewDependentTable {
+  vec4 u_vdm_dims;      // nx, ny, n_theta, n_phi
+  vec4 u_vdm_sampling;  // n_c, theta_end (radians), c_max (tile units), tile aspect
+  vec4 u_vdm_atlas;     // slice width, slice height (texels), max mip level, 0
+  vec4 u_vdm_options;   // x: silhouettes (0 off, 1 hard, 2 soft), y: curvature on, z: LOD fade distance (m, 0 none), w: fade band (m)
+};
+layout(binding = MT_TEX_VDM) uniform sampler2DArray u_vdm_table;
+
+// Continuous sample indices (docs/VDM.md gives the spacings; these are their inverses).
+float vdm_theta_index(float theta) {
+  float n = u_vdm_dims.z;
+  float t = clamp(theta / u_vdm_sampling.y, 0.0, 1.0);
+  return (n - 1.0) * (1.0 - sqrt(1.0 - t));
+}
+float vdm_phi_index(float phi) {  // periodic, in [0, n_phi)
+  float j = phi / 6.28318530718 * u_vdm_dims.w;
+  return j - u_vdm_dims.w * floor(j / u_vdm_dims.w);
+}
+float vdm_curvature_index(float c) {
+  float n = u_vdm_sampling.x;
+  if (n < 1.5 || u_vdm_sampling.z <= 0.0) return 0.0;
+  float n_neg = floor((n - 1.0) / 2.0), n_pos = n - 1.0 - n_neg;
+  float a = clamp(abs(c) / u_vdm_sampling.z, 0.0, 1.0);
+  return c >= 0.0 ? n_neg + n_pos * sqrt(a) : n_neg - n_neg * sqrt(a);
+}
+
+// One patch, bilinear in (x, y) with the wrapped gutter: (d, coverage).
+vec2 vdm_patch(vec2 texel, int theta_i, int phi_i, int c_i, vec2 gx, vec2 gy) {
+  vec2 origin = vec2(MT_ATLAS_COLUMN(0, phi_i, int(u_vdm_dims.x)), MT_ATLAS_ROW(0, theta_i, int(u_vdm_dims.y)));
+  vec2 uv = (origin + texel) / u_vdm_atlas.xy;
+  return textureGrad(u_vdm_table, vec3(uv, float(c_i)), gx, gy).rg;
+}
+
+struct VdmSample {
+  float d;         // tile units along the ray
+  float coverage;  // 1 hit, 0 miss (interpolated)
+};
+
+// d and coverage at tile point `tile` for a ray of polar angle theta, azimuth phi and curvature c
+// (tile units), interpolating bilinearly in (x, y) and linearly in theta, phi (periodic) and c:
+// 8 bilinear fetches. dx, dy: screen derivatives of the unwrapped tile coordinates.
+VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 dy) {
+  vec2 texel_scale = vec2(u_vdm_dims.x, u_vdm_dims.y / u_vdm_sampling.w);  // texels per tile unit
+  vec2 wrapped = tile / vec2(1.0, u_vdm_sampling.w);
+  vec2 texel = (wrapped - floor(wrapped)) * vec2(u_vdm_dims.x, u_vdm_dims.y);
+  vec2 gx = dx * texel_scale / u_vdm_atlas.xy, gy = dy * texel_scale / u_vdm_atlas.xy;
+
+  float ti = vdm_theta_index(theta);
+  int t0 = int(floor(ti));
+  int t1 = min(t0 + 1, int(u_vdm_dims.z) - 1);
+  float ft = ti - float(t0);
+  float pj = vdm_phi_index(phi);
+  int p0 = int(floor(pj)) % int(u_vdm_dims.w);
+  int p1 = (p0 + 1) % int(u_vdm_dims.w);
+  float fp = pj - floor(pj);
+  float ck = vdm_curvature_index(c);
+  int c0 = int(floor(ck));
+  int c1 = min(c0 + 1, int(u_vdm_sampling.x) - 1);
+  float fc = ck - float(c0);
+
+  vec2 s = mix(mix(mix(vdm_patch(texel, t0, p0, c0, gx, gy), vdm_patch(texel, t1, p0, c0, gx, gy), ft),
+                   mix(vdm_patch(texel, t0, p1, c0, gx, gy), vdm_patch(texel, t1, p1, c0, gx, gy), ft), fp),
+               mix(mix(vdm_patch(texel, t0, p0, c1, gx, gy), vdm_patch(texel, t1, p0, c1, gx, gy), ft),
+                   mix(vdm_patch(texel, t0, p1, c1, gx, gy), vdm_patch(texel, t1, p1, c1, gx, gy), ft), fp),
+               fc);
+  return VdmSample(s.x, s.y);
+}
+
+// Normal curvature along tile-space azimuth phi from the tensor (k11, k12, k22) in the (T, B)
+// frame (Euler's formula, DESIGN 2). Tile y runs along -B, so the frame angle is -phi.
+float normal_curvature(vec3 k, float phi) {
+  float c = cos(phi), s = -sin(phi);
+  return k.x * c * c + 2.0 * k.y * c * s + k.z * s * s;
+}
+
+// Where a ray is after travelling t (tile units) with polar angle theta over a reference surface
+// of curvature c: x = arc position along the azimuth, y = depth below the reference surface
+// (DESIGN 3: the circle of radius 1/|c| in the plane of N and the azimuth).
+vec2 vdm_ray_point(float t, float theta, float c) {
+  float u = t * sin(theta), w = t * cos(theta);
+  if (abs(c) < 1e-4) return vec2(u, w);
+  float R = 1.0 / abs(c);
+  if (c > 0.0) return vec2(R * atan(u, R - w), R - sqrt(u * u + (R - w) * (R - w)));
+  return vec2(R * atan(u, R + w), sqrt(u * u + (R + w) * (R + w)) - R);
+}

@@ -88,17 +88,24 @@ vec3 metallic_roughness(vec3 base, float metallic, float roughness, vec3 n, vec3
   return base * ambient + (diffuse + f * d * vis) * light_color * nl * 3.14159265;
 }
 
-// Shades the point at tile position `tile` (with derivatives dx, dy) seen along -v, lit from l;
-// `lit` is the self-shadow factor (1: lit).
-vec3 shade_surface(TangentFrame f, vec2 tile, vec2 dx, vec2 dy, vec3 v, float lit) {
-  vec2 tc = tile_to_texture(tile), tdx = tile_to_texture(dx), tdy = tile_to_texture(dy);
-  vec3 albedo = textureGrad(u_albedo_map, tc, tdx, tdy).rgb * u_surface_albedo.rgb;
-  vec3 nt = textureGrad(u_normal_map, tc, tdx, tdy).xyz * 2.0 - 1.0;
-  nt.xy *= u_surface_pbr.z;
-  vec3 n = normalize(f.t * nt.x + f.b * nt.y + f.n * nt.z);
+// Shading of albedo with unit normal n seen along -v, lit by the frame's light times `lit`.
+vec3 shade(vec3 albedo, vec3 n, vec3 v, float lit) {
   vec3 l = u_light_direction.xyz;
   vec3 light = u_light_color.rgb * lit;
   if (u_surface_shading.w > 0.5)
     return metallic_roughness(albedo, u_surface_pbr.x, u_surface_pbr.y, n, l, v, light, u_surface_shading.x);
   return blinn_phong(albedo, n, l, v, light, u_surface_shading.x, u_surface_shading.y, u_surface_shading.z);
+}
+
+vec3 albedo_at(vec2 tile, vec2 dx, vec2 dy) {
+  return textureGrad(u_albedo_map, tile_to_texture(tile), tile_to_texture(dx), tile_to_texture(dy)).rgb * u_surface_albedo.rgb;
+}
+
+// Shades the point at tile position `tile` (with derivatives dx, dy) seen along -v with the
+// material's albedo and normal maps; `lit` is the shadow factor (1: lit).
+vec3 shade_surface(TangentFrame f, vec2 tile, vec2 dx, vec2 dy, vec3 v, float lit) {
+  vec3 nt = textureGrad(u_normal_map, tile_to_texture(tile), tile_to_texture(dx), tile_to_texture(dy)).xyz * 2.0 - 1.0;
+  nt.xy *= u_surface_pbr.z;
+  vec3 n = normalize(f.t * nt.x + f.b * nt.y + f.n * nt.z);
+  return shade(albedo_at(tile, dx, dy), n, v, lit);
 }

@@ -56,7 +56,7 @@ TEST_F(SurfaceModesTest, ConstantHeightIsThePlaneMovedDownByDelta) {
   render::SurfaceRenderer renderer;
   render::GpuMesh plane(test_plane(8.0f));
   Image half(4, 4, 1, 0.5f);
-  const render::Texture height = render::Texture::from_image(half, render::TextureFormat::R32F, false);
+  const auto height = render::Texture::from_image(half, render::TextureFormat::R32F, false);
   render::SurfaceParams params;
   params.depth = 0.1f;
   params.repeat = 2.0f;  // tile length s = 1 m / 2 = 0.5 m
@@ -75,7 +75,7 @@ TEST_F(SurfaceModesTest, ConstantHeightIsThePlaneMovedDownByDelta) {
       glClearColor(-1, -1, -1, 0);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
       renderer.begin_frame(camera, {}, w, h);
-      renderer.draw(plane, glm::mat4(1.0f), {nullptr, nullptr, &height}, params, mode, render::DebugView::TileCoordinates);
+      renderer.draw(plane, glm::mat4(1.0f), {nullptr, nullptr, height.get()}, params, mode, render::DebugView::TileCoordinates);
     });
     // POM sees the lowered plane; normal mapping sees the plane itself.
     const float plane_y = mode == render::SurfaceMode::Pom ? -drop : 0.0f;

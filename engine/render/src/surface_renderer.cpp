@@ -27,6 +27,7 @@ const char* surface_mode_name(SurfaceMode mode) {
     case SurfaceMode::Normal: return "normal";
     case SurfaceMode::Pom: return "pom";
     case SurfaceMode::Vdm: return "vdm";
+    case SurfaceMode::Reference: return "reference";
   }
   return "?";
 }
@@ -54,6 +55,7 @@ std::optional<SurfaceMode> parse_surface_mode(std::string_view name) {
   if (name == "normal") return SurfaceMode::Normal;
   if (name == "pom") return SurfaceMode::Pom;
   if (name == "vdm") return SurfaceMode::Vdm;
+  if (name == "reference") return SurfaceMode::Reference;
   return std::nullopt;
 }
 
@@ -61,6 +63,7 @@ SurfaceRenderer::SurfaceRenderer()
     : normal_(surface_program("surface/normal", "surface/normal.frag")),
       pom_(surface_program("surface/pom", "surface/pom.frag")),
       vdm_(surface_program("surface/vdm", "surface/vdm.frag")),
+      reference_(surface_program("surface/reference", "surface/reference.frag")),
       depth_caster_(surface_program("surface/depth (shadow caster)", "surface/depth.frag", true)),
       pom_caster_(surface_program("surface/pom (shadow caster)", "surface/pom.frag", true)),
       vdm_caster_(surface_program("surface/vdm (shadow caster)", "surface/vdm.frag", true)),
@@ -77,18 +80,17 @@ ShaderProgram& SurfaceRenderer::program(SurfaceMode mode, Pass pass) {
   switch (mode) {
     case SurfaceMode::Pom: return caster ? *pom_caster_ : *pom_;
     case SurfaceMode::Vdm: return caster ? *vdm_caster_ : *vdm_;
+    case SurfaceMode::Reference: return caster ? *depth_caster_ : *reference_;
     default: return caster ? *depth_caster_ : *normal_;
   }
 }
 
 bool SurfaceRenderer::reload_shaders() {
-  const bool a = normal_->reload();
-  const bool b = pom_->reload();
-  const bool c = vdm_->reload();
-  const bool d = depth_caster_->reload();
-  const bool e = pom_caster_->reload();
-  const bool f = vdm_caster_->reload();
-  return a && b && c && d && e && f;
+  bool ok = true;  // every program is tried, even after one fails
+  for (ShaderProgram* p : {normal_.get(), pom_.get(), vdm_.get(), reference_.get(), depth_caster_.get(),
+                           pom_caster_.get(), vdm_caster_.get()})
+    ok = p->reload() && ok;
+  return ok;
 }
 
 void SurfaceRenderer::begin_frame(const scene::Camera& camera, const scene::DirectionalLight& light, int width, int height) {
@@ -119,16 +121,15 @@ void SurfaceRenderer::draw(const GpuMesh& mesh, const glm::mat4& model, const Su
     vdm_ubo_.update(maps.vdm->uniforms(p.vdm));
     maps.vdm->bind();
   }
-  const bool blend = pass == Pass::Color && mode == SurfaceMode::Vdm && p.vdm.silhouettes == 2;
-  if (blend) {
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  }
+  // Soft silhouettes: coverage as alpha, turned into MSAA sample coverage (alpha to coverage)
+  // so that edges are smooth with --msaa N and need no sorting; without MSAA it is a 0.5 cut.
+  const bool soft = pass == Pass::Color && mode == SurfaceMode::Vdm && p.vdm.silhouettes == 2;
+  if (soft) glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
   glEnable(GL_DEPTH_TEST);
   glEnable(GL_CULL_FACE);
   program(mode, pass).use();
   mesh.draw();
-  if (blend) glDisable(GL_BLEND);
+  if (soft) glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
 }
 
 }  // namespace mesotile::render

@@ -86,14 +86,14 @@ Texture::Texture(const TextureDesc& desc, const float* data, int channels) : des
 
 Texture::~Texture() { glDeleteTextures(1, &texture_); }
 
-Texture Texture::from_image(const Image& image, TextureFormat format, bool mipmaps, bool repeat) {
+std::unique_ptr<Texture> Texture::from_image(const Image& image, TextureFormat format, bool mipmaps, bool repeat) {
   TextureDesc desc;
   desc.format = format;
   desc.width = image.width;
   desc.height = image.height;
   desc.mipmaps = mipmaps;
   desc.repeat = repeat;
-  return Texture(desc, image.pixels.data(), image.channels);
+  return std::make_unique<Texture>(desc, image.pixels.data(), image.channels);
 }
 
 void Texture::bind(unsigned unit) const { glBindTextureUnit(unit, texture_); }

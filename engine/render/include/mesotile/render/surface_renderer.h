@@ -15,7 +15,8 @@
 
 namespace mesotile::render {
 
-enum class SurfaceMode { Normal, Pom, Vdm };
+// Reference: draw the mesh made by displaced_reference() (reference_mesh.h) with this mode.
+enum class SurfaceMode { Normal, Pom, Vdm, Reference };
 const char* surface_mode_name(SurfaceMode mode);
 std::optional<SurfaceMode> parse_surface_mode(std::string_view name);
 
@@ -64,7 +65,7 @@ class SurfaceRenderer {
   ShaderProgram& program(SurfaceMode mode, Pass pass = Pass::Color);
 
  private:
-  std::unique_ptr<ShaderProgram> normal_, pom_, vdm_;
+  std::unique_ptr<ShaderProgram> normal_, pom_, vdm_, reference_;
   std::unique_ptr<ShaderProgram> depth_caster_, pom_caster_, vdm_caster_;
   UniformBuffer frame_ubo_, object_ubo_, surface_ubo_, vdm_ubo_;
   Texture white_, flat_normal_, top_height_;

@@ -5,6 +5,7 @@
 #include <mesotile/image/image.h>
 
 #include <cstdint>
+#include <memory>
 
 namespace mesotile::render {
 
@@ -34,7 +35,7 @@ class Texture {
   Texture(const Texture&) = delete;
   Texture& operator=(const Texture&) = delete;
 
-  static Texture from_image(const Image& image, TextureFormat format, bool mipmaps = true, bool repeat = true);
+  static std::unique_ptr<Texture> from_image(const Image& image, TextureFormat format, bool mipmaps = true, bool repeat = true);
 
   void bind(unsigned unit) const;
   unsigned id() const { return texture_; }

@@ -30,6 +30,16 @@ struct TriangleMesh {
   std::vector<glm::vec2> uvs;       // per vertex, may be empty
   std::vector<std::uint32_t> indices;  // three per triangle, counter-clockwise seen from outside
 
+  // Surface attributes for VDM (DESIGN 2), filled by geometry::prepare_surface; empty until then.
+  // curvatures[i] = (k11, k12, k22): the second fundamental form at vertex i in that vertex's
+  // tangent frame (T = tangent.xyz, B = cross(N, T) * tangent.w), 1/metres, positive = convex.
+  std::vector<glm::vec3> curvatures;
+  // tile_scales[i] = |dP/du| at vertex i in metres per UV unit (geometric mean of the u and v
+  // densities); the renderer divides by the material's `repeat`. 0 where the mesh has no UVs.
+  std::vector<float> tile_scales;
+  // tile_anisotropy[i] = max(|dP/du|, |dP/dv|) / min(...) >= 1; VDM assumes 1 (warn above 1.5).
+  std::vector<float> tile_anisotropy;
+
   std::size_t vertex_count() const { return positions.size(); }
   std::size_t triangle_count() const { return indices.size() / 3; }
   Bounds bounds() const;

@@ -61,6 +61,11 @@ RayExtent ray_extent(double theta, double c, double m) {
   return {-R * ct + std::sqrt(R * R * ct * ct + 2.0 * R * m + m * m), true};
 }
 
+// The d stored for a miss: the distance to the ray's deepest point in the shell, R cos(theta).
+// It is smooth in theta and c, and at constant depth it is where the last hitting ray touches,
+// so hit and fill meet continuously at theta_max (interpolation and the SVD stay well behaved).
+double miss_fill(double theta, double c) { return c > 0.0 ? std::cos(theta) / c : 0.0; }
+
 double depth_below(const HeightField& field, double depth, double x, double y) {
   return depth * (1.0 - field.sample(x, y));
 }
@@ -85,7 +90,6 @@ RayResult march_reference(const HeightField& field, double depth, double x, doub
   const RayExtent extent = ray_extent(theta, c, m);
   double t_prev = 0.0, f_prev = f(0.0);
   if (f_prev >= 0.0) return {0.0, true};
-  double best_t = 0.0, best_f = f_prev;
   const long steps = std::max(1L, long(std::ceil(extent.t_end / step)));
   for (long k = 1; k <= steps; ++k) {
     const double t = k == steps ? extent.t_end : double(k) * step;
@@ -99,11 +103,10 @@ RayResult march_reference(const HeightField& field, double depth, double x, doub
       }
       return {0.5 * (a + b), true};
     }
-    if (ft > best_f) best_f = ft, best_t = t;
     t_prev = t;
     f_prev = ft;
   }
-  return {best_t, false};  // a convex miss: filled with the distance of closest approach
+  return {miss_fill(theta, c), false};
 }
 
 namespace {
@@ -112,9 +115,51 @@ struct Trajectory {
   double theta = 0, c = 0;
   bool guaranteed_hit = true;
   std::vector<double> t, s, depth;
+  // reach[k]: the last sample within SkipGrid::kReachPixels of arc travel from sample k.
+  std::vector<std::uint32_t> reach;
+  std::size_t apex = 0;  // the deepest sample (depth rises to it, then falls: convex rays)
+  double max_depth(std::size_t a, std::size_t b) const {
+    if (apex >= a && apex <= b) return depth[apex];
+    return std::max(depth[a], depth[b]);
+  }
 };
 
-Trajectory make_trajectory(double theta, double c, double m, double step_s, double step_depth) {
+// Empty-space skipping: per 8x8-pixel cell, the highest height over the cell and its 8
+// neighbours (periodic). Every point within kReachPixels of a point in the cell has its bilinear
+// footprint inside those 9 cells, so a ray segment of that length whose depth stays below
+// depth * (1 - that height) cannot hit, and its samples are skipped. Exact, not a heuristic.
+struct SkipGrid {
+  static constexpr int kCell = 8;
+  static constexpr double kReachPixels = kCell - 1.5;
+  int width = 0, height = 0, gw = 0, gh = 0;
+  std::vector<double> min_delta;  // depth * (1 - max H) over the 3x3 cells
+  SkipGrid(const HeightField& f, double depth) : width(f.width()), height(f.height()) {
+    gw = (width + kCell - 1) / kCell;
+    gh = (height + kCell - 1) / kCell;
+    std::vector<float> cell(std::size_t(gw) * gh, 0.0f);
+    for (int j = 0; j < height; ++j)
+      for (int i = 0; i < width; ++i) {
+        float& c = cell[std::size_t(j / kCell) * gw + i / kCell];
+        c = std::max(c, f.at(i, j));
+      }
+    min_delta.resize(cell.size());
+    for (int cj = 0; cj < gh; ++cj)
+      for (int ci = 0; ci < gw; ++ci) {
+        float h = 0.0f;
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) h = std::max(h, cell[std::size_t((cj + dj + gh) % gh) * gw + (ci + di + gw) % gw]);
+        min_delta[std::size_t(cj) * gw + ci] = depth * (1.0 - h);
+      }
+  }
+  double at(double x, double y) const {
+    const double px = x * width, py = y * width;  // pixel units
+    double wx = px - width * std::floor(px / width), wy = py - height * std::floor(py / height);
+    const int ci = std::min(gw - 1, int(wx) / kCell), cj = std::min(gh - 1, int(wy) / kCell);
+    return min_delta[std::size_t(cj) * gw + ci];
+  }
+};
+
+Trajectory make_trajectory(double theta, double c, double m, double step_s, double step_depth, double pixel) {
   Trajectory tr;
   tr.theta = theta;
   tr.c = c;
@@ -147,20 +192,44 @@ Trajectory make_trajectory(double theta, double c, double m, double step_s, doub
     dt = std::max(dt, 1e-9);
     t = t + dt >= extent.t_end || tr.t.size() > (std::size_t(1) << 22) ? extent.t_end : t + dt;
   }
+  const std::size_t n = tr.t.size();
+  tr.apex = std::size_t(std::max_element(tr.depth.begin(), tr.depth.end()) - tr.depth.begin());
+  tr.reach.resize(n);
+  const double reach = SkipGrid::kReachPixels * pixel;
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    j = std::max(j, k);
+    // Never past n - 2: the last sample is always evaluated (a guaranteed hit is forced there).
+    while (j + 2 < n && tr.s[j + 1] - tr.s[k] <= reach) ++j;
+    tr.reach[k] = std::uint32_t(j);
+  }
   return tr;
 }
 
-RayResult march_trajectory(const Trajectory& tr, const HeightField& field, double depth, double x, double y,
-                           double cphi, double sphi) {
+RayResult march_trajectory(const Trajectory& tr, const HeightField& field, const SkipGrid& skip, double depth, double x,
+                           double y, double cphi, double sphi) {
   const std::size_t n = tr.t.size();
-  double f_prev = 0.0, best_f = -1e300, best_t = 0.0;
+  const RayFunction fn{field, depth, x, y, tr.theta, cphi, sphi, tr.c};
+  double f_prev = 0.0;
+  bool have_prev = false;
+  std::size_t next_check = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const double s = tr.s[k];
+    if (k >= next_check && k + 1 < n) {
+      const std::size_t j = tr.reach[k];
+      if (j > k && tr.max_depth(k, j) < skip.at(x + s * cphi, y + s * sphi)) {
+        k = j;  // samples k .. j cannot hit; continue after j
+        have_prev = false;
+        next_check = j + 1;
+        continue;
+      }
+      next_check = j;  // deep enough to possibly hit: march sample by sample up to j, then check again
+    }
     double f = tr.depth[k] - depth_below(field, depth, x + s * cphi, y + s * sphi);
     if (k + 1 == n && tr.guaranteed_hit) f = std::max(f, 0.0);
     if (f >= 0.0) {
       if (k == 0) return {0.0, true};
-      const RayFunction fn{field, depth, x, y, tr.theta, cphi, sphi, tr.c};
+      if (!have_prev) f_prev = std::min(fn(tr.t[k - 1]), -1e-300);
       double a = tr.t[k - 1], fa = f_prev, b = tr.t[k], fb = f;
       double t = b;
       int side = 0;
@@ -183,10 +252,10 @@ RayResult march_trajectory(const Trajectory& tr, const HeightField& field, doubl
       }
       return {t, true};
     }
-    if (f > best_f) best_f = f, best_t = tr.t[k];
     f_prev = f;
+    have_prev = true;
   }
-  return {best_t, false};
+  return {miss_fill(tr.theta, tr.c), false};
 }
 
 // theta_max refinement grid of a convex slice: every angle up to asin(1 - m c) surely hits (the ray
@@ -234,18 +303,20 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
   table.theta_max.assign(dims.theta_max_samples(), float(kHalfPi));
 
   const double m = p.depth * (1.0 - field.min_value());
-  const double step_s = p.march_step / field.width();
+  const double pixel = 1.0 / field.width();
+  const double step_s = p.march_step * pixel;
+  const SkipGrid skip(field, p.depth);
   const double step_depth = std::max(m, 1e-9) / 4.0;
   std::vector<Trajectory> rays;  // [c][theta]
   std::vector<ThetaMaxGrid> grids(std::size_t(dims.n_c));
   for (int ci = 0; ci < dims.n_c; ++ci) {
     const double c = table.curvature[std::size_t(ci)];
     for (int ti = 0; ti < dims.n_theta; ++ti)
-      rays.push_back(make_trajectory(table.theta[std::size_t(ti)], c, m, step_s, step_depth));
+      rays.push_back(make_trajectory(table.theta[std::size_t(ti)], c, m, step_s, step_depth, pixel));
     if (c > 0.0 && m > 0.0) {
       ThetaMaxGrid& g = grids[std::size_t(ci)];
       g.theta_lo = std::asin(std::max(0.0, 1.0 - m * c));
-      for (int f = 0; f < ThetaMaxGrid::kFine; ++f) g.rays.push_back(make_trajectory(g.angle(f), c, m, step_s, step_depth));
+      for (int f = 0; f < ThetaMaxGrid::kFine; ++f) g.rays.push_back(make_trajectory(g.angle(f), c, m, step_s, step_depth, pixel));
     }
   }
 
@@ -275,7 +346,7 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
           int last_hit = -1, first_miss = dims.n_theta;
           for (int ti = 0; ti < dims.n_theta; ++ti) {
             const Trajectory& tr = rays[std::size_t(ci) * dims.n_theta + ti];
-            const RayResult r = march_trajectory(tr, field, p.depth, tx, ty, cphi, sphi);
+            const RayResult r = march_trajectory(tr, field, skip, p.depth, tx, ty, cphi, sphi);
             const std::size_t i = table.index(x, y, ti, pi, ci);
             table.distance[i] = float(r.distance);
             table.coverage[i] = r.hit ? 1 : 0;
@@ -292,7 +363,7 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
             hi = std::clamp(int(std::ceil((table.theta[std::size_t(first_miss)] - grid.theta_lo) / span * ThetaMaxGrid::kFine)), lo + 1, ThetaMaxGrid::kFine);
           while (hi - lo > 1) {
             const int mid = (lo + hi) / 2;
-            const RayResult r = march_trajectory(grid.rays[std::size_t(mid)], field, p.depth, tx, ty, cphi, sphi);
+            const RayResult r = march_trajectory(grid.rays[std::size_t(mid)], field, skip, p.depth, tx, ty, cphi, sphi);
             (r.hit ? lo : hi) = mid;
           }
           const double theta_hit = grid.angle(lo);

@@ -17,7 +17,7 @@ struct BakeParameters {
   double max_polar_angle_deg = 88.0; // last theta sample, near grazing
   double depth = 0.05;               // tile units
   double march_step = 0.5;           // ray-march step, in height-map pixels of travel
-  int compression_rank = 8;          // SVD components kept; 0 = raw only
+  int compression_rank = 16;         // SVD components kept; 0 = raw only
 };
 
 struct TableDimensions {

@@ -1,0 +1,74 @@
+// mesotile-bake --explain: the material with every default filled in, as a valid material file.
+#include <mesotile/material/material.h>
+
+#include <iomanip>
+#include <sstream>
+
+namespace mesotile::material {
+namespace {
+std::string quoted(const std::string& s) {
+  std::ostringstream out;
+  out << std::quoted(s);
+  return out.str();
+}
+std::string number(double v) {
+  std::ostringstream out;
+  out << std::setprecision(10) << v;
+  std::string s = out.str();
+  if (s.find_first_of(".e") == std::string::npos && s.find("inf") == std::string::npos) s += ".0";
+  return s;
+}
+const char* boolean(bool b) { return b ? "true" : "false"; }
+}  // namespace
+
+std::string explain_material(const Material& m) {
+  const auto& ms = m.mesostructure;
+  const auto& tx = m.textures;
+  const auto& b = m.bake.parameters;
+  const auto& f = m.features;
+  std::ostringstream o;
+  o << "# " << m.file.string() << " with every default filled in (docs/MATERIALS.md).\n"
+    << "name = " << quoted(m.name) << "\n\n"
+    << "[mesostructure]\n"
+    << "height_map = " << quoted(ms.height_map_as_written) << "  # " << ms.height_map.string() << "\n"
+    << "channel = " << quoted(channel_name(ms.height.channel)) << "  # luminance | r | g | b | a\n"
+    << "invert = " << boolean(ms.height.invert) << "\n"
+    << "depth = " << number(ms.depth) << "  # tile units, (0, 0.5]\n\n"
+    << "[textures]\n";
+  if (tx.albedo) o << "albedo = " << quoted(tx.albedo_as_written) << "  # " << tx.albedo->string() << "\n";
+  else o << "# albedo: none, base_color only\n";
+  if (tx.normal_map) o << "normal_map = " << quoted(tx.normal_map_as_written) << "  # " << tx.normal_map->string() << "\n";
+  else o << "# normal_map: none, derived from the height map by the bake (<name>.normal.png)\n";
+  o << "base_color = [" << number(tx.base_color[0]) << ", " << number(tx.base_color[1]) << ", " << number(tx.base_color[2])
+    << "]  # linear, [0, 1]\n"
+    << "roughness = " << number(tx.roughness) << "  # [0, 1]\n"
+    << "metallic = " << number(tx.metallic) << "  # [0, 1]\n\n"
+    << "[tiling]\n"
+    << "repeat = " << number(m.tiling.repeat) << "  # tiles per UV unit, > 0\n\n"
+    << "[bake]\n"
+    << "texels = " << b.texels << "  # table texels along x, [4, 2048]\n"
+    << "polar_angles = " << b.polar_angles << "  # [2, 64]\n"
+    << "azimuths = " << b.azimuths << "  # [4, 256]\n"
+    << "curvatures = " << b.curvatures << "  # [1, 65], c = 0 always included\n"
+    << "curvature_max = " << number(b.curvature_max) << "  # tile units, [0, 1/depth)\n"
+    << "max_polar_angle = " << number(b.max_polar_angle_deg) << "  # degrees, [45, 89.5]\n"
+    << "march_step = " << number(b.march_step) << "  # height-map pixels, [0.05, 2]\n"
+    << "rank = " << b.compression_rank << "  # SVD components, [0, polar_angles * curvatures], 0 = raw only\n"
+    << "memory_budget_mb = " << m.bake.memory_budget_mb << "  # [16, 1048576]\n\n"
+    << "[shading]\n"
+    << "model = " << quoted(shading_model_name(m.shading.model)) << "  # blinn-phong | metallic-roughness\n"
+    << "ambient = " << number(m.shading.ambient) << "  # [0, 1]\n"
+    << "specular = " << number(m.shading.specular) << "  # [0, 1]\n"
+    << "shininess = " << number(m.shading.shininess) << "  # [1, 4096]\n\n"
+    << "[features]\n"
+    << "silhouettes = " << boolean(f.silhouettes) << "\n"
+    << "soft_silhouettes = " << boolean(f.soft_silhouettes) << "\n"
+    << "shadows = " << boolean(f.shadows) << "\n"
+    << "soft_shadows = " << boolean(f.soft_shadows) << "\n"
+    << "interpolation = " << boolean(f.interpolation) << "\n"
+    << "lod_fade_distance = " << number(f.lod_fade_distance) << "  # metres, 0 = never fade\n"
+    << "shadow_bias = " << number(f.shadow_bias) << "  # tile units, [0, 0.5]\n";
+  return o.str();
+}
+
+}  // namespace mesotile::material

@@ -352,23 +352,24 @@ void write_atlas_preview(const fs::path& path, const ViewDependentTable& t, int 
   const TableDimensions& d = t.dims;
   MESOTILE_ASSERT(c_index >= 0 && c_index < d.n_c, "preview slice");
   Image image(MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi), MT_ATLAS_SLICE_HEIGHT(d.ny, d.n_theta), 3);
-  float max_d = 0.0f;
-  for (int th = 0; th < d.n_theta; ++th)
+  for (int th = 0; th < d.n_theta; ++th) {
+    // Normalised per polar angle: d grows like 1/cos(theta), one scale would hide the top rows.
+    float max_d = 0.0f;
     for (int p = 0; p < d.n_phi; ++p)
       for (int y = 0; y < d.ny; ++y)
         for (int x = 0; x < d.nx; ++x) max_d = std::max(max_d, t.distance[t.index(x, y, th, p, c_index)]);
-  if (max_d <= 0.0f) max_d = 1.0f;
-  for (int th = 0; th < d.n_theta; ++th)
+    if (max_d <= 0.0f) max_d = 1.0f;
     for (int p = 0; p < d.n_phi; ++p)
       for (int j = -MT_ATLAS_GUTTER; j < d.ny + MT_ATLAS_GUTTER; ++j)
         for (int i = -MT_ATLAS_GUTTER; i < d.nx + MT_ATLAS_GUTTER; ++i) {
           const std::size_t k = t.index(wrap(i, d.nx), wrap(j, d.ny), th, p, c_index);
           const int col = MT_ATLAS_COLUMN(i, p, d.nx), row = MT_ATLAS_ROW(j, th, d.ny);
           // sqrt: distances grow like 1/cos(theta); this keeps the near-normal patches readable.
-          image.at(col, row, 0) = std::sqrt(t.distance[k] / max_d);
+          image.at(col, row, 0) = t.distance[k] / max_d;
           image.at(col, row, 1) = t.coverage[k] ? 0.0f : 1.0f;
           image.at(col, row, 2) = 0.0f;
         }
+  }
   write_png8(path, image);
 }
 

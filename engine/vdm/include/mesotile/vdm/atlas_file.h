@@ -39,7 +39,7 @@ AtlasFile read_atlas_file(const fs::path& path);
 std::optional<std::uint64_t> peek_atlas_cache_key(const fs::path& path);
 
 // The tiled patches of curvature slice `c_index` (like the original write-up's Figure 9):
-// red = d / max d of the slice, green = miss, with the gutters. 8-bit PNG, atomic.
+// red = d / max d of the patches of its polar angle, green = miss, with the gutters. 8-bit PNG, atomic.
 void write_atlas_preview(const fs::path& path, const ViewDependentTable& table, int c_index);
 
 }  // namespace mesotile::vdm

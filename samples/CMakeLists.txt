@@ -1,4 +1,4 @@
-foreach(sample capture compare bake game bench)
+foreach(sample capture compare bake game bench assets)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sample}/CMakeLists.txt)
     add_subdirectory(${sample})
   endif()

@@ -43,8 +43,12 @@ TriangleMesh grid(const std::string& name, int columns, int rows, const std::fun
   return mesh;
 }
 
-// Tangents along +u, exactly as generate_tangents would make them.
-TriangleMesh with_tangents(TriangleMesh mesh) {
+// Flips v (v' = v_max - v) so that the texture is upright seen from outside with v_max whole: glTF's
+// v runs down the image, so B = cross(N, T) (w = +1) points toward -v. Then tangents along +u.
+TriangleMesh upright_with_tangents(TriangleMesh mesh) {
+  float v_max = 0.0f;
+  for (const auto& uv : mesh.uvs) v_max = std::max(v_max, uv.y);
+  for (auto& uv : mesh.uvs) uv.y = v_max - uv.y;
   generate_tangents(mesh);
   return mesh;
 }
@@ -106,7 +110,7 @@ TriangleMesh make_torus(float major_radius, float minor_radius, int segments, in
     const glm::vec2 uv(float(u_tiles) * float(i) / float(segments), float(v_tiles) * float(j) / float(sides));
     return GridVertex{center + minor_radius * n, n, uv};
   });
-  return with_tangents(std::move(mesh));
+  return upright_with_tangents(std::move(mesh));
 }
 
 TriangleMesh make_cylinder(float radius, float height, int segments, int rows, int u_tiles) {
@@ -118,7 +122,7 @@ TriangleMesh make_cylinder(float radius, float height, int segments, int rows, i
     const glm::vec3 n(std::sin(theta), 0.0f, std::cos(theta));
     return GridVertex{radius * n + glm::vec3(0, y, 0), n, {float(u_tiles) * float(i) / float(segments), y / tile}};
   });
-  return with_tangents(std::move(mesh));
+  return upright_with_tangents(std::move(mesh));
 }
 
 TriangleMesh make_torus_knot(int p, int q, float radius, float amplitude, float tube_radius, int segments, int sides,
@@ -169,7 +173,7 @@ TriangleMesh make_torus_knot(int p, int q, float radius, float amplitude, float 
     return GridVertex{glm::vec3(c[k] + double(tube_radius) * normal), glm::vec3(normal), uv};
   });
   mesh.name = "torus_knot";
-  return with_tangents(std::move(mesh));
+  return upright_with_tangents(std::move(mesh));
 }
 
 TriangleMesh make_capsule(float radius, float length, int segments, int rings, int rows, int u_tiles) {
@@ -196,7 +200,7 @@ TriangleMesh make_capsule(float radius, float length, int segments, int rings, i
     const glm::vec3 pos = (j == 0 || j == total) ? glm::vec3(0, y + radius * n.y, 0) : radius * n + glm::vec3(0, y, 0);
     return GridVertex{pos, n, {float(u_tiles) * float(i) / float(segments), arc / tile}};
   }, true, true);
-  return with_tangents(std::move(mesh));
+  return upright_with_tangents(std::move(mesh));
 }
 
 TriangleMesh make_rounded_box(const glm::vec3& half_extents, float radius, float resolution, float tile_size) {
@@ -266,7 +270,7 @@ TriangleMesh make_rounded_box(const glm::vec3& half_extents, float radius, float
         mesh.indices.insert(mesh.indices.end(), {a, b, d, a, d, c});
       }
   }
-  return with_tangents(std::move(mesh));
+  return upright_with_tangents(std::move(mesh));
 }
 
 TriangleMesh make_genus2(int level, float scale) {
@@ -315,13 +319,14 @@ TriangleMesh make_genus2(int level, float scale) {
   TriangleMesh mesh = subdivide(poly, SubdivisionScheme::CatmullClark, level);
   for (auto& p : mesh.positions) p *= scale;
   mesh.name = "genus2";
-  return with_tangents(std::move(mesh));
+  return upright_with_tangents(std::move(mesh));
 }
 
 std::vector<ProceduralAsset> procedural_assets() {
   std::vector<ProceduralAsset> assets;
-  assets.push_back({"uv_sphere.glb", make_uv_sphere(1.0f, 64, 32, 4.0f, 2.0f), 0});
-  assets.back().mesh.name = "uv_sphere";
+  TriangleMesh sphere = make_uv_sphere(1.0f, 64, 32, 4.0f, 2.0f);
+  sphere.tangents.clear();  // regenerated for upright (glTF) UVs
+  assets.push_back({"uv_sphere.glb", upright_with_tangents(std::move(sphere)), 0});
   assets.push_back({"torus.glb", make_torus(1.0f, 0.35f, 96, 36, 9, 3), 1});
   assets.push_back({"torus_knot.glb", make_torus_knot(2, 3, 1.0f, 0.4f, 0.18f, 384, 24, 2), 1});
   assets.push_back({"genus2.glb", make_genus2(3, 0.4f), 2});

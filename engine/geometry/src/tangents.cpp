@@ -115,7 +115,9 @@ std::size_t generate_tangents(TriangleMesh& mesh) {
       t = glm::dot(b, b) > 1e-20f ? glm::cross(b, n) : any_perpendicular(n);
     }
     t = glm::normalize(t);
-    const float w = glm::dot(glm::cross(n, t), pv[v]) < 0.0f ? -1.0f : 1.0f;
+    // glTF's bitangent points toward decreasing v (up in the image: glTF's UV origin is the top
+    // left, and exporters run MikkTSpace on flipped v), so w = +1 when cross(N, T) runs along -dP/dv.
+    const float w = glm::dot(glm::cross(n, t), pv[v]) > 0.0f ? -1.0f : 1.0f;
     mesh.tangents[v] = glm::vec4(t, w);
   }
   return added;

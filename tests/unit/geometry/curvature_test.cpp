@@ -123,16 +123,16 @@ TEST(Curvature, TorusMatchesItsPrincipalCurvaturesAndDirectionsAt10kVertices) {
 }
 
 TEST(Curvature, ErrorShrinksAsTheTorusIsRefined) {
-  // With geometric normals (from positions only) the estimator is first order: halving the edge
-  // length about halves the error. Each step must gain at least 1.5x.
+  // With geometric normals (from positions only) the error is second order on this regular grid:
+  // halving the edge length quarters it (measured 0.0118, 0.0030, 0.00075). Each step must gain 3x.
   double previous = 1e9;
   for (int segments : {40, 80, 160}) {
     const CurvatureErrors e = torus_errors(torus_case(segments, CurvatureOptions::Normals::Geometric));
     const double err = std::max(e.k1.p95, e.k2.p95);
-    EXPECT_LT(err * 1.5, previous) << segments << " segments: p95 " << err;
+    EXPECT_LT(err * 3.0, previous) << segments << " segments: p95 " << err;
     previous = err;
   }
-  EXPECT_LT(previous, 0.05) << "geometric normals at 160 segments";
+  EXPECT_LT(previous, 0.002) << "geometric normals at 160 segments";
 }
 
 TEST(Curvature, TensorsAndNormalsAgreeAcrossTheUvSeam) {

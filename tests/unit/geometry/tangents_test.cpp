@@ -35,12 +35,13 @@ TEST(Tangents, MirroredChartGetsItsOwnHandednessAndSplitsTheSharedVertices) {
       const std::uint32_t v = m.indices[3 * f + j];
       const glm::vec4 t = m.tangents[v];
       const bool right = f >= 2;
-      // T along +u: +X on the left quad, -X on the mirrored one; w = -1 there.
+      // T along +u: +X on the left quad, -X on the mirrored one. Here v runs up (+Y), so in glTF's
+      // terms (v down the image) the left quad is the mirrored one, w = -1, and the right w = +1.
       EXPECT_NEAR(t.x, right ? -1.0f : 1.0f, 1e-6f) << "triangle " << f;
-      EXPECT_EQ(t.w, right ? -1.0f : 1.0f) << "triangle " << f;
-      // B = cross(N, T) * w is +v = +Y on both sides (glTF convention).
+      EXPECT_EQ(t.w, right ? 1.0f : -1.0f) << "triangle " << f;
+      // B = cross(N, T) * w is -v = -Y on both sides (glTF convention).
       const glm::vec3 b = glm::cross(m.normals[v], glm::vec3(t)) * t.w;
-      EXPECT_NEAR(b.y, 1.0f, 1e-6f);
+      EXPECT_NEAR(b.y, -1.0f, 1e-6f);
     }
 }
 

@@ -1,8 +1,10 @@
 // Tangent frames and UV density per vertex, from UV gradients.
 //
 // A triangle's UV gradients are Pu = dP/du and Pv = dP/dv (solving the 2x2 system of its edges).
-// Its handedness is the sign of dot(cross(N, Pu), Pv): -1 on mirrored charts. glTF's convention:
-// T = tangent.xyz (along +u, orthonormal to N), B = cross(N, T) * tangent.w (along +v).
+// glTF's convention: T = tangent.xyz (along +u, orthonormal to N), B = cross(N, T) * tangent.w
+// along -v, i.e. "up" in the image, since glTF's UV origin is the image's top left and exporters
+// compute MikkTSpace tangents on flipped v (checked against NormalTangentMirrorTest's supplied
+// tangents). So w = +1 where dot(cross(N, Pu), Pv) < 0 (an upright texture), -1 on mirrored charts.
 #pragma once
 
 #include <mesotile/geometry/mesh.h>

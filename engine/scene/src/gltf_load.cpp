@@ -1,0 +1,459 @@
+// glTF loading on tinygltf (the Debian .so carries the implementation: never define
+// TINYGLTF_IMPLEMENTATION here). tinygltf parses JSON and reads buffers and images; every accessor
+// is validated and decoded here, so that a bad file is an Error naming its element, never a crash.
+#include <mesotile/core/error.h>
+#include <mesotile/core/log.h>
+#include <mesotile/geometry/subdivision.h>
+#include <mesotile/geometry/tangents.h>
+#include <mesotile/scene/gltf.h>
+
+#include <tiny_gltf.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <cstring>
+#include <functional>
+#include <set>
+#include <sstream>
+
+namespace mesotile::scene {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+template <typename... Args>
+std::string cat(const Args&... args) {
+  std::ostringstream out;
+  (out << ... << args);
+  return out.str();
+}
+
+struct Context {
+  const tinygltf::Model& model;
+  std::string file;
+
+  [[noreturn]] void invalid(const std::string& element, const std::string& message, const std::string& expected = {}) const {
+    throw Error(ErrorId::GltfInvalid, file, cat(element, ": ", message), expected);
+  }
+};
+
+int components_of(int type) {
+  switch (type) {
+    case TINYGLTF_TYPE_SCALAR: return 1;
+    case TINYGLTF_TYPE_VEC2: return 2;
+    case TINYGLTF_TYPE_VEC3: return 3;
+    case TINYGLTF_TYPE_VEC4: return 4;
+    case TINYGLTF_TYPE_MAT2: return 4;
+    case TINYGLTF_TYPE_MAT3: return 9;
+    case TINYGLTF_TYPE_MAT4: return 16;
+    default: return 0;
+  }
+}
+
+int component_size(int component_type) {
+  switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    default: return 0;  // INT and DOUBLE are not allowed in glTF 2.0 accessors
+  }
+}
+
+// One component as a double; normalized integers map to [0, 1] / [-1, 1] as the spec says.
+double read_component(const std::uint8_t* p, int component_type, bool normalized) {
+  switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+      std::int8_t v;
+      std::memcpy(&v, p, 1);
+      return normalized ? std::max(double(v) / 127.0, -1.0) : double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? double(*p) / 255.0 : double(*p);
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? std::max(double(v) / 32767.0, -1.0) : double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? double(v) / 65535.0 : double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return double(v);
+    }
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return double(v);
+    }
+    default: return 0.0;
+  }
+}
+
+// The bytes of a buffer view range, checked against the view and the buffer.
+const std::uint8_t* view_data(const Context& ctx, int view_index, std::size_t offset, std::size_t stride,
+                              std::size_t count, std::size_t element_size, const std::string& element) {
+  const auto& model = ctx.model;
+  if (view_index < 0 || std::size_t(view_index) >= model.bufferViews.size())
+    ctx.invalid(element, cat("bufferView ", view_index, " does not exist (the file has ", model.bufferViews.size(), ")"));
+  const tinygltf::BufferView& view = model.bufferViews[std::size_t(view_index)];
+  if (view.buffer < 0 || std::size_t(view.buffer) >= model.buffers.size())
+    ctx.invalid(element, cat("bufferViews[", view_index, "].buffer ", view.buffer, " does not exist"));
+  const tinygltf::Buffer& buffer = model.buffers[std::size_t(view.buffer)];
+  if (view.byteOffset + view.byteLength > buffer.data.size())
+    ctx.invalid(element, cat("bufferViews[", view_index, "] spans bytes ", view.byteOffset, "..", view.byteOffset + view.byteLength,
+                             " but buffers[", view.buffer, "] has ", buffer.data.size(), " bytes"));
+  const std::size_t needed = count == 0 ? 0 : offset + stride * (count - 1) + element_size;
+  if (needed > view.byteLength)
+    ctx.invalid(element, cat("reads ", needed, " bytes of bufferViews[", view_index, "], which has ", view.byteLength),
+                "accessor byteOffset + stride * (count - 1) + element size <= bufferView byteLength");
+  return buffer.data.data() + view.byteOffset + offset;
+}
+
+// Decodes accessor `index` into count x n doubles (n = components of its type), sparse included.
+std::vector<double> read_accessor(const Context& ctx, int index, const std::string& element, int& n_out,
+                                  const std::set<int>& allowed_types, bool allow_non_normalized_int = true) {
+  const auto& model = ctx.model;
+  if (index < 0 || std::size_t(index) >= model.accessors.size())
+    ctx.invalid(element, cat("accessor ", index, " does not exist (the file has ", model.accessors.size(), ")"));
+  const std::string name = cat(element, " (accessors[", index, "])");
+  const tinygltf::Accessor& a = model.accessors[std::size_t(index)];
+  const int n = components_of(a.type);
+  const int size = component_size(a.componentType);
+  if (n == 0 || size == 0) ctx.invalid(name, cat("component type ", a.componentType, " / type ", a.type, " is not a glTF 2.0 accessor type"));
+  if (!allowed_types.count(a.type)) ctx.invalid(name, cat("has ", n, " components per element, which this attribute does not allow"));
+  (void)allow_non_normalized_int;
+  n_out = n;
+  std::vector<double> out(a.count * std::size_t(n), 0.0);
+  if (a.bufferView >= 0) {
+    const tinygltf::BufferView& view = model.bufferViews.size() > std::size_t(a.bufferView) ? model.bufferViews[std::size_t(a.bufferView)]
+                                                                                            : tinygltf::BufferView();
+    const std::size_t element_size = std::size_t(n * size);
+    const std::size_t stride = view.byteStride ? view.byteStride : element_size;
+    const std::uint8_t* data = view_data(ctx, a.bufferView, a.byteOffset, stride, a.count, element_size, name);
+    for (std::size_t i = 0; i < a.count; ++i)
+      for (int c = 0; c < n; ++c)
+        out[i * std::size_t(n) + std::size_t(c)] = read_component(data + i * stride + std::size_t(c * size), a.componentType, a.normalized);
+  }
+  if (a.sparse.isSparse) {
+    const auto count = std::size_t(a.sparse.count);
+    const int index_size = component_size(a.sparse.indices.componentType);
+    if (index_size == 0) ctx.invalid(name, "sparse.indices has a bad component type");
+    const std::uint8_t* indices = view_data(ctx, a.sparse.indices.bufferView, std::size_t(a.sparse.indices.byteOffset),
+                                            std::size_t(index_size), count, std::size_t(index_size), name + ".sparse.indices");
+    const std::uint8_t* values = view_data(ctx, a.sparse.values.bufferView, std::size_t(a.sparse.values.byteOffset),
+                                           std::size_t(n * size), count, std::size_t(n * size), name + ".sparse.values");
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto target = std::size_t(read_component(indices + i * std::size_t(index_size), a.sparse.indices.componentType, false));
+      if (target >= a.count) ctx.invalid(name + ".sparse.indices", cat("index ", target, " is past the accessor count ", a.count));
+      for (int c = 0; c < n; ++c)
+        out[target * std::size_t(n) + std::size_t(c)] = read_component(values + (i * std::size_t(n) + std::size_t(c)) * std::size_t(size), a.componentType, a.normalized);
+    }
+  }
+  return out;
+}
+
+glm::mat4 node_matrix(const tinygltf::Node& node) {
+  if (node.matrix.size() == 16) {
+    glm::mat4 m;
+    for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = float(node.matrix[std::size_t(i)]);  // column-major, as glTF
+    return m;
+  }
+  glm::mat4 m(1.0f);
+  if (node.translation.size() == 3)
+    m = glm::translate(m, glm::vec3(float(node.translation[0]), float(node.translation[1]), float(node.translation[2])));
+  if (node.rotation.size() == 4)
+    m = m * glm::mat4_cast(glm::quat(float(node.rotation[3]), float(node.rotation[0]), float(node.rotation[1]), float(node.rotation[2])));
+  if (node.scale.size() == 3) m = glm::scale(m, glm::vec3(float(node.scale[0]), float(node.scale[1]), float(node.scale[2])));
+  return m;
+}
+
+TextureRef texture_ref(const Context& ctx, int texture, int tex_coord, const tinygltf::ExtensionMap& extensions,
+                       const std::string& element) {
+  TextureRef ref;
+  if (texture < 0) return ref;
+  if (std::size_t(texture) >= ctx.model.textures.size()) ctx.invalid(element, cat("texture ", texture, " does not exist"));
+  ref.image = ctx.model.textures[std::size_t(texture)].source;
+  if (ref.image >= int(ctx.model.images.size())) ctx.invalid(element, cat("textures[", texture, "].source ", ref.image, " does not exist"));
+  ref.tex_coord = tex_coord;
+  const auto it = extensions.find("KHR_texture_transform");
+  if (it != extensions.end() && it->second.IsObject()) {
+    const tinygltf::Value& t = it->second;
+    ref.has_transform = true;
+    if (t.Has("offset") && t.Get("offset").ArrayLen() == 2)
+      ref.transform.offset = {float(t.Get("offset").Get(0).GetNumberAsDouble()), float(t.Get("offset").Get(1).GetNumberAsDouble())};
+    if (t.Has("scale") && t.Get("scale").ArrayLen() == 2)
+      ref.transform.scale = {float(t.Get("scale").Get(0).GetNumberAsDouble()), float(t.Get("scale").Get(1).GetNumberAsDouble())};
+    if (t.Has("rotation")) ref.transform.rotation = float(t.Get("rotation").GetNumberAsDouble());
+    if (t.Has("texCoord")) ref.tex_coord = t.Get("texCoord").GetNumberAsInt();
+  }
+  return ref;
+}
+
+Material read_material(const Context& ctx, const tinygltf::Material& m, std::size_t index) {
+  const std::string element = cat("materials[", index, "]");
+  Material out;
+  out.name = m.name.empty() ? element : m.name;
+  const auto& pbr = m.pbrMetallicRoughness;
+  if (pbr.baseColorFactor.size() == 4)
+    out.base_color = {float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2]), float(pbr.baseColorFactor[3])};
+  out.metallic = float(pbr.metallicFactor);
+  out.roughness = float(pbr.roughnessFactor);
+  out.base_color_texture = texture_ref(ctx, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                       pbr.baseColorTexture.extensions, element + ".pbrMetallicRoughness.baseColorTexture");
+  out.normal_texture = texture_ref(ctx, m.normalTexture.index, m.normalTexture.texCoord, m.normalTexture.extensions,
+                                   element + ".normalTexture");
+  out.normal_scale = float(m.normalTexture.scale);
+  out.double_sided = m.doubleSided;
+  if (m.extras.IsObject() && m.extras.Has("mesotile_material") && m.extras.Get("mesotile_material").IsString())
+    out.mesotile_material = m.extras.Get("mesotile_material").Get<std::string>();
+  return out;
+}
+
+// Triangle list of a primitive from its mode; empty (with a warning) for points and lines.
+std::vector<std::uint32_t> triangle_list(const Context& ctx, const tinygltf::Primitive& prim, std::size_t vertex_count,
+                                         const std::string& element) {
+  std::vector<std::uint32_t> idx;
+  if (prim.indices >= 0) {
+    int n = 0;
+    const tinygltf::Accessor& a = ctx.model.accessors.size() > std::size_t(prim.indices) ? ctx.model.accessors[std::size_t(prim.indices)] : tinygltf::Accessor();
+    if (prim.indices < int(ctx.model.accessors.size()) &&
+        a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      ctx.invalid(element + ".indices", cat("component type ", a.componentType, " is not an index type"), "UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+    const auto values = read_accessor(ctx, prim.indices, element + ".indices", n, {TINYGLTF_TYPE_SCALAR});
+    idx.reserve(values.size());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (values[i] >= double(vertex_count))
+        ctx.invalid(element + ".indices", cat("index ", i, " is ", std::uint64_t(values[i]), ", past the vertex count ", vertex_count));
+      idx.push_back(std::uint32_t(values[i]));
+    }
+  } else {
+    idx.resize(vertex_count);
+    for (std::size_t i = 0; i < vertex_count; ++i) idx[i] = std::uint32_t(i);
+  }
+  const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+  std::vector<std::uint32_t> tris;
+  switch (mode) {
+    case TINYGLTF_MODE_TRIANGLES:
+      if (idx.size() % 3 != 0) ctx.invalid(element, cat(idx.size(), " indices are not a multiple of 3"));
+      return idx;
+    case TINYGLTF_MODE_TRIANGLE_STRIP:  // spec: {v_i, v_(i+1+i%2), v_(i+2-i%2)}
+      for (std::size_t i = 0; i + 2 < idx.size(); ++i)
+        tris.insert(tris.end(), {idx[i], idx[i + 1 + i % 2], idx[i + 2 - i % 2]});
+      return tris;
+    case TINYGLTF_MODE_TRIANGLE_FAN:  // spec: {v_(i+1), v_(i+2), v_0}
+      for (std::size_t i = 0; i + 2 < idx.size(); ++i) tris.insert(tris.end(), {idx[i + 1], idx[i + 2], idx[0]});
+      return tris;
+    case TINYGLTF_MODE_POINTS:
+    case TINYGLTF_MODE_LINE:
+    case TINYGLTF_MODE_LINE_LOOP:
+    case TINYGLTF_MODE_LINE_STRIP:
+      log::warn(ctx.file, ": ", element, ": points and lines are not surfaces; skipped");
+      return {};
+    default: ctx.invalid(element + ".mode", cat("unknown primitive mode ", mode));
+  }
+}
+
+const std::set<std::string> supported_required_extensions = {"KHR_texture_transform", "KHR_lights_punctual",
+                                                             "KHR_mesh_quantization", "KHR_materials_emissive_strength"};
+
+}  // namespace
+
+glm::mat3 TextureTransform::matrix() const {
+  const float c = std::cos(rotation), s = std::sin(rotation);
+  // Column-major: T * R * S, with R = [[c, s], [-s, c]] as KHR_texture_transform writes it.
+  const glm::mat3 t(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+  const glm::mat3 r(c, -s, 0, s, c, 0, 0, 0, 1);
+  const glm::mat3 sc(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+  return t * r * sc;
+}
+
+geometry::Bounds Scene::bounds() const {
+  geometry::Bounds b;
+  for (const auto& m : meshes) b.extend(m.mesh.bounds());
+  return b;
+}
+
+Scene load_gltf(const fs::path& path, const GltfOptions& options) {
+  const std::string file = path.string();
+  if (!fs::exists(path)) throw Error(ErrorId::FileNotFound, file, "glTF file not found");
+  tinygltf::TinyGLTF loader;
+  if (!options.load_images)
+    loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; },
+                          nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, file)
+                                : loader.LoadASCIIFromFile(&model, &err, &warn, file);
+  if (!warn.empty()) log::debug(file, ": tinygltf: ", warn);
+  if (!ok) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    throw Error(ErrorId::GltfParse, file, err.empty() ? std::string("tinygltf could not read the file") : err,
+                "a valid glTF 2.0 file with all its buffers");
+  }
+  for (const auto& required : model.extensionsRequired)
+    if (!supported_required_extensions.count(required))
+      throw Error(ErrorId::GltfUnsupported, file, cat("extensionsRequired: ", required, " is not supported"),
+                  "only KHR_texture_transform, KHR_lights_punctual, KHR_mesh_quantization");
+  Context ctx{model, file};
+
+  Scene scene;
+  scene.source = path;
+  for (std::size_t i = 0; i < model.materials.size(); ++i) scene.materials.push_back(read_material(ctx, model.materials[i], i));
+  for (const auto& image : model.images) {
+    Image out;
+    out.name = image.name;
+    out.uri = image.uri;
+    out.width = image.width;
+    out.height = image.height;
+    out.components = image.component;
+    out.bits = image.bits;
+    out.pixels.assign(image.image.begin(), image.image.end());
+    scene.images.push_back(std::move(out));
+  }
+
+  // Meshes per node instance, depth first from the scene's roots.
+  std::vector<int> roots;
+  if (!model.scenes.empty()) {
+    const int s = model.defaultScene >= 0 && model.defaultScene < int(model.scenes.size()) ? model.defaultScene : 0;
+    roots = model.scenes[std::size_t(s)].nodes;
+  } else {
+    std::vector<bool> child(model.nodes.size(), false);
+    for (const auto& n : model.nodes)
+      for (int c : n.children)
+        if (c >= 0 && std::size_t(c) < child.size()) child[std::size_t(c)] = true;
+    for (std::size_t i = 0; i < model.nodes.size(); ++i)
+      if (!child[i]) roots.push_back(int(i));
+  }
+  std::vector<bool> visiting(model.nodes.size(), false);
+  std::function<void(int, const glm::mat4&)> visit = [&](int node_index, const glm::mat4& parent) {
+    const std::string node_element = cat("nodes[", node_index, "]");
+    if (node_index < 0 || std::size_t(node_index) >= model.nodes.size()) ctx.invalid(node_element, "node does not exist");
+    if (visiting[std::size_t(node_index)]) ctx.invalid(node_element, "node hierarchy has a cycle");
+    visiting[std::size_t(node_index)] = true;
+    const tinygltf::Node& node = model.nodes[std::size_t(node_index)];
+    const glm::mat4 world = parent * node_matrix(node);
+    if (node.mesh >= 0) {
+      if (std::size_t(node.mesh) >= model.meshes.size()) ctx.invalid(node_element + ".mesh", cat("mesh ", node.mesh, " does not exist"));
+      const tinygltf::Mesh& mesh = model.meshes[std::size_t(node.mesh)];
+      for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+        const tinygltf::Primitive& prim = mesh.primitives[p];
+        const std::string element = cat("meshes[", node.mesh, "].primitives[", p, "]");
+        const auto pos_it = prim.attributes.find("POSITION");
+        if (pos_it == prim.attributes.end()) ctx.invalid(element + ".attributes", "no POSITION attribute");
+        MeshInstance inst;
+        inst.element = element;
+        inst.mesh_index = node.mesh;
+        inst.primitive_index = int(p);
+        inst.node_index = node_index;
+        inst.material = prim.material;
+        if (prim.material >= int(scene.materials.size())) ctx.invalid(element + ".material", cat("material ", prim.material, " does not exist"));
+        inst.name = mesh.name.empty() ? cat("meshes[", node.mesh, "]") : mesh.name;
+        if (p > 0) inst.name = cat(inst.name, "#", p);
+        inst.skinned = node.skin >= 0;
+        inst.world = inst.skinned ? glm::mat4(1.0f) : world;
+        geometry::TriangleMesh& tm = inst.mesh;
+        tm.name = inst.name;
+        int n = 0;
+        const std::string attr = element + ".attributes.";
+        const auto pos = read_accessor(ctx, pos_it->second, attr + "POSITION", n, {TINYGLTF_TYPE_VEC3});
+        const std::size_t count = pos.size() / 3;
+        tm.positions.resize(count);
+        for (std::size_t i = 0; i < count; ++i) tm.positions[i] = glm::vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+        auto attribute = [&](const char* name, int type, std::size_t components) -> std::vector<double> {
+          const auto it = prim.attributes.find(name);
+          if (it == prim.attributes.end()) return {};
+          const auto values = read_accessor(ctx, it->second, attr + name, n, {type});
+          if (values.size() / components != count)
+            ctx.invalid(attr + name, cat("has ", values.size() / components, " elements but POSITION has ", count));
+          return values;
+        };
+        const auto normals = attribute("NORMAL", TINYGLTF_TYPE_VEC3, 3);
+        const auto tangents = attribute("TANGENT", TINYGLTF_TYPE_VEC4, 4);
+        const auto uvs = attribute("TEXCOORD_0", TINYGLTF_TYPE_VEC2, 2);
+        for (std::size_t i = 0; i < normals.size() / 3; ++i) {
+          const glm::vec3 v(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]);
+          tm.normals.push_back(glm::length(v) > 0.0f ? glm::normalize(v) : glm::vec3(0, 1, 0));
+        }
+        for (std::size_t i = 0; i < tangents.size() / 4; ++i)
+          tm.tangents.push_back(glm::vec4(tangents[4 * i], tangents[4 * i + 1], tangents[4 * i + 2], tangents[4 * i + 3] < 0 ? -1.0 : 1.0));
+        for (std::size_t i = 0; i < uvs.size() / 2; ++i) tm.uvs.push_back(glm::vec2(uvs[2 * i], uvs[2 * i + 1]));
+        tm.indices = triangle_list(ctx, prim, count, element);
+        if (tm.indices.empty()) continue;  // points / lines
+        inst.file_tangents = !tm.tangents.empty();
+        if (tm.normals.empty()) {
+          geometry::make_flat_normals(tm);
+          inst.flat_normals_generated = true;
+        }
+        if (options.subdivision_level > 0) {
+          tm = geometry::subdivide(tm, options.subdivision_level);
+          inst.file_tangents = false;
+        }
+        if (options.world_space) tm.transform(inst.world);
+        if (options.prepare_surfaces) {
+          geometry::SurfaceOptions surface = options.surface;
+          inst.surface = geometry::prepare_surface(tm, cat(file, ": ", element, " (", inst.name, ")"), surface);
+        }
+        scene.meshes.push_back(std::move(inst));
+      }
+    }
+    if (node.camera >= 0) {
+      if (std::size_t(node.camera) >= model.cameras.size()) ctx.invalid(node_element + ".camera", cat("camera ", node.camera, " does not exist"));
+      const tinygltf::Camera& c = model.cameras[std::size_t(node.camera)];
+      SceneCamera cam;
+      cam.name = c.name.empty() ? cat("cameras[", node.camera, "]") : c.name;
+      cam.perspective = c.type != "orthographic";
+      cam.camera.eye = glm::vec3(world * glm::vec4(0, 0, 0, 1));
+      cam.camera.target = cam.camera.eye + glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)));
+      cam.camera.up = glm::normalize(glm::vec3(world * glm::vec4(0, 1, 0, 0)));
+      if (cam.perspective) {
+        cam.camera.fov_y_degrees = float(glm::degrees(c.perspective.yfov));
+        cam.camera.near_plane = float(c.perspective.znear);
+        if (c.perspective.zfar > 0) cam.camera.far_plane = float(c.perspective.zfar);
+        cam.aspect_ratio = float(c.perspective.aspectRatio);
+      } else {
+        cam.camera.near_plane = float(c.orthographic.znear);
+        cam.camera.far_plane = float(c.orthographic.zfar);
+        cam.magnification = {float(c.orthographic.xmag), float(c.orthographic.ymag)};
+      }
+      scene.cameras.push_back(cam);
+    }
+    const auto light_it = node.extensions.find("KHR_lights_punctual");
+    if (light_it != node.extensions.end() && light_it->second.IsObject() && light_it->second.Has("light")) {
+      const int li = light_it->second.Get("light").GetNumberAsInt();
+      if (li < 0 || std::size_t(li) >= model.lights.size())
+        ctx.invalid(node_element + ".extensions.KHR_lights_punctual", cat("light ", li, " does not exist"));
+      const tinygltf::Light& l = model.lights[std::size_t(li)];
+      Light light;
+      light.name = l.name.empty() ? cat("lights[", li, "]") : l.name;
+      light.type = l.type == "point" ? Light::Type::Point : l.type == "spot" ? Light::Type::Spot : Light::Type::Directional;
+      if (l.color.size() == 3) light.color = {float(l.color[0]), float(l.color[1]), float(l.color[2])};
+      light.intensity = float(l.intensity);
+      light.range = float(l.range);
+      light.position = glm::vec3(world * glm::vec4(0, 0, 0, 1));
+      // The light shines along the node's -Z; the direction toward it is +Z.
+      light.direction = glm::normalize(glm::vec3(world * glm::vec4(0, 0, 1, 0)));
+      light.inner_cone = float(l.spot.innerConeAngle);
+      light.outer_cone = float(l.spot.outerConeAngle);
+      scene.lights.push_back(light);
+    }
+    for (int child : node.children) visit(child, world);
+    visiting[std::size_t(node_index)] = false;
+  };
+  for (int root : roots) visit(root, glm::mat4(1.0f));
+  return scene;
+}
+
+}  // namespace mesotile::scene

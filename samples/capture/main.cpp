@@ -1,10 +1,20 @@
-// mesotile-capture: renders a scene headless (or in a window when asked) and writes the frame.
-// For now the scene is the built-in one (a lit sphere on a ground plane).
+// mesotile-capture: renders a scene offscreen (headless EGL) and writes the frame: colour (PNG,
+// 8-bit sRGB, or EXR), depth (EXR, distance along the view axis) and the coverage mask (PNG, 255
+// where an object covers the pixel after silhouette discards). Deterministic. DESIGN section 10
+// gives the camera and light conventions.
+//
+//   mesotile-capture --gltf FILE --material FILE [--mode M] [--orbit AZ,EL,DIST | --camera NAME] ...
+//   mesotile-capture --out FILE      (the built-in scene: a lit sphere on a ground plane)
 #include <mesotile/core/error.h>
 #include <mesotile/core/log.h>
+#include <mesotile/core/paths.h>
+#include <mesotile/geometry/surface.h>
+#include <mesotile/material/material.h>
 #include <mesotile/render/builtin_scene.h>
 #include <mesotile/render/capture.h>
 #include <mesotile/render/context.h>
+#include <mesotile/render/scene_renderer.h>
+#include <mesotile/scene/gltf.h>
 
 #include <CLI/CLI.hpp>
 
@@ -18,70 +28,118 @@ namespace {
 void parse_size(const std::string& text, int& width, int& height) {
   static const std::regex re(R"((\d{1,5})x(\d{1,5}))");
   std::smatch m;
-  if (!std::regex_match(text, m, re))
+  if (!std::regex_match(text, m, re) || std::stoi(m[1].str()) == 0 || std::stoi(m[2].str()) == 0)
     throw Error(ErrorId::CommandLine, "", "--size '" + text + "'", "WxH, for example 1280x720");
   width = std::stoi(m[1].str());
   height = std::stoi(m[2].str());
 }
 
-bool parse_angles(const std::string& text, std::vector<float>& values, std::size_t count) {
-  values.clear();
+std::vector<float> parse_numbers(const std::string& option, const std::string& text, std::size_t count,
+                                 const char* expected) {
+  std::vector<float> values;
   std::size_t start = 0;
-  while (start <= text.size()) {
+  bool ok = true;
+  while (ok) {
     const std::size_t comma = text.find(',', start);
     const std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     try {
       std::size_t used = 0;
       values.push_back(std::stof(part, &used));
-      if (used != part.size()) return false;
+      ok = used == part.size();
     } catch (...) {
-      return false;
+      ok = false;
     }
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  return values.size() == count;
+  if (!ok || values.size() != count) throw Error(ErrorId::CommandLine, "", option + " '" + text + "'", expected);
+  return values;
+}
+
+Image coverage_mask(const Image& color) {
+  Image mask(color.width, color.height, 1);
+  for (int y = 0; y < color.height; ++y)
+    for (int x = 0; x < color.width; ++x) mask.at(x, y, 0) = color.at(x, y, 3) > 0.5f ? 1.0f : 0.0f;
+  return mask;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"mesotile-capture: render a scene offscreen and write the frame"};
-  std::string size = "1280x720", out, depth_out, orbit, light_angles = "45,45";
+  std::string size = "1280x720", out, depth_out, mask_out, orbit, light_angles = "45,45", gltf, material_file,
+              mode_name = "vdm", camera_name;
   int msaa = 1;
-  app.add_option("--size", size, "image size WxH")->capture_default_str();
-  app.add_option("--out", out, "colour output (.png: 8-bit sRGB, .exr: linear float)")->required();
-  app.add_option("--depth", depth_out, "depth output (.exr: distance along the view, scene units)");
+  app.add_option("--gltf", gltf, "a glTF file (.gltf or .glb); every primitive gets --material");
+  app.add_option("--material", material_file, "a material file (materials/*.toml) bound to every primitive of --gltf");
+  app.add_option("--mode", mode_name, std::string("vdm, pom, normal, reference or a debug view: ") + render::render_mode_names())
+      ->capture_default_str();
+  app.add_option("--camera", camera_name, "a camera of the glTF file, by name");
   app.add_option("--orbit", orbit, "camera AZ,EL,DIST (degrees, degrees, scene units) around the scene centre");
-  app.add_option("--light", light_angles, "directional light AZ,EL (degrees)")->capture_default_str();
+  app.add_option("--light", light_angles, "directional light arriving from AZ,EL (degrees)")->capture_default_str();
+  app.add_option("--size", size, "image size WxH")->capture_default_str();
   app.add_option("--msaa", msaa, "samples per pixel (1: off)")->capture_default_str();
+  app.add_option("--out", out, "colour output (.png: 8-bit sRGB, .exr: linear float)")->required();
+  app.add_option("--depth", depth_out, "depth output (.exr: distance along the view axis, scene units; 0: background)");
+  app.add_option("--mask", mask_out, "coverage mask output (.png: 255 where an object covers the pixel)");
   CLI11_PARSE(app, argc, argv);
 
   try {
     int width = 0, height = 0;
     parse_size(size, width, height);
-    auto context = render::GLContext::create({.kind = render::ContextKind::Headless, .width = width, .height = height});
-    render::BuiltinScene scene;
-    scene::Camera camera = render::builtin_default_camera(scene.bounds());
-    std::vector<float> values;
-    if (!orbit.empty()) {
-      if (!parse_angles(orbit, values, 3) || values[2] <= 0.0f)
-        throw Error(ErrorId::CommandLine, "", "--orbit '" + orbit + "'", "AZ,EL,DIST with DIST > 0, for example 30,25,6");
-      camera = scene::orbit_camera(scene.bounds(), values[0], values[1], values[2]);
-    }
+    if (gltf.empty() != material_file.empty())
+      throw Error(ErrorId::CommandLine, "", gltf.empty() ? "--material without --gltf" : "--gltf without --material",
+                  "both --gltf FILE and --material FILE, or neither for the built-in scene");
+    const auto mode = render::parse_render_mode(mode_name);
+    if (!mode) throw Error(ErrorId::CommandLine, "", "--mode '" + mode_name + "'", render::render_mode_names());
+    const auto light_values = parse_numbers("--light", light_angles, 2, "AZ,EL, for example 45,45");
     scene::DirectionalLight light;
-    if (!parse_angles(light_angles, values, 2))
-      throw Error(ErrorId::CommandLine, "", "--light '" + light_angles + "'", "AZ,EL, for example 45,45");
-    light.direction = scene::direction_from_angles(values[0], values[1]);
+    light.direction = scene::direction_from_angles(light_values[0], light_values[1]);
 
-    auto frame = render::capture_offscreen({width, height, msaa}, [&] { scene.draw(camera, light, width, height); });
+    auto context = render::GLContext::create({.kind = render::ContextKind::Headless, .width = width, .height = height});
+    render::CapturedFrame frame;
+    scene::Camera camera;
+    auto pick_camera = [&](const geometry::Bounds& bounds, const scene::Camera& fallback) {
+      if (!orbit.empty()) {
+        const auto v = parse_numbers("--orbit", orbit, 3, "AZ,EL,DIST with DIST > 0, for example 30,25,6");
+        if (v[2] <= 0.0f) throw Error(ErrorId::CommandLine, "", "--orbit '" + orbit + "'", "DIST > 0");
+        return scene::orbit_camera(bounds, v[0], v[1], v[2]);
+      }
+      return fallback;
+    };
+
+    if (gltf.empty()) {
+      if (!camera_name.empty()) throw Error(ErrorId::CommandLine, "", "--camera without --gltf", "a glTF file with cameras");
+      render::BuiltinScene builtin;
+      camera = pick_camera(builtin.bounds(), render::builtin_default_camera(builtin.bounds()));
+      frame = render::capture_offscreen({width, height, msaa}, [&] { builtin.draw(camera, light, width, height); });
+    } else {
+      scene::Scene loaded = scene::load_gltf(gltf);
+      const material::Material material = material::load_material(material_file);
+      const auto gpu_material = render::GpuMaterial::load(material, paths::atlas_dir());
+      render::SceneRenderer renderer;
+      for (auto& instance : loaded.meshes) {
+        geometry::require_vdm_attributes(instance.mesh, gltf + ": " + instance.element);
+        renderer.add({instance.name, std::move(instance.mesh), gpu_material.get(), glm::mat4(1.0f)});
+      }
+      if (renderer.object_count() == 0)
+        throw Error(ErrorId::SceneInvalid, gltf, "no triangle meshes to render", "a glTF file with triangle primitives");
+      const geometry::Bounds bounds = renderer.bounds();
+      camera = pick_camera(bounds, scene::orbit_camera(bounds, 30.0f, 20.0f, 2.6f * bounds.radius()));
+      if (!camera_name.empty()) {
+        const auto it = std::find_if(loaded.cameras.begin(), loaded.cameras.end(),
+                                     [&](const scene::SceneCamera& c) { return c.name == camera_name; });
+        if (it == loaded.cameras.end())
+          throw Error(ErrorId::CommandLine, gltf, "no camera named '" + camera_name + "'", "the name of one of the file's cameras");
+        camera = it->camera;
+      }
+      frame = render::capture_offscreen({width, height, msaa}, [&] { renderer.render(camera, light, width, height, *mode); });
+    }
     render::write_color(out, frame.color);
     if (!depth_out.empty()) write_exr(depth_out, render::linear_view_depth(frame.depth, camera));
+    if (!mask_out.empty()) write_png8(mask_out, coverage_mask(frame.color));
     std::printf("%s\n", out.c_str());
     return 0;
-  } catch (const Error& error) {
-    std::fprintf(stderr, "mesotile-capture: %s\n", error.what());
-    return 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "mesotile-capture: %s\n", error.what());
     return 1;

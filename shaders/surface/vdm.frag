@@ -15,8 +15,13 @@ void main() {
   float tile_length = v_in.tile_scale / REPEAT;  // metres per tile (DESIGN 2: s)
   float distance_to_eye = length(v_in.world_position - u_camera_position.xyz);
 
-  // Beyond the fade distance: normal mapping (minification; DESIGN 5.8).
-  float fade = u_vdm_options.z > 0.0 ? clamp((distance_to_eye - u_vdm_options.z) / max(u_vdm_options.w, 1e-3), 0.0, 1.0) : 0.0;
+  // Minification (DESIGN 5.8): where a tile covers fewer than 4 pixels its mesostructure is
+  // sub-pixel and the lookups alias, so VDM fades to (mipmapped) normal mapping, fully at 2 pixels
+  // per tile; beyond the material's LOD fade distance (metres, 0: none) too.
+  float pixels_per_tile = 1.0 / max(max(length(dx), length(dy)), 1e-6);
+  float fade = clamp((4.0 - pixels_per_tile) / 2.0, 0.0, 1.0);
+  if (u_vdm_options.z > 0.0)
+    fade = max(fade, clamp((distance_to_eye - u_vdm_options.z) / max(u_vdm_options.w, 1e-3), 0.0, 1.0));
   if (fade >= 1.0) {
     gl_FragDepth = gl_FragCoord.z;
     o_color = vec4(shade_surface(f, tile0, dx, dy, v, shadow_visibility(v_in.world_position)), 1.0);

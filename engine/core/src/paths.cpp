@@ -12,6 +12,8 @@ std::filesystem::path from_environment(const char* variable, const char* fallbac
 
 std::filesystem::path shader_dir() { return from_environment("MESOTILE_SHADER_DIR", MESOTILE_DEFAULT_SHADER_DIR); }
 std::filesystem::path asset_dir() { return from_environment("MESOTILE_ASSET_DIR", MESOTILE_DEFAULT_ASSET_DIR); }
+std::filesystem::path material_dir() { return from_environment("MESOTILE_MATERIAL_DIR", MESOTILE_DEFAULT_MATERIAL_DIR); }
+std::filesystem::path atlas_dir() { return from_environment("MESOTILE_ATLAS_DIR", MESOTILE_DEFAULT_ATLAS_DIR); }
 
 std::optional<std::filesystem::path> shared_asset_dir() {
   auto dir = from_environment("MESOTILE_SHARED_ASSETS", MESOTILE_DEFAULT_SHARED_ASSET_DIR);

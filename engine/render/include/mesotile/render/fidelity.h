@@ -1,0 +1,36 @@
+// Fidelity cases (issue 5, DESIGN 8): one mesh with one material seen from one view, rendered in
+// `reference`, `vdm`, `pom` (32 steps) and `normal`, each measured against the reference with the
+// metrics of image/fidelity.h, plus a contact sheet (reference | vdm | pom | normal | vdm error).
+#pragma once
+
+#include <mesotile/image/fidelity.h>
+#include <mesotile/render/scene_renderer.h>
+
+#include <string>
+#include <vector>
+
+namespace mesotile::render {
+
+struct FidelityCase {
+  std::string name;
+  fs::path gltf;        // the mesh (every primitive gets the material)
+  fs::path material;    // a material file
+  float azimuth = 30.0f, elevation = 20.0f;
+  float distance = 2.6f;  // in bounding-sphere radii
+  float light_azimuth = 45.0f, light_elevation = 45.0f;
+  int width = 320, height = 240;
+  int samples = 4;      // MSAA: silhouettes are compared anti-aliased
+};
+
+struct FidelityResult {
+  FidelityCase fidelity_case;
+  FidelityMetrics vdm, pom, normal;  // each against the reference
+  Image sheet;                       // PNG values (sRGB), 5 panels side by side
+  double reference_convergence = 0;  // mean colour change from one more refinement level (0 if not measured)
+};
+
+// Renders and measures one case (needs a current GL context). `atlas_dir` is the bake cache.
+FidelityResult run_fidelity_case(const FidelityCase& fidelity_case, const fs::path& atlas_dir,
+                                 bool measure_convergence = false);
+
+}  // namespace mesotile::render

@@ -1,0 +1,68 @@
+// Renders a set of objects, each a mesh with a mesostructure material, in one of the modes of
+// DESIGN 7, with a shadow map so that objects shadow each other (displaced surfaces cast and
+// receive with their displaced depth). Shared by mesotile-capture and mesotile-game.
+#pragma once
+
+#include <mesotile/render/gpu_material.h>
+#include <mesotile/render/reference_mesh.h>
+#include <mesotile/render/shadow_map.h>
+#include <mesotile/render/surface_renderer.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mesotile::render {
+
+// What a capture or the game asks for: a surface mode, POM's step count, a debug view.
+struct RenderMode {
+  SurfaceMode surface = SurfaceMode::Vdm;
+  int pom_steps = 32;
+  DebugView debug = DebugView::None;
+  std::string name() const;
+};
+// "vdm", "normal", "pom" (32 steps), "pom-16" / "pom-32" / "pom-64" / "pom-N", "reference", and the
+// vdm debug views "coverage", "distance", "curvature", "theta", "tile".
+std::optional<RenderMode> parse_render_mode(std::string_view name);
+const char* render_mode_names();  // for help texts
+
+struct SceneObject {
+  std::string name;
+  geometry::TriangleMesh mesh;  // world space, prepared (tangents, curvature, tile scale)
+  const GpuMaterial* material = nullptr;
+  glm::mat4 model{1.0f};
+};
+
+class SceneRenderer {
+ public:
+  SceneRenderer();
+  ~SceneRenderer();
+
+  void add(SceneObject object);
+  std::size_t object_count() const { return objects_.size(); }
+  const geometry::Bounds& bounds() const { return bounds_; }
+  SurfaceRenderer& surfaces() { return surfaces_; }
+  void set_clear_color(const glm::vec3& linear) { clear_color_ = linear; }
+  void set_shadows(bool on) { shadows_enabled_ = on; }
+  void set_reference_params(const ReferenceParams& params) { reference_params_ = params; }
+
+  // Clears the bound framebuffer (alpha 0, so alpha is the coverage mask) and draws every object.
+  void render(const scene::Camera& camera, const scene::DirectionalLight& light, int width, int height,
+              const RenderMode& mode);
+
+ private:
+  struct Entry;
+  const GpuMesh& mesh_for(Entry& entry, SurfaceMode mode);
+  SurfaceParams params_for(const Entry& entry, const RenderMode& mode) const;
+
+  SurfaceRenderer surfaces_;
+  ShadowMap shadow_map_;
+  std::vector<std::unique_ptr<Entry>> objects_;
+  geometry::Bounds bounds_;
+  glm::vec3 clear_color_{0.020f, 0.024f, 0.030f};
+  bool shadows_enabled_ = true;
+  ReferenceParams reference_params_;
+};
+
+}  // namespace mesotile::render

@@ -1,0 +1,118 @@
+#include <mesotile/core/error.h>
+#include <mesotile/core/log.h>
+#include <mesotile/render/scene_renderer.h>
+#include <mesotile/vdm/height_field.h>
+
+#include <epoxy/gl.h>
+
+#include <charconv>
+
+namespace mesotile::render {
+
+struct SceneRenderer::Entry {
+  SceneObject object;
+  std::unique_ptr<GpuMesh> base;
+  std::unique_ptr<GpuMesh> reference;  // built on first use of the reference mode
+};
+
+std::string RenderMode::name() const {
+  if (debug != DebugView::None) return debug_view_name(debug);
+  if (surface == SurfaceMode::Pom) return "pom-" + std::to_string(pom_steps);
+  return surface_mode_name(surface);
+}
+
+const char* render_mode_names() { return "vdm, normal, pom, pom-N (N steps), reference, coverage, distance, curvature, theta, tile"; }
+
+std::optional<RenderMode> parse_render_mode(std::string_view name) {
+  RenderMode mode;
+  if (auto surface = parse_surface_mode(name)) {
+    mode.surface = *surface;
+    return mode;
+  }
+  if (name.rfind("pom-", 0) == 0) {
+    int steps = 0;
+    const auto digits = name.substr(4);
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), steps);
+    if (ec != std::errc() || end != digits.data() + digits.size() || steps < 1 || steps > 512) return std::nullopt;
+    mode.surface = SurfaceMode::Pom;
+    mode.pom_steps = steps;
+    return mode;
+  }
+  if (auto view = parse_debug_view(name); view && *view != DebugView::None) {
+    mode.surface = SurfaceMode::Vdm;
+    mode.debug = *view;
+    return mode;
+  }
+  return std::nullopt;
+}
+
+SceneRenderer::SceneRenderer() = default;
+SceneRenderer::~SceneRenderer() = default;
+
+void SceneRenderer::add(SceneObject object) {
+  auto entry = std::make_unique<Entry>();
+  entry->base = std::make_unique<GpuMesh>(object.mesh);
+  geometry::Bounds b = object.mesh.bounds();
+  if (object.model != glm::mat4(1.0f)) {
+    geometry::Bounds moved;
+    for (int corner = 0; corner < 8; ++corner) {
+      const glm::vec3 p((corner & 1) ? b.max.x : b.min.x, (corner & 2) ? b.max.y : b.min.y, (corner & 4) ? b.max.z : b.min.z);
+      moved.extend(glm::vec3(object.model * glm::vec4(p, 1.0f)));
+    }
+    b = moved;
+  }
+  bounds_.extend(b);
+  entry->object = std::move(object);
+  objects_.push_back(std::move(entry));
+}
+
+const GpuMesh& SceneRenderer::mesh_for(Entry& entry, SurfaceMode mode) {
+  if (mode != SurfaceMode::Reference || !entry.object.material) return *entry.base;
+  if (!entry.reference) {
+    const GpuMaterial& m = *entry.object.material;
+    ReferenceParams params = reference_params_;
+    params.depth = m.params().depth;
+    params.repeat = m.params().repeat;
+    const auto displaced = displaced_reference(entry.object.mesh, m.height_field(), params);
+    log::info("reference: ", displaced.name, ", ", displaced.triangle_count(), " triangles");
+    entry.reference = std::make_unique<GpuMesh>(displaced);
+  }
+  return *entry.reference;
+}
+
+SurfaceParams SceneRenderer::params_for(const Entry& entry, const RenderMode& mode) const {
+  SurfaceParams params = entry.object.material ? entry.object.material->params() : SurfaceParams{};
+  if (!entry.object.material) params.depth = 0.0f;
+  params.pom_steps = mode.pom_steps;
+  return params;
+}
+
+void SceneRenderer::render(const scene::Camera& camera, const scene::DirectionalLight& light, int width, int height,
+                           const RenderMode& mode) {
+  // Objects without a material (plain geometry) are drawn as normal-mapped with neutral maps.
+  auto surface_mode = [&](const Entry& e) { return e.object.material ? mode.surface : SurfaceMode::Normal; };
+  FrameUniforms frame = make_frame_uniforms(camera, light, width, height);
+  if (shadows_enabled_ && !bounds_.empty()) {
+    GLint framebuffer = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &framebuffer);
+    surfaces_.begin_frame(shadow_map_.begin(bounds_, light));
+    for (auto& e : objects_) {
+      const SurfaceMaps maps = e->object.material ? e->object.material->maps() : SurfaceMaps{};
+      surfaces_.draw(mesh_for(*e, surface_mode(*e)), e->object.model, maps, params_for(*e, mode), surface_mode(*e),
+                     DebugView::None, SurfaceRenderer::Pass::Shadow);
+    }
+    shadow_map_.end();
+    shadow_map_.apply(frame);
+  }
+  surfaces_.begin_frame(frame);
+  glClearColor(clear_color_.r, clear_color_.g, clear_color_.b, 0.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  for (auto& e : objects_) {
+    const SurfaceMaps maps = e->object.material ? e->object.material->maps() : SurfaceMaps{};
+    surfaces_.draw(mesh_for(*e, surface_mode(*e)), e->object.model, maps, params_for(*e, mode), surface_mode(*e),
+                   mode.debug);
+  }
+}
+
+}  // namespace mesotile::render

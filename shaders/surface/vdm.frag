@@ -17,8 +17,10 @@ void main() {
 
   // Minification (DESIGN 5.8): where a tile covers fewer than 4 pixels its mesostructure is
   // sub-pixel and the lookups alias, so VDM fades to (mipmapped) normal mapping, fully at 2 pixels
-  // per tile; beyond the material's LOD fade distance (metres, 0: none) too.
-  float pixels_per_tile = 1.0 / max(max(length(dx), length(dy)), 1e-6);
+  // per tile; beyond the material's LOD fade distance (metres, 0: none) too. The tile size is
+  // taken along the less stretched screen axis, as anisotropic filtering does: at grazing angles
+  // (silhouettes) one axis is foreshortened while the mesostructure is still resolved.
+  float pixels_per_tile = 1.0 / max(min(length(dx), length(dy)), 1e-6);
   float fade = clamp((4.0 - pixels_per_tile) / 2.0, 0.0, 1.0);
   if (u_vdm_options.z > 0.0)
     fade = max(fade, clamp((distance_to_eye - u_vdm_options.z) / max(u_vdm_options.w, 1e-3), 0.0, 1.0));

@@ -21,10 +21,13 @@ option(MESOTILE_BUILD_TESTS "Build the tests" ON)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(MesotileDependencies)
 include(MesotileTargets)
+include(MesotileBake)
 
 enable_testing()
 add_subdirectory(engine)
 add_subdirectory(samples)
+# Bakes materials/*.toml into build/atlas/ as a build step (cached: unchanged materials never rebake).
+mesotile_bake_materials()
 if(MESOTILE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

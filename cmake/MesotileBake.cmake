@@ -13,7 +13,7 @@
 function(mesotile_bake_materials)
   cmake_parse_arguments(B "" "OUT_DIR;TARGET" "MATERIALS" ${ARGN})
   if(NOT B_OUT_DIR)
-    set(B_OUT_DIR ${PROJECT_BINARY_DIR}/atlas)
+    set(B_OUT_DIR ${MESOTILE_ATLAS_DIR})
   endif()
   if(NOT B_TARGET)
     set(B_TARGET mesotile-atlases)

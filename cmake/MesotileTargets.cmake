@@ -10,7 +10,7 @@ endfunction()
 set(MESOTILE_SHADER_DIR "${PROJECT_SOURCE_DIR}/shaders")
 set(MESOTILE_ASSET_DIR "${PROJECT_SOURCE_DIR}/assets")
 set(MESOTILE_SHARED_ASSET_DIR "${PROJECT_SOURCE_DIR}/../shared/assets")
-set(MESOTILE_ATLAS_DIR "${PROJECT_BINARY_DIR}/atlases")  # the bake cache (paths::atlas_dir)
+set(MESOTILE_ATLAS_DIR "${PROJECT_BINARY_DIR}/atlas")  # the bake cache (paths::atlas_dir, mesotile_bake_materials)
 
 # mesotile_add_module(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 # A module is engine/<name>/ with public headers in include/mesotile/<name>/ and sources in src/.

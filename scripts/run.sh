@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/deps.sh"
-"$root/scripts/build.sh" mesotile-capture
+"$root/scripts/build.sh" mesotile-capture mesotile-atlases
 build=${MESOTILE_BUILD_DIR:-$root/build}
 mkdir -p "$root/out"
 image=$(env -u DISPLAY "$build/bin/mesotile-capture" --size 1280x720 --msaa 4 --out "$root/out/default-scene.png" \

@@ -1,0 +1,96 @@
+#include <mesotile/core/error.h>
+#include <mesotile/core/paths.h>
+#include <mesotile/geometry/surface.h>
+#include <mesotile/material/material.h>
+#include <mesotile/render/scene_loader.h>
+#include <mesotile/scene/gltf.h>
+
+namespace mesotile::render {
+namespace {
+
+const GpuMaterial* material_for(LoadedScene& loaded, const fs::path& file, const fs::path& atlas_dir) {
+  auto it = loaded.materials.find(file);
+  if (it == loaded.materials.end())
+    it = loaded.materials.emplace(file, GpuMaterial::load(material::load_material(file), atlas_dir)).first;
+  return it->second.get();
+}
+
+std::optional<fs::path> binding(const scene::SceneObjectDesc& object, const scene::Scene& gltf,
+                                const scene::MeshInstance& instance, const fs::path& scene_path) {
+  const std::string* gltf_material = instance.material >= 0 ? &gltf.materials[std::size_t(instance.material)].name : nullptr;
+  for (const auto& [name, file] : object.materials)
+    if (gltf_material && name == *gltf_material) return file;
+  for (const auto& [name, file] : object.materials)
+    if (name == instance.name) return file;
+  if (instance.material >= 0) {
+    const std::string& extras = gltf.materials[std::size_t(instance.material)].mesotile_material;
+    if (!extras.empty()) {
+      if (auto resolved = scene::resolve_material_reference(extras, scene_path)) return resolved;
+      throw Error(ErrorId::FileNotFound, object.gltf.string(),
+                  instance.element + ": extras.mesotile_material = \"" + extras + "\": no such material",
+                  "a material name in " + paths::material_dir().string());
+    }
+  }
+  return object.material;
+}
+
+}  // namespace
+
+scene::Camera LoadedScene::camera(const std::string& name) const {
+  for (const auto& [n, c] : cameras)
+    if (name.empty() || n == name) return c;
+  if (!name.empty()) throw Error(ErrorId::CommandLine, description.source.string(), "no camera named '" + name + "'", "one of the scene's cameras");
+  return scene::orbit_camera(renderer->bounds(), 30.0f, 20.0f, 2.6f * renderer->bounds().radius());
+}
+
+LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& material, const fs::path& atlas_dir_in) {
+  const fs::path atlas_dir = atlas_dir_in.empty() ? paths::atlas_dir() : atlas_dir_in;
+  LoadedScene loaded;
+  const std::string ext = path.extension().string();
+  const bool is_gltf = ext == ".gltf" || ext == ".glb";
+  std::vector<scene::SceneCameraDesc> gltf_cameras;
+  if (is_gltf) {
+    if (!material) throw Error(ErrorId::CommandLine, path.string(), "a glTF file needs a material to bind", "--material FILE");
+    loaded.description.source = path;
+    loaded.description.name = path.stem().string();
+    scene::SceneObjectDesc object;
+    object.name = path.stem().string();
+    object.gltf = path;
+    object.material = *material;
+    loaded.description.objects.push_back(object);
+  } else if (ext == ".toml") {
+    loaded.description = scene::load_scene_file(path);
+  } else {
+    throw Error(ErrorId::UnsupportedFormat, path.string(), "not a scene", "a scene file (.toml) or a glTF file (.gltf, .glb)");
+  }
+  loaded.renderer = std::make_unique<SceneRenderer>();
+  loaded.renderer->set_clear_color(loaded.description.clear_color);
+  std::vector<std::pair<std::string, scene::Camera>> file_cameras;
+  for (const auto& object : loaded.description.objects) {
+    scene::Scene gltf = scene::load_gltf(object.gltf);
+    for (const auto& c : gltf.cameras) {
+      scene::Camera camera = c.camera;
+      camera.eye = glm::vec3(object.transform * glm::vec4(camera.eye, 1.0f));
+      camera.target = glm::vec3(object.transform * glm::vec4(camera.target, 1.0f));
+      file_cameras.emplace_back(c.name, camera);
+    }
+    for (auto& instance : gltf.meshes) {
+      const auto file = binding(object, gltf, instance, loaded.description.source);
+      const GpuMaterial* gpu = nullptr;
+      if (file) {
+        geometry::require_vdm_attributes(instance.mesh, object.gltf.string() + ": " + instance.element);
+        gpu = material_for(loaded, *file, atlas_dir);
+      }
+      instance.mesh.transform(object.transform);
+      loaded.renderer->add({object.name + "/" + instance.name, std::move(instance.mesh), gpu, glm::mat4(1.0f)});
+    }
+  }
+  if (loaded.renderer->object_count() == 0)
+    throw Error(ErrorId::SceneInvalid, path.string(), "no triangle meshes to render", "glTF files with triangle primitives");
+  for (const auto& desc : loaded.description.cameras)
+    loaded.cameras.emplace_back(desc.name, scene::camera_from(desc, loaded.renderer->bounds()));
+  for (auto& c : file_cameras) loaded.cameras.push_back(std::move(c));
+  return loaded;
+}
+
+}  // namespace mesotile::render

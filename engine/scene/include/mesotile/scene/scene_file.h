@@ -1,0 +1,72 @@
+// Scene files (assets/scenes/*.toml): glTF models placed in a world, their primitives bound to
+// materials, cameras and a light. docs/SCENES.md gives every key.
+//
+//   name = "torus-weave"
+//   [light]                       # a directional light arriving from (azimuth, elevation), DESIGN 10
+//   azimuth = 45.0
+//   elevation = 45.0
+//   [[cameras]]                   # the first is the default; orbit = [az, el, distance in scene units]
+//   name = "front"                # or eye = [x, y, z] and target = [x, y, z]
+//   orbit = [30.0, 20.0, 4.0]
+//   [[objects]]
+//   gltf = "../meshes/torus.glb"  # relative to the scene file
+//   material = "weave"            # materials/weave.toml, or a path ending in .toml
+//   position = [0.0, 1.0, 0.0]
+//   rotation = [0.0, 90.0, 0.0]   # degrees about X, then Y, then Z
+//   scale = 1.0                   # or [x, y, z]
+//   materials = { Floor = "bricks" }  # per glTF material or mesh name, over `material`
+//
+// A primitive's material is, in order: `materials` by glTF material name, then by mesh name,
+// then the glTF material's extras.mesotile_material, then `material`; none: plain geometry.
+#pragma once
+
+#include <mesotile/core/file.h>
+#include <mesotile/scene/camera.h>
+
+#include <glm/glm.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mesotile::scene {
+
+struct SceneObjectDesc {
+  std::string name;
+  fs::path gltf;
+  std::optional<fs::path> material;                           // resolved material file
+  std::vector<std::pair<std::string, fs::path>> materials;    // name -> resolved material file
+  glm::mat4 transform{1.0f};
+  int line = 0;                                               // of the [[objects]] table
+};
+
+struct SceneCameraDesc {
+  std::string name;
+  bool orbit = true;
+  glm::vec3 orbit_angles{30.0f, 20.0f, 0.0f};  // azimuth, elevation (degrees), distance (0: fit the scene)
+  glm::vec3 eye{0.0f}, target{0.0f};
+  float fov_y_degrees = 45.0f;
+};
+
+struct SceneFile {
+  fs::path source;
+  std::string name;
+  std::vector<SceneObjectDesc> objects;
+  std::vector<SceneCameraDesc> cameras;
+  DirectionalLight light;
+  glm::vec3 clear_color{0.020f, 0.024f, 0.030f};  // linear
+};
+
+// Throws Error naming the file, line and key (ParseError, ConfigUnknownKey, ConfigType,
+// ConfigRange, ConfigMissingKey, FileNotFound for a glTF or material that does not exist).
+SceneFile load_scene_file(const fs::path& path);
+SceneFile parse_scene_file(std::string_view text, const fs::path& path);
+
+// A material reference as scene files write it: a name ("bricks" -> <materials>/bricks.toml) or a
+// path ending in .toml, relative to `relative_to`'s folder. Empty when the file does not exist.
+std::optional<fs::path> resolve_material_reference(const std::string& reference, const fs::path& relative_to);
+
+// The camera a description gives for a scene with these bounds (orbit distance 0 fits the scene).
+Camera camera_from(const SceneCameraDesc& desc, const geometry::Bounds& bounds);
+
+}  // namespace mesotile::scene

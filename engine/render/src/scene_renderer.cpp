@@ -66,6 +66,21 @@ void SceneRenderer::add(SceneObject object) {
   objects_.push_back(std::move(entry));
 }
 
+const SceneObject& SceneRenderer::object(std::size_t index) const {
+  MESOTILE_ASSERT(index < objects_.size(), "object index");
+  return objects_[index]->object;
+}
+
+void SceneRenderer::set_material(std::size_t index, const GpuMaterial* material) {
+  MESOTILE_ASSERT(index < objects_.size(), "object index");
+  objects_[index]->object.material = material;
+  objects_[index]->reference.reset();
+}
+
+void SceneRenderer::invalidate_references() {
+  for (auto& e : objects_) e->reference.reset();
+}
+
 const GpuMesh& SceneRenderer::mesh_for(Entry& entry, SurfaceMode mode) {
   if (mode != SurfaceMode::Reference || !entry.object.material) return *entry.base;
   if (!entry.reference) {

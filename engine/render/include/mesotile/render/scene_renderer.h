@@ -41,6 +41,11 @@ class SceneRenderer {
 
   void add(SceneObject object);
   std::size_t object_count() const { return objects_.size(); }
+  const SceneObject& object(std::size_t index) const;
+  // Rebinds an object's material (null: plain geometry); its reference mesh is rebuilt on demand.
+  void set_material(std::size_t index, const GpuMaterial* material);
+  // Drops every cached reference mesh (after a material's depth or repeat changed).
+  void invalidate_references();
   const geometry::Bounds& bounds() const { return bounds_; }
   SurfaceRenderer& surfaces() { return surfaces_; }
   void set_clear_color(const glm::vec3& linear) { clear_color_ = linear; }

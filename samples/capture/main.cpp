@@ -3,18 +3,16 @@
 // where an object covers the pixel after silhouette discards). Deterministic. DESIGN section 10
 // gives the camera and light conventions.
 //
+//   mesotile-capture --scene FILE [--mode M] [--orbit AZ,EL,DIST | --camera NAME] ...
 //   mesotile-capture --gltf FILE --material FILE [--mode M] [--orbit AZ,EL,DIST | --camera NAME] ...
 //   mesotile-capture --out FILE      (the built-in scene: a lit sphere on a ground plane)
 #include <mesotile/core/error.h>
 #include <mesotile/core/log.h>
 #include <mesotile/core/paths.h>
-#include <mesotile/geometry/surface.h>
-#include <mesotile/material/material.h>
 #include <mesotile/render/builtin_scene.h>
 #include <mesotile/render/capture.h>
 #include <mesotile/render/context.h>
-#include <mesotile/render/scene_renderer.h>
-#include <mesotile/scene/gltf.h>
+#include <mesotile/render/scene_loader.h>
 
 #include <CLI/CLI.hpp>
 
@@ -67,16 +65,17 @@ Image coverage_mask(const Image& color) {
 
 int main(int argc, char** argv) {
   CLI::App app{"mesotile-capture: render a scene offscreen and write the frame"};
-  std::string size = "1280x720", out, depth_out, mask_out, orbit, light_angles = "45,45", gltf, material_file,
+  std::string size = "1280x720", out, depth_out, mask_out, orbit, light_angles, gltf, material_file, scene_file,
               mode_name = "vdm", camera_name;
   int msaa = 1;
+  app.add_option("--scene", scene_file, "a scene file (assets/scenes/*.toml)");
   app.add_option("--gltf", gltf, "a glTF file (.gltf or .glb); every primitive gets --material");
   app.add_option("--material", material_file, "a material file (materials/*.toml) bound to every primitive of --gltf");
   app.add_option("--mode", mode_name, std::string("vdm, pom, normal, reference or a debug view: ") + render::render_mode_names())
       ->capture_default_str();
-  app.add_option("--camera", camera_name, "a camera of the glTF file, by name");
+  app.add_option("--camera", camera_name, "a camera of the scene or glTF file, by name");
   app.add_option("--orbit", orbit, "camera AZ,EL,DIST (degrees, degrees, scene units) around the scene centre");
-  app.add_option("--light", light_angles, "directional light arriving from AZ,EL (degrees)")->capture_default_str();
+  app.add_option("--light", light_angles, "directional light arriving from AZ,EL (degrees); default: the scene's, else 45,45");
   app.add_option("--size", size, "image size WxH")->capture_default_str();
   app.add_option("--msaa", msaa, "samples per pixel (1: off)")->capture_default_str();
   app.add_option("--out", out, "colour output (.png: 8-bit sRGB, .exr: linear float)")->required();
@@ -87,53 +86,45 @@ int main(int argc, char** argv) {
   try {
     int width = 0, height = 0;
     parse_size(size, width, height);
+    if (!scene_file.empty() && !gltf.empty())
+      throw Error(ErrorId::CommandLine, "", "--scene together with --gltf", "either --scene FILE or --gltf FILE --material FILE");
     if (gltf.empty() != material_file.empty())
       throw Error(ErrorId::CommandLine, "", gltf.empty() ? "--material without --gltf" : "--gltf without --material",
-                  "both --gltf FILE and --material FILE, or neither for the built-in scene");
+                  "both --gltf FILE and --material FILE, or neither");
+    if (!orbit.empty() && !camera_name.empty())
+      throw Error(ErrorId::CommandLine, "", "--orbit together with --camera", "one of them");
     const auto mode = render::parse_render_mode(mode_name);
     if (!mode) throw Error(ErrorId::CommandLine, "", "--mode '" + mode_name + "'", render::render_mode_names());
-    const auto light_values = parse_numbers("--light", light_angles, 2, "AZ,EL, for example 45,45");
-    scene::DirectionalLight light;
-    light.direction = scene::direction_from_angles(light_values[0], light_values[1]);
+    std::optional<scene::DirectionalLight> light_override;
+    if (!light_angles.empty()) {
+      const auto v = parse_numbers("--light", light_angles, 2, "AZ,EL, for example 45,45");
+      light_override = scene::DirectionalLight{};
+      light_override->direction = scene::direction_from_angles(v[0], v[1]);
+    }
 
     auto context = render::GLContext::create({.kind = render::ContextKind::Headless, .width = width, .height = height});
     render::CapturedFrame frame;
     scene::Camera camera;
-    auto pick_camera = [&](const geometry::Bounds& bounds, const scene::Camera& fallback) {
-      if (!orbit.empty()) {
-        const auto v = parse_numbers("--orbit", orbit, 3, "AZ,EL,DIST with DIST > 0, for example 30,25,6");
-        if (v[2] <= 0.0f) throw Error(ErrorId::CommandLine, "", "--orbit '" + orbit + "'", "DIST > 0");
-        return scene::orbit_camera(bounds, v[0], v[1], v[2]);
-      }
-      return fallback;
+    auto orbit_or = [&](const geometry::Bounds& bounds, const scene::Camera& fallback) {
+      if (orbit.empty()) return fallback;
+      const auto v = parse_numbers("--orbit", orbit, 3, "AZ,EL,DIST with DIST > 0, for example 30,25,6");
+      if (v[2] <= 0.0f) throw Error(ErrorId::CommandLine, "", "--orbit '" + orbit + "'", "DIST > 0");
+      return scene::orbit_camera(bounds, v[0], v[1], v[2]);
     };
 
-    if (gltf.empty()) {
-      if (!camera_name.empty()) throw Error(ErrorId::CommandLine, "", "--camera without --gltf", "a glTF file with cameras");
+    if (scene_file.empty() && gltf.empty()) {
+      if (!camera_name.empty()) throw Error(ErrorId::CommandLine, "", "--camera without a scene", "--scene or --gltf");
       render::BuiltinScene builtin;
-      camera = pick_camera(builtin.bounds(), render::builtin_default_camera(builtin.bounds()));
+      camera = orbit_or(builtin.bounds(), render::builtin_default_camera(builtin.bounds()));
+      const scene::DirectionalLight light = light_override.value_or(scene::DirectionalLight{});
       frame = render::capture_offscreen({width, height, msaa}, [&] { builtin.draw(camera, light, width, height); });
     } else {
-      scene::Scene loaded = scene::load_gltf(gltf);
-      const material::Material material = material::load_material(material_file);
-      const auto gpu_material = render::GpuMaterial::load(material, paths::atlas_dir());
-      render::SceneRenderer renderer;
-      for (auto& instance : loaded.meshes) {
-        geometry::require_vdm_attributes(instance.mesh, gltf + ": " + instance.element);
-        renderer.add({instance.name, std::move(instance.mesh), gpu_material.get(), glm::mat4(1.0f)});
-      }
-      if (renderer.object_count() == 0)
-        throw Error(ErrorId::SceneInvalid, gltf, "no triangle meshes to render", "a glTF file with triangle primitives");
-      const geometry::Bounds bounds = renderer.bounds();
-      camera = pick_camera(bounds, scene::orbit_camera(bounds, 30.0f, 20.0f, 2.6f * bounds.radius()));
-      if (!camera_name.empty()) {
-        const auto it = std::find_if(loaded.cameras.begin(), loaded.cameras.end(),
-                                     [&](const scene::SceneCamera& c) { return c.name == camera_name; });
-        if (it == loaded.cameras.end())
-          throw Error(ErrorId::CommandLine, gltf, "no camera named '" + camera_name + "'", "the name of one of the file's cameras");
-        camera = it->camera;
-      }
-      frame = render::capture_offscreen({width, height, msaa}, [&] { renderer.render(camera, light, width, height, *mode); });
+      render::LoadedScene loaded = scene_file.empty() ? render::load_scene(gltf, fs::path(material_file))
+                                                      : render::load_scene(scene_file);
+      camera = orbit_or(loaded.renderer->bounds(), loaded.camera(camera_name));
+      const scene::DirectionalLight light = light_override.value_or(loaded.description.light);
+      frame = render::capture_offscreen({width, height, msaa},
+                                        [&] { loaded.renderer->render(camera, light, width, height, *mode); });
     }
     render::write_color(out, frame.color);
     if (!depth_out.empty()) write_exr(depth_out, render::linear_view_depth(frame.depth, camera));

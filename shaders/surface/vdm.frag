@@ -15,32 +15,33 @@ void main() {
   float tile_length = v_in.tile_scale / REPEAT;  // metres per tile (DESIGN 2: s)
   float distance_to_eye = length(v_in.world_position - u_camera_position.xyz);
 
-  // Minification (DESIGN 5.8): where a tile covers fewer than 4 pixels its mesostructure is
-  // sub-pixel and the lookups alias, so VDM fades to (mipmapped) normal mapping, fully at 2 pixels
-  // per tile; beyond the material's LOD fade distance (metres, 0: none) too. The tile size is
-  // taken along the less stretched screen axis, as anisotropic filtering does: at grazing angles
-  // (silhouettes) one axis is foreshortened while the mesostructure is still resolved.
-  float pixels_per_tile = 1.0 / max(min(length(dx), length(dy)), 1e-6);
-  float fade = clamp((4.0 - pixels_per_tile) / 2.0, 0.0, 1.0);
-  if (u_vdm_options.z > 0.0)
-    fade = max(fade, clamp((distance_to_eye - u_vdm_options.z) / max(u_vdm_options.w, 1e-3), 0.0, 1.0));
-  if (fade >= 1.0) {
-    gl_FragDepth = gl_FragCoord.z;
-    o_color = vec4(shade_surface(f, tile0, dx, dy, v, shadow_visibility(v_in.world_position)), 1.0);
-    return;
-  }
-
   // 1. The view ray in tile space.
   vec3 r = to_tile_space(f, eye_to_fragment);
   float theta = acos(clamp(-r.z, -1.0, 1.0));
   float phi = atan(r.y, r.x);
   float c = u_vdm_options.y > 0.5 ? normal_curvature(v_in.curvature, phi) * tile_length : 0.0;
 
+  // Minification (DESIGN 5.8): where a tile covers fewer than 4 pixels along either screen axis
+  // its mesostructure is sub-pixel and the lookups alias, so VDM fades to (mipmapped) normal
+  // mapping, fully at 2 pixels per tile; beyond the material's LOD fade distance (metres, 0:
+  // none) too. Faded pixels still test the silhouette where a miss is possible at all: only
+  // convex rays (c > 0) steeper than asin(1 - depth c) can leave the shell (DESIGN 3).
+  float pixels_per_tile = 1.0 / max(max(length(dx), length(dy)), 1e-6);
+  float fade = clamp((4.0 - pixels_per_tile) / 2.0, 0.0, 1.0);
+  if (u_vdm_options.z > 0.0)
+    fade = max(fade, clamp((distance_to_eye - u_vdm_options.z) / max(u_vdm_options.w, 1e-3), 0.0, 1.0));
+  bool may_miss = u_vdm_options.x > 0.5 && c > 0.0 && theta > asin(clamp(1.0 - DEPTH * c, 0.0, 1.0)) - 0.05;
+  if (fade >= 1.0 && !may_miss) {
+    gl_FragDepth = gl_FragCoord.z;
+    o_color = vec4(shade_surface(f, tile0, dx, dy, v, shadow_visibility(v_in.world_position)), 1.0);
+    return;
+  }
+
   // 2. Lookup; 3. silhouette.
   VdmSample hit = vdm_lookup(tile0, theta, phi, c, dx, dy);
   float alpha = 1.0;
   if (u_vdm_options.x > 0.5) {
-    if (hit.coverage < 0.5 && fade <= 0.0) discard;
+    if (hit.coverage < 0.5) discard;
     if (u_vdm_options.x > 1.5) alpha = clamp(hit.coverage * 2.0 - 0.5, 0.0, 1.0);
   }
 

@@ -101,7 +101,7 @@ TEST_F(VdmRenderTest, ConstantDepthPlaneIsThePlaneMovedDownByDelta) {
   const render::GpuViewDependentTable table(constant_depth_table(depth, delta, 32, 8, 1, 0.0));
   render::SurfaceParams params;
   params.depth = float(depth);
-  params.repeat = 2.0f;
+  params.repeat = 0.25f;  // 4 m tiles: every visible tile spans more than 4 pixels, so nothing fades
   scene::Camera camera;
   camera.eye = {0.3f, 1.2f, 2.0f};
   camera.near_plane = 0.1f;

@@ -332,6 +332,14 @@ std::vector<ProceduralAsset> procedural_assets() {
   assets.push_back({"genus2.glb", make_genus2(3, 0.4f), 2});
   assets.push_back({"rounded_box.glb", make_rounded_box({1.0f, 0.6f, 0.6f}, 0.2f, 24.0f, 0.4f), 0});
   assets.push_back({"capsule.glb", make_capsule(0.5f, 1.0f, 64, 12, 16, 4), 0});
+  // The gallery of assets/scenes/gallery.toml (mesotile-game's default scene): a floor slab, a
+  // wall and a pedestal, closed rounded boxes with about one UV unit per metre, so that a material's
+  // `repeat` is its tiles per metre on every face. Edges are rounded so that normals and VDM's
+  // curvature term see a bend, not a crease; the floor and walls are sampled coarsely (the grid
+  // is uniform in arc length and files stay under 1 MB), the pedestal finely.
+  assets.push_back({"gallery_floor.glb", make_rounded_box({6.0f, 0.2f, 6.0f}, 0.15f, 6.0f, 1.0f), 0});
+  assets.push_back({"gallery_wall.glb", make_rounded_box({6.0f, 1.6f, 0.15f}, 0.1f, 10.0f, 1.0f), 0});
+  assets.push_back({"pedestal.glb", make_rounded_box({0.35f, 0.5f, 0.35f}, 0.06f, 40.0f, 1.0f), 0});
   return assets;
 }
 

@@ -31,6 +31,7 @@ struct Primvar {
 };
 using Point3 = Primvar<3>;
 using Point2 = Primvar<2>;
+using Scalar = Primvar<1>;
 
 Sdc::SchemeType scheme_type(SubdivisionScheme scheme) {
   return scheme == SubdivisionScheme::Loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK;
@@ -53,6 +54,12 @@ std::unique_ptr<Far::TopologyRefiner> make_refiner(const PolygonMesh& mesh, Subd
     desc.numFVarChannels = 1;
     desc.fvarChannels = &channel;
   }
+  const std::vector<float> sharpness(mesh.crease_edges.size() / 2, Sdc::Crease::SHARPNESS_INFINITE);
+  if (!sharpness.empty()) {
+    desc.numCreases = int(sharpness.size());
+    desc.creaseVertexIndexPairs = mesh.crease_edges.data();
+    desc.creaseWeights = sharpness.data();
+  }
   Sdc::Options options;
   options.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
   // Linear UVs everywhere: each base face keeps its UV chart exactly (tile counts stay whole).
@@ -71,7 +78,13 @@ PolygonMesh polygon_mesh_from(const TriangleMesh& mesh, const Topology& topology
   PolygonMesh poly;
   poly.positions = topology.welded_positions;
   const bool uvs = mesh.uvs.size() == mesh.vertex_count() && !mesh.uvs.empty();
+  const bool normals = mesh.normals.size() == mesh.vertex_count();
   if (uvs) poly.uvs = mesh.uvs;
+  // Per welded edge (low, high), the normals the triangles on it carry at its two ends.
+  struct EdgeSide {
+    glm::vec3 at_low, at_high;
+  };
+  std::map<std::pair<int, int>, std::vector<EdgeSide>> edge_sides;
   for (std::size_t f = 0; f + 2 < mesh.indices.size(); f += 3) {
     const std::uint32_t* w = &topology.triangles[f];
     if (w[0] == w[1] || w[1] == w[2] || w[2] == w[0]) continue;
@@ -79,7 +92,32 @@ PolygonMesh polygon_mesh_from(const TriangleMesh& mesh, const Topology& topology
     for (int j = 0; j < 3; ++j) {
       poly.face_vertices.push_back(int(w[j]));
       if (uvs) poly.face_uvs.push_back(int(mesh.indices[f + j]));
+      if (!normals) continue;
+      const int k = (j + 1) % 3;
+      const glm::vec3 na = mesh.normals[mesh.indices[f + j]], nb = mesh.normals[mesh.indices[f + k]];
+      if (w[j] < w[k])
+        edge_sides[{int(w[j]), int(w[k])}].push_back({na, nb});
+      else
+        edge_sides[{int(w[k]), int(w[j])}].push_back({nb, na});
     }
+  }
+  // A hard edge: the two sides disagree on the normal at either end (by more than ~2.5 degrees).
+  for (const auto& [edge, sides] : edge_sides) {
+    if (sides.size() != 2) continue;
+    if (glm::dot(sides[0].at_low, sides[1].at_low) < 0.999f || glm::dot(sides[0].at_high, sides[1].at_high) < 0.999f) {
+      poly.crease_edges.push_back(edge.first);
+      poly.crease_edges.push_back(edge.second);
+    }
+  }
+  if (mesh.tile_scales.size() == mesh.vertex_count()) {
+    std::vector<double> sum(poly.positions.size(), 0.0);
+    std::vector<int> count(poly.positions.size(), 0);
+    for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
+      sum[topology.welded_index[i]] += mesh.tile_scales[i];
+      ++count[topology.welded_index[i]];
+    }
+    poly.vertex_scalars.resize(poly.positions.size());
+    for (std::size_t v = 0; v < sum.size(); ++v) poly.vertex_scalars[v] = count[v] ? float(sum[v] / count[v]) : 0.0f;
   }
   return poly;
 }
@@ -99,12 +137,22 @@ TriangleMesh subdivide(const PolygonMesh& mesh, SubdivisionScheme scheme, int le
   for (std::size_t i = 0; uvs && i < mesh.uvs.size(); ++i)
     for (int k = 0; k < 2; ++k) uv_values[i].v[k] = mesh.uvs[i][k];
 
+  const bool scalars = mesh.vertex_scalars.size() == mesh.positions.size() && !mesh.vertex_scalars.empty();
+  std::vector<Scalar> scalar_values(scalars ? std::size_t(refiner->GetNumVerticesTotal()) : 0);
+  for (std::size_t i = 0; scalars && i < mesh.vertex_scalars.size(); ++i) scalar_values[i].v[0] = mesh.vertex_scalars[i];
+
   Far::PrimvarRefiner primvar(*refiner);
   Point3* src = points.data();
   Point2* src_uv = uv_values.data();
+  Scalar* src_scalar = scalar_values.data();
   for (int l = 1; l <= level; ++l) {
     Point3* dst = src + refiner->GetLevel(l - 1).GetNumVertices();
     primvar.Interpolate(l, src, dst);
+    if (scalars) {
+      Scalar* dst_scalar = src_scalar + refiner->GetLevel(l - 1).GetNumVertices();
+      primvar.Interpolate(l, src_scalar, dst_scalar);
+      src_scalar = dst_scalar;
+    }
     src = dst;
     if (uvs) {
       Point2* dst_uv = src_uv + refiner->GetLevel(l - 1).GetNumFVarValues(0);
@@ -129,6 +177,7 @@ TriangleMesh subdivide(const PolygonMesh& mesh, SubdivisionScheme scheme, int le
     const glm::dvec3 n = glm::cross(to_dvec3(tan1[std::size_t(v)]), to_dvec3(tan2[std::size_t(v)]));
     out.normals.push_back(glm::vec3(glm::length(n) > 0.0 ? glm::normalize(n) : glm::dvec3(0)));
     if (uvs) out.uvs.push_back(glm::vec2(src_uv[fv].v[0], src_uv[fv].v[1]));
+    if (scalars) out.tile_scales.push_back(float(src_scalar[v].v[0]));
     return index;
   };
   for (int f = 0; f < last.GetNumFaces(); ++f) {

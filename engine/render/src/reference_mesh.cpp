@@ -47,7 +47,9 @@ geometry::TriangleMesh displaced_reference(const geometry::TriangleMesh& base, c
   mesh.name = base.name + " (reference, level " + std::to_string(level) + ")";
   if (mesh.uvs.size() != mesh.vertex_count() || mesh.normals.size() != mesh.vertex_count())
     throw Error(ErrorId::MeshInvalid, base.name, "the refined mesh lacks UVs or normals", "a mesh with UVs and normals");
-  geometry::compute_tile_scales(mesh);
+  // The tile scale comes through the refinement from the base mesh (continuous, the s the vdm
+  // mode interpolates); computed afresh only for a base mesh without one.
+  if (mesh.tile_scales.size() != mesh.vertex_count()) geometry::compute_tile_scales(mesh);
   const geometry::Topology topology = geometry::weld(mesh);
 
   // Displacement per welded vertex: the mean over its split copies of delta(uv) s along the

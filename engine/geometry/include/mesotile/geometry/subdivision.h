@@ -20,12 +20,18 @@ struct PolygonMesh {
   std::vector<int> face_vertices;  // position indices, counter-clockwise seen from outside
   std::vector<glm::vec2> uvs;      // face-varying values; may be empty
   std::vector<int> face_uvs;       // uv index per face corner, laid out as face_vertices
+  // Infinitely sharp creases, as pairs of position indices: hard edges, where the triangles on
+  // either side carry different normals, so that flat faces stay flat (a cube stays a cube).
+  std::vector<int> crease_edges;
+  // One value per position refined with the vertex rule (the tile scale); may be empty.
+  std::vector<float> vertex_scalars;
 };
 
 enum class SubdivisionScheme { Loop, CatmullClark };
 
 // The welded surface of a triangle mesh: positions welded (topology.welded_positions), UVs kept
-// per corner as face-varying values.
+// per corner as face-varying values, hard edges as creases, tile scales (when the mesh has them)
+// as vertex scalars.
 PolygonMesh polygon_mesh_from(const TriangleMesh& mesh, const Topology& topology);
 
 // Uniform refinement to `level` (Loop wants triangles, Catmull-Clark any polygons). Vertices are

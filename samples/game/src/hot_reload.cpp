@@ -1,0 +1,72 @@
+#include "hot_reload.h"
+
+#include <mesotile/core/error.h>
+#include <mesotile/material/bake_material.h>
+
+#include <algorithm>
+
+namespace mesotile::game {
+
+FileStamps::Stamp FileStamps::stamp_of(const fs::path& file) {
+  std::error_code ec;
+  Stamp s;
+  s.time = fs::last_write_time(file, ec);
+  if (ec) return {};
+  s.size = fs::file_size(file, ec);
+  s.exists = !ec;
+  return s;
+}
+
+void FileStamps::watch(std::vector<fs::path> files) {
+  files_ = std::move(files);
+  stamps_.clear();
+  for (const auto& f : files_) stamps_.push_back(stamp_of(f));
+}
+
+bool FileStamps::changed() {
+  bool any = false;
+  for (std::size_t i = 0; i < files_.size(); ++i) {
+    const Stamp now = stamp_of(files_[i]);
+    if (!(now == stamps_[i])) {
+      stamps_[i] = now;
+      any = true;
+    }
+  }
+  return any;
+}
+
+std::vector<fs::path> material_inputs(const material::Material& material) {
+  std::vector<fs::path> files{material.file, material.mesostructure.height_map};
+  if (material.textures.albedo) files.push_back(*material.textures.albedo);
+  if (material.textures.normal_map) files.push_back(*material.textures.normal_map);
+  return files;
+}
+
+MaterialRebake::MaterialRebake(fs::path file, fs::path atlas_dir) : file_(std::move(file)), atlas_dir_(std::move(atlas_dir)) {
+  thread_ = std::thread([this] {
+    try {
+      material::Material m = material::load_material(file_);
+      material::BakeRequest request;
+      request.out_dir = atlas_dir_;
+      request.threads = 0;
+      request.cancel = &cancel_;
+      request.progress = [this](const vdm::BakeProgress& p) {
+        if (p.rays_total > 0) progress_ = float(double(p.rays_done) / double(p.rays_total));
+      };
+      const material::BakeOutcome outcome = material::bake_material(m, request);
+      cache_hit_ = outcome.cache_hit;
+      material_ = std::move(m);
+    } catch (const std::exception& e) {
+      error_ = e.what();
+    }
+    progress_ = 1.0f;
+    done_ = true;
+  });
+}
+
+MaterialRebake::~MaterialRebake() {
+  cancel_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+}  // namespace mesotile::game

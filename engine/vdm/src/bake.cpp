@@ -115,6 +115,7 @@ struct Trajectory {
   double theta = 0, c = 0;
   bool guaranteed_hit = true;
   std::vector<double> t, s, depth;
+  std::vector<float> s_f, depth_f;  // float copies for the coarse march (the crossing is refined in double)
   // reach[k]: the last sample within SkipGrid::kReachPixels of arc travel from sample k.
   std::vector<std::uint32_t> reach;
   std::size_t apex = 0;  // the deepest sample (depth rises to it, then falls: convex rays)
@@ -133,6 +134,11 @@ struct SkipGrid {
   static constexpr double kReachPixels = kCell - 1.5;
   int width = 0, height = 0, gw = 0, gh = 0;
   std::vector<double> min_delta;  // depth * (1 - max H) over the 3x3 cells
+  std::vector<float> min_delta_f;  // the same, rounded down to float (stays conservative)
+  // Largest |delta(i+1, j) - delta(i, j)| and |delta(i, j+1) - delta(i, j)| (per pixel) over the 3x3
+  // cells: the bilinear field's slope bounds there (a bilinear derivative is a convex
+  // combination of neighbour differences), valid for every point within kReachPixels.
+  std::vector<float> slope_x, slope_y;
   SkipGrid(const HeightField& f, double depth) : width(f.width()), height(f.height()) {
     gw = (width + kCell - 1) / kCell;
     gh = (height + kCell - 1) / kCell;
@@ -150,12 +156,75 @@ struct SkipGrid {
           for (int di = -1; di <= 1; ++di) h = std::max(h, cell[std::size_t((cj + dj + gh) % gh) * gw + (ci + di + gw) % gw]);
         min_delta[std::size_t(cj) * gw + ci] = depth * (1.0 - h);
       }
+    std::vector<float> cx(cell.size(), 0.0f), cy(cell.size(), 0.0f);
+    for (int j = 0; j < height; ++j)
+      for (int i = 0; i < width; ++i) {
+        const std::size_t c = std::size_t(j / kCell) * gw + i / kCell;
+        cx[c] = std::max(cx[c], float(depth * std::abs(double(f.at(i + 1, j)) - f.at(i, j))));
+        cy[c] = std::max(cy[c], float(depth * std::abs(double(f.at(i, j + 1)) - f.at(i, j))));
+        // the pair reaching into this cell from the left / above
+        const std::size_t cl = std::size_t(j / kCell) * gw + ((i + 1) % width) / kCell;
+        const std::size_t cu = std::size_t(((j + 1) % height) / kCell) * gw + i / kCell;
+        cx[cl] = std::max(cx[cl], float(depth * std::abs(double(f.at(i + 1, j)) - f.at(i, j))));
+        cy[cu] = std::max(cy[cu], float(depth * std::abs(double(f.at(i, j + 1)) - f.at(i, j))));
+      }
+    slope_x.assign(cell.size(), 0.0f);
+    slope_y.assign(cell.size(), 0.0f);
+    for (int cj = 0; cj < gh; ++cj)
+      for (int ci = 0; ci < gw; ++ci)
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            const std::size_t src = std::size_t((cj + dj + gh) % gh) * gw + (ci + di + gw) % gw, dst = std::size_t(cj) * gw + ci;
+            slope_x[dst] = std::max(slope_x[dst], cx[src] * 1.0001f + 1e-9f);
+            slope_y[dst] = std::max(slope_y[dst], cy[src] * 1.0001f + 1e-9f);
+          }
+    min_delta_f.resize(min_delta.size());
+    for (std::size_t k = 0; k < min_delta.size(); ++k)
+      min_delta_f[k] = std::nextafter(float(min_delta[k]), -1.0f);
+  }
+  // The same cell from pixel coordinates p = x * width - 0.5 (DeltaField's convention).
+  std::size_t cell_at_pixel(float px, float py) const {
+    const float qx = px + 0.5f, qy = py + 0.5f;
+    const int i = int(qx) - (qx < 0.0f), j = int(qy) - (qy < 0.0f);
+    const int wi = ((i % width) + width) % width, wj = ((j % height) + height) % height;
+    return std::size_t(std::min(gh - 1, wj / kCell)) * gw + std::min(gw - 1, wi / kCell);
   }
   double at(double x, double y) const {
     const double px = x * width, py = y * width;  // pixel units
     double wx = px - width * std::floor(px / width), wy = py - height * std::floor(py / height);
     const int ci = std::min(gw - 1, int(wx) / kCell), cj = std::min(gh - 1, int(wy) / kCell);
     return min_delta[std::size_t(cj) * gw + ci];
+  }
+};
+
+// The coarse march's view of the height field (the profile showed HeightField::sample, in double
+// with a floating modulo per call, at 63% of the bake): delta = depth (1 - H) in float, with one
+// wrapped column and row appended so the second texel of a bilinear sample never wraps, and
+// power-of-two masks instead of a modulo where the map allows. Coordinates are in pixels
+// (p = x * width - 0.5, the HeightField::sample convention).
+struct DeltaField {
+  int w = 0, h = 0, stride = 0;
+  bool pow2 = false;
+  std::vector<float> v;
+  DeltaField(const HeightField& f, double depth) : w(f.width()), h(f.height()), stride(f.width() + 1) {
+    pow2 = (w & (w - 1)) == 0 && (h & (h - 1)) == 0;
+    v.resize(std::size_t(stride) * (h + 1));
+    for (int j = 0; j <= h; ++j)
+      for (int i = 0; i <= w; ++i) v[std::size_t(j) * stride + i] = float(depth * (1.0 - double(f.at(i, j))));
+  }
+  int wrap_x(int i) const { return pow2 ? (i & (w - 1)) : ((i % w) + w) % w; }
+  int wrap_y(int j) const { return pow2 ? (j & (h - 1)) : ((j % h) + h) % h; }
+  float sample(float px, float py) const {
+    // floor without libm: truncation, minus one below zero (at a negative whole number this picks
+    // the texel to the left with weight 1, the same value).
+    const int ix = int(px) - (px < 0.0f), iy = int(py) - (py < 0.0f);
+    const float ax = px - float(ix), ay = py - float(iy);
+    const int i = wrap_x(ix), j = wrap_y(iy);
+    const float* r0 = v.data() + std::size_t(j) * stride + i;
+    const float* r1 = r0 + stride;
+    const float top = r0[0] + ax * (r0[1] - r0[0]);
+    const float bottom = r1[0] + ax * (r1[1] - r1[0]);
+    return top + ay * (bottom - top);
   }
 };
 
@@ -193,6 +262,8 @@ Trajectory make_trajectory(double theta, double c, double m, double step_s, doub
     t = t + dt >= extent.t_end || tr.t.size() > (std::size_t(1) << 22) ? extent.t_end : t + dt;
   }
   const std::size_t n = tr.t.size();
+  tr.s_f.assign(tr.s.begin(), tr.s.end());
+  tr.depth_f.assign(tr.depth.begin(), tr.depth.end());
   tr.apex = std::size_t(std::max_element(tr.depth.begin(), tr.depth.end()) - tr.depth.begin());
   tr.reach.resize(n);
   const double reach = SkipGrid::kReachPixels * pixel;
@@ -206,18 +277,31 @@ Trajectory make_trajectory(double theta, double c, double m, double step_s, doub
   return tr;
 }
 
-RayResult march_trajectory(const Trajectory& tr, const HeightField& field, const SkipGrid& skip, double depth, double x,
-                           double y, double cphi, double sphi) {
+RayResult march_trajectory(const Trajectory& tr, const HeightField& field, const DeltaField& delta, const SkipGrid& skip,
+                           double depth, double x, double y, double cphi, double sphi) {
   const std::size_t n = tr.t.size();
   const RayFunction fn{field, depth, x, y, tr.theta, cphi, sphi, tr.c};
+  // The crossing test in double at sample k (the old marcher's value, bit for bit).
+  auto exact = [&](std::size_t k) {
+    const double f = tr.depth[k] - depth_below(field, depth, x + tr.s[k] * cphi, y + tr.s[k] * sphi);
+    return k + 1 == n && tr.guaranteed_hit ? std::max(f, 0.0) : f;
+  };
+  const float x0 = float(x * field.width() - 0.5), y0 = float(y * field.width() - 0.5);
+  const float cx = float(cphi * field.width()), cy = float(sphi * field.width());
+  const float* s_f = tr.s_f.data();
+  const float* depth_f = tr.depth_f.data();
+  const float ax = std::abs(cx), ay = std::abs(cy);  // |d pixel / d arc| along x and y
+  const float margin = 1e-3f * float(depth);            // float error of the coarse test, with room
+  std::size_t cell = 0;
   double f_prev = 0.0;
   bool have_prev = false;
   std::size_t next_check = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double s = tr.s[k];
+    const float px = x0 + s_f[k] * cx, py = y0 + s_f[k] * cy;
     if (k >= next_check && k + 1 < n) {
       const std::size_t j = tr.reach[k];
-      if (j > k && tr.max_depth(k, j) < skip.at(x + s * cphi, y + s * sphi)) {
+      cell = skip.cell_at_pixel(px, py);
+      if (j > k && tr.max_depth(k, j) < skip.min_delta_f[cell]) {
         k = j;  // samples k .. j cannot hit; continue after j
         have_prev = false;
         next_check = j + 1;
@@ -225,11 +309,27 @@ RayResult march_trajectory(const Trajectory& tr, const HeightField& field, const
       }
       next_check = j;  // deep enough to possibly hit: march sample by sample up to j, then check again
     }
-    double f = tr.depth[k] - depth_below(field, depth, x + s * cphi, y + s * sphi);
-    if (k + 1 == n && tr.guaranteed_hit) f = std::max(f, 0.0);
+    // Coarse test in float with a margin; a candidate is confirmed in double, so the bracket is
+    // the one the double marcher finds.
+    const float fc = depth_f[k] - delta.sample(px, py);
+    if (fc < -margin && !(k + 1 == n && tr.guaranteed_hit)) {
+      // Lipschitz skip (exact): up to reach[k], delta changes by at most `slope` per tile of arc,
+      // so f(j) <= f(k) + (depth(j) - depth(k)) + slope (s(j) - s(k)): every following sample
+      // where that bound stays below zero is above the surface without sampling the field.
+      if (k >= next_check) cell = skip.cell_at_pixel(px, py);
+      const float slope = ax * skip.slope_x[cell] + ay * skip.slope_y[cell];
+      const float gap = -fc - margin;
+      const std::size_t limit = std::min<std::size_t>(tr.reach[k], next_check > k ? next_check : tr.reach[k]);
+      std::size_t j = k;
+      while (j < limit && depth_f[j + 1] - depth_f[k] + slope * (s_f[j + 1] - s_f[k]) < gap) ++j;
+      k = j;
+      have_prev = false;
+      continue;
+    }
+    const double f = exact(k);
     if (f >= 0.0) {
       if (k == 0) return {0.0, true};
-      if (!have_prev) f_prev = std::min(fn(tr.t[k - 1]), -1e-300);
+      if (!have_prev) f_prev = std::min(exact(k - 1), -1e-300);
       double a = tr.t[k - 1], fa = f_prev, b = tr.t[k], fb = f;
       double t = b;
       int side = 0;
@@ -306,6 +406,7 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
   const double pixel = 1.0 / field.width();
   const double step_s = p.march_step * pixel;
   const SkipGrid skip(field, p.depth);
+  const DeltaField delta(field, p.depth);
   const double step_depth = std::max(m, 1e-9) / 4.0;
   std::vector<Trajectory> rays;  // [c][theta]
   std::vector<ThetaMaxGrid> grids(std::size_t(dims.n_c));
@@ -346,7 +447,7 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
           int last_hit = -1, first_miss = dims.n_theta;
           for (int ti = 0; ti < dims.n_theta; ++ti) {
             const Trajectory& tr = rays[std::size_t(ci) * dims.n_theta + ti];
-            const RayResult r = march_trajectory(tr, field, skip, p.depth, tx, ty, cphi, sphi);
+            const RayResult r = march_trajectory(tr, field, delta, skip, p.depth, tx, ty, cphi, sphi);
             const std::size_t i = table.index(x, y, ti, pi, ci);
             table.distance[i] = float(r.distance);
             table.coverage[i] = r.hit ? 1 : 0;
@@ -363,7 +464,7 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
             hi = std::clamp(int(std::ceil((table.theta[std::size_t(first_miss)] - grid.theta_lo) / span * ThetaMaxGrid::kFine)), lo + 1, ThetaMaxGrid::kFine);
           while (hi - lo > 1) {
             const int mid = (lo + hi) / 2;
-            const RayResult r = march_trajectory(grid.rays[std::size_t(mid)], field, skip, p.depth, tx, ty, cphi, sphi);
+            const RayResult r = march_trajectory(grid.rays[std::size_t(mid)], field, delta, skip, p.depth, tx, ty, cphi, sphi);
             (r.hit ? lo : hi) = mid;
           }
           const double theta_hit = grid.angle(lo);

@@ -14,7 +14,11 @@
 
 namespace mesotile::vdm {
 
-CompressedTable compress_table(const ViewDependentTable& table, int rank) {
+namespace {
+
+// The SVD of A diag(w): E_k = V_k / w, W = A diag(w) V = A diag(w^2) E. With w = 1 this is the
+// plain factorisation of DESIGN 4.
+CompressedTable factorise(const ViewDependentTable& table, int rank, const Eigen::VectorXd& w) {
   const std::size_t rows = table.dims.rows(), cols = table.dims.columns();
   MESOTILE_ASSERT(rank >= 0 && std::size_t(rank) <= cols, "compression rank must be in [0, columns]");
   MESOTILE_ASSERT(table.distance.size() == rows * cols, "table size");
@@ -28,6 +32,7 @@ CompressedTable compress_table(const ViewDependentTable& table, int rank) {
     gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
   }
   gram = gram.selfadjointView<Eigen::Lower>();
+  gram = w.asDiagonal() * gram * w.asDiagonal();  // (A diag(w))^T (A diag(w))
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
   const Eigen::VectorXd values = eigen.eigenvalues();  // ascending
   Eigen::MatrixXd E(Eigen::Index(cols), rank);
@@ -43,17 +48,52 @@ CompressedTable compress_table(const ViewDependentTable& table, int rank) {
     if (v(arg) < 0) v = -v;  // a fixed sign, so the same table always gives the same bytes
     E.col(k) = v;
   }
+  // W = A diag(w) V; E_k = V_k / w (the components the renderer multiplies by).
+  const Eigen::MatrixXd projector = w.asDiagonal() * E;
   out.components.resize(std::size_t(rank) * cols);
   for (int k = 0; k < rank; ++k)
-    for (std::size_t c = 0; c < cols; ++c) out.components[std::size_t(k) * cols + c] = float(E(Eigen::Index(c), k));
+    for (std::size_t c = 0; c < cols; ++c)
+      out.components[std::size_t(k) * cols + c] = float(E(Eigen::Index(c), k) / w(Eigen::Index(c)));
   out.weights.resize(std::size_t(rank) * rows);
   for (Eigen::Index r0 = 0; r0 < Eigen::Index(rows); r0 += kBlock) {
     const Eigen::Index n = std::min(kBlock, Eigen::Index(rows) - r0);
-    const Eigen::MatrixXd W = A.middleRows(r0, n).cast<double>() * E;
+    const Eigen::MatrixXd W = A.middleRows(r0, n).cast<double>() * projector;
     for (int k = 0; k < rank; ++k)
       for (Eigen::Index r = 0; r < n; ++r) out.weights[std::size_t(k) * rows + std::size_t(r0 + r)] = float(W(r, k));
   }
   return out;
+}
+
+}  // namespace
+
+CompressedTable compress_table(const ViewDependentTable& table, int rank) {
+  return factorise(table, rank, Eigen::VectorXd::Ones(Eigen::Index(table.dims.columns())));
+}
+
+CompressedTable compress_table(const ViewDependentTable& table, const CompressionOptions& options) {
+  const TableDimensions& d = table.dims;
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(Eigen::Index(d.columns()));
+  if (options.weighting == ColumnWeighting::CosTheta)
+    for (int c = 0; c < d.n_c; ++c)
+      for (int t = 0; t < d.n_theta; ++t) w(Eigen::Index(table.column(t, c))) = std::cos(table.theta[std::size_t(t)]);
+  CompressedTable out = factorise(table, std::min(options.rank, int(d.columns())), w);
+  if (options.half_weights) {
+    for (float& v : out.weights) v = round_to_half(v);
+    out.weight_bytes = 2;
+  }
+  return out;
+}
+
+float round_to_half(float value) {
+  // IEEE 754 binary16: 1 sign, 5 exponent, 10 mantissa bits; round to nearest even.
+  if (!std::isfinite(value)) return value;
+  const float magnitude = std::abs(value);
+  if (magnitude >= 65520.0f) return std::copysign(INFINITY, value);
+  int exponent = 0;
+  std::frexp(magnitude, &exponent);          // magnitude = m 2^e, m in [0.5, 1)
+  exponent = std::max(exponent, -13);        // subnormal halves below 2^-14 keep a fixed quantum
+  const float quantum = std::ldexp(1.0f, exponent - 11);  // 10 mantissa bits after the leading one
+  return std::copysign(std::nearbyint(magnitude / quantum) * quantum, value);
 }
 
 std::uint64_t raw_atlas_bytes(const TableDimensions& d) {
@@ -66,7 +106,7 @@ CompressionReport measure_compression(const ViewDependentTable& table, const Com
   rep.rank = compressed.rank;
   rep.raw_bytes = raw_atlas_bytes(d);
   rep.theta_max_bytes = std::uint64_t(d.n_c) * MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi) * MT_ATLAS_PATCH_HEIGHT(d.ny) * 2;
-  rep.compressed_bytes = std::uint64_t(compressed.rank) * MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi) * MT_ATLAS_PATCH_HEIGHT(d.ny) * 4 +
+  rep.compressed_bytes = std::uint64_t(compressed.rank) * MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi) * MT_ATLAS_PATCH_HEIGHT(d.ny) * std::uint64_t(compressed.weight_bytes) +
                          std::uint64_t(compressed.rank) * compressed.columns * 4;
   double sum2 = 0, worst = 0;
   for (std::size_t c = 0; c < compressed.columns; ++c)

@@ -1,0 +1,109 @@
+// The fast paths of issue 8 against their references: the production bake (float coarse march,
+// Lipschitz skipping) against march_reference, and the cos(theta)-weighted compression.
+#include "test_fields.h"
+
+#include <mesotile/vdm/bake.h>
+#include <mesotile/vdm/compression.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace mesotile::vdm;
+
+namespace {
+// A rough field: sharp box edges plus fine waves, so Lipschitz steps are short in places and
+// long in others.
+HeightField rough_field(int n) {
+  std::vector<float> v(std::size_t(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const bool box = (i / (n / 4) + j / (n / 4)) % 2 == 0;
+      v[std::size_t(j) * n + i] = float((box ? 0.8 : 0.2) + 0.15 * std::sin(0.9 * i) * std::cos(1.3 * j));
+    }
+  return HeightField(n, n, std::move(v));
+}
+}  // namespace
+
+TEST(FastBake, MatchesTheReferenceMarcherOnARoughField) {
+  const HeightField field = rough_field(64);
+  BakeParameters p;
+  p.texels = 16;
+  p.polar_angles = 8;
+  p.azimuths = 8;
+  p.curvatures = 3;
+  p.depth = 0.06;
+  const ViewDependentTable t = bake_table(field, p, test::threads(2));
+  const double pixel = 1.0 / field.width();
+  std::size_t n = 0, close = 0, coverage_differs = 0, within_step = 0;
+  for (int ci = 0; ci < t.dims.n_c; ++ci)
+    for (int ti = 0; ti < t.dims.n_theta; ++ti)
+      for (int pi = 0; pi < t.dims.n_phi; ++pi)
+        for (int y = 0; y < t.dims.ny; y += 3)
+          for (int x = 0; x < t.dims.nx; x += 3) {
+            const std::size_t i = t.index(x, y, ti, pi, ci);
+            const RayResult r = march_reference(field, p.depth, t.texel_x(x), t.texel_y(y), t.theta[ti], t.phi[pi],
+                                                t.curvature[ci], pixel * 0.05);
+            if ((t.coverage[i] == 1) != r.hit) {
+              ++coverage_differs;  // a grazing ray touching a crest between two samples
+              continue;
+            }
+            if (!r.hit) continue;
+            ++n;
+            const double err = std::abs(t.distance[i] - r.distance);
+            if (err < 1e-6) ++close;
+            // Half a pixel of travel per step: an edge is stepped over by at most that much; a
+            // crest thinner than a step can be stepped over entirely (rare, counted).
+            if (err < 0.5 * pixel / std::max(std::sin(t.theta[ti]), 0.05) + 1e-6) ++within_step;
+          }
+  EXPECT_GT(double(close) / double(n), 0.95);
+  EXPECT_GT(double(within_step) / double(n), 0.99);
+  EXPECT_LT(double(coverage_differs) / double(n), 0.005);
+}
+
+TEST(Compression, CosThetaWeightingBoundsTheHitDepthErrorAndKeepsTheStructure) {
+  BakeParameters p;
+  p.texels = 16;
+  p.polar_angles = 8;
+  p.azimuths = 8;
+  p.curvatures = 3;
+  p.depth = 0.08;
+  const ViewDependentTable t = bake_table(test::wavy_field(32, 32), p, test::threads(2));
+  auto hit_depth_rms = [&](const CompressedTable& c) {
+    double sum2 = 0;
+    for (std::size_t col = 0; col < c.columns; ++col) {
+      const double ct = std::cos(t.theta[col % std::size_t(t.dims.n_theta)]);
+      for (std::size_t r = 0; r < c.rows; ++r) {
+        const double e = (double(c.reconstruct(r, col)) - t.distance[col * c.rows + r]) * ct;
+        sum2 += e * e;
+      }
+    }
+    return std::sqrt(sum2 / double(c.rows * c.columns));
+  };
+  CompressionOptions weighted;
+  weighted.rank = 4;
+  weighted.half_weights = false;
+  const CompressedTable w = compress_table(t, weighted);
+  const CompressedTable plain = compress_table(t, 4);
+  EXPECT_LT(hit_depth_rms(w), hit_depth_rms(plain));  // the weighted SVD is optimal for d cos(theta)
+  // Full rank is exact either way: d = sum_k W_k E_k still holds with E_k = V_k / cos(theta).
+  weighted.rank = int(t.dims.columns());
+  EXPECT_LT(measure_compression(t, compress_table(t, weighted)).max_fraction, 1e-4);
+  // Half weights halve W's bytes and add little error.
+  weighted.rank = 6;
+  const CompressionReport f32 = measure_compression(t, compress_table(t, weighted));
+  weighted.half_weights = true;
+  const CompressionReport f16 = measure_compression(t, compress_table(t, weighted));
+  EXPECT_LT(f16.compressed_bytes, f32.compressed_bytes);
+  EXPECT_NEAR(f16.rms_fraction, f32.rms_fraction, 2e-3);
+}
+
+TEST(Compression, RoundToHalfIsIeeeBinary16) {
+  EXPECT_EQ(round_to_half(1.0f), 1.0f);
+  EXPECT_EQ(round_to_half(1.0f + 1.0f / 4096), 1.0f);           // below half a quantum (2^-10)
+  EXPECT_EQ(round_to_half(1.0f + 3.0f / 2048), 1.0f + 1.0f / 512);  // 1.5 quanta: to even (2)
+  EXPECT_EQ(round_to_half(-2049.0f), -2048.0f);                   // quantum 2 above 2048, ties to even
+  EXPECT_EQ(round_to_half(65504.0f), 65504.0f);
+  EXPECT_TRUE(std::isinf(round_to_half(1e6f)));
+  EXPECT_EQ(round_to_half(std::ldexp(1.0f, -24)), std::ldexp(1.0f, -24));  // smallest subnormal
+}

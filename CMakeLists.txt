@@ -17,6 +17,9 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 
 option(MESOTILE_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(MESOTILE_BUILD_TESTS "Build the tests" ON)
+# Sample and test folders to leave out of this build (a list, e.g. "game;fuzz"), for building
+# only part of the tree.
+set(MESOTILE_EXCLUDE "" CACHE STRING "sample / test folders not to build")
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(MesotileDependencies)

@@ -1,5 +1,5 @@
-foreach(sample capture compare bake game bench assets)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sample}/CMakeLists.txt)
+foreach(sample capture compare fidelity bake game bench assets)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sample}/CMakeLists.txt AND NOT sample IN_LIST MESOTILE_EXCLUDE)
     add_subdirectory(${sample})
   endif()
 endforeach()

@@ -1,4 +1,5 @@
 #include <mesotile/core/log.h>
+#include <mesotile/core/paths.h>
 #include <mesotile/geometry/surface.h>
 #include <mesotile/material/material.h>
 #include <mesotile/render/capture.h>
@@ -26,6 +27,27 @@ Shot shoot(SceneRenderer& renderer, const FidelityCase& c, const scene::Camera& 
 }
 
 }  // namespace
+
+std::vector<FidelityCase> default_fidelity_cases() {
+  const struct {
+    const char* material;
+    const char* mesh;
+  } pairs[] = {{"bricks", "uv_sphere"}, {"weave", "torus"}, {"rivets", "rounded_box"}, {"pebbles", "genus2"},
+               {"bricks", "torus_knot"}, {"rivets", "capsule"}};
+  std::vector<FidelityCase> cases;
+  for (const auto& p : pairs)
+    for (const bool grazing : {false, true}) {
+      FidelityCase c;
+      c.name = std::string(p.material) + "-" + p.mesh + (grazing ? "-grazing" : "-front");
+      c.gltf = paths::asset_dir() / "meshes" / (std::string(p.mesh) + ".glb");
+      c.material = paths::material_dir() / (std::string(p.material) + ".toml");
+      c.azimuth = grazing ? 75.0f : 30.0f;
+      c.elevation = grazing ? 3.0f : 25.0f;
+      c.distance = grazing ? 2.2f : 2.4f;
+      cases.push_back(c);
+    }
+  return cases;
+}
 
 FidelityResult run_fidelity_case(const FidelityCase& c, const fs::path& atlas_dir, bool measure_convergence) {
   scene::Scene loaded = scene::load_gltf(c.gltf);

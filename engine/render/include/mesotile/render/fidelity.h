@@ -29,6 +29,10 @@ struct FidelityResult {
   double reference_convergence = 0;  // mean colour change from one more refinement level (0 if not measured)
 };
 
+// The shipped cases: each material on a generated closed mesh, at a front view and at a grazing
+// view where silhouettes matter (the project's own assets only, so a fresh clone runs them).
+std::vector<FidelityCase> default_fidelity_cases();
+
 // Renders and measures one case (needs a current GL context). `atlas_dir` is the bake cache.
 FidelityResult run_fidelity_case(const FidelityCase& fidelity_case, const fs::path& atlas_dir,
                                  bool measure_convergence = false);

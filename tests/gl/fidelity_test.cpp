@@ -1,0 +1,56 @@
+// The fidelity cases of issue 5 as tests: vdm, pom-32 and normal mapping against the
+// true-displacement reference (render/fidelity.h), at the size mesotile-fidelity uses for
+// docs/FIDELITY.md (320x240, 4x MSAA), so the measured values there are the ones checked here.
+//
+// Required on every case: vdm's silhouette-mask IoU beats pom's and normal mapping's, and its
+// colour error beats normal mapping's. Each case's thresholds are its measured values (llvmpipe,
+// Mesa 22.3) plus a margin of 0.002 IoU and 0.4 colour levels (8-bit sRGB), which absorbs
+// rasterisation differences between LLVM versions; a regression beyond that fails.
+#include "gl_test.h"
+
+#include <mesotile/core/paths.h>
+#include <mesotile/render/fidelity.h>
+
+using namespace mesotile;
+
+namespace {
+
+struct Measured {
+  const char* name;
+  double iou, color;  // vdm's, as measured
+};
+
+// mesotile-fidelity on this machine (docs/FIDELITY.md).
+constexpr Measured kMeasured[] = {
+    {"bricks-uv_sphere-front", 0.9906, 10.56},  {"bricks-uv_sphere-grazing", 0.9878, 9.14},
+    {"weave-torus-front", 0.9922, 11.32},       {"weave-torus-grazing", 0.9910, 9.38},
+    {"rivets-rounded_box-front", 0.9878, 5.99}, {"rivets-rounded_box-grazing", 0.9807, 5.12},
+    {"pebbles-genus2-front", 0.9934, 13.16},    {"pebbles-genus2-grazing", 0.9880, 11.44},
+    {"bricks-torus_knot-front", 0.9818, 11.26}, {"bricks-torus_knot-grazing", 0.9859, 9.94},
+    {"rivets-capsule-front", 0.9718, 6.97},     {"rivets-capsule-grazing", 0.9743, 6.61},
+};
+
+class FidelityTest : public test::GLTest, public ::testing::WithParamInterface<render::FidelityCase> {};
+
+}  // namespace
+
+TEST_P(FidelityTest, VdmIsCloserToRealGeometryThanPomAndNormalMapping) {
+  const render::FidelityCase& c = GetParam();
+  const auto r = render::run_fidelity_case(c, paths::atlas_dir());
+  const auto* measured = std::find_if(std::begin(kMeasured), std::end(kMeasured), [&](const Measured& m) { return c.name == m.name; });
+  ASSERT_NE(measured, std::end(kMeasured)) << "no measured values for " << c.name;
+  EXPECT_GT(r.vdm.mask_iou, r.pom.mask_iou) << c.name;
+  EXPECT_GT(r.vdm.mask_iou, r.normal.mask_iou) << c.name;
+  EXPECT_LT(r.vdm.mean_color_error, r.normal.mean_color_error) << c.name;
+  EXPECT_GE(r.vdm.mask_iou, 0.97) << c.name << ": the IoU target";
+  EXPECT_GE(r.vdm.mask_iou, measured->iou - 0.002) << c.name;
+  EXPECT_LE(r.vdm.mean_color_error * 255.0, measured->color + 0.4) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(ShippedCases, FidelityTest, ::testing::ValuesIn(render::default_fidelity_cases()),
+                         [](const auto& info) {
+                           std::string name = info.param.name;
+                           for (char& ch : name)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return name;
+                         });

@@ -7,10 +7,13 @@
 layout(std140, binding = MT_UBO_VDM) uniform ViewDependentTable {
   vec4 u_vdm_dims;      // nx, ny, n_theta, n_phi
   vec4 u_vdm_sampling;  // n_c, theta_end (radians), c_max (tile units), tile aspect
-  vec4 u_vdm_atlas;     // slice width, slice height (texels), max mip level, 0
+  vec4 u_vdm_atlas;     // slice width, slice height (texels), max mip level, compressed: rank
   vec4 u_vdm_options;   // x: silhouettes (0 off, 1 hard, 2 soft), y: curvature on, z: LOD fade distance (m, 0 none), w: fade band (m)
 };
-layout(binding = MT_TEX_VDM) uniform sampler2DArray u_vdm_table;
+layout(binding = MT_TEX_VDM) uniform sampler2DArray u_vdm_table;  // raw: (d, coverage) per c layer; compressed: W layers
+#ifdef MT_VDM_COMPRESSED
+layout(binding = MT_TEX_VDM_AUX) uniform sampler2DArray u_vdm_components;  // E_k(theta, c), 4 per layer
+#endif
 
 // Continuous sample indices (docs/VDM.md gives the spacings; these are their inverses).
 float vdm_theta_index(float theta) {
@@ -42,6 +45,7 @@ struct VdmSample {
   float coverage;  // 1 hit, 0 miss (interpolated)
 };
 
+#ifndef MT_VDM_COMPRESSED
 // d and coverage at tile point `tile` for a ray of polar angle theta, azimuth phi and curvature c
 // (tile units), interpolating bilinearly in (x, y) and linearly in theta, phi (periodic) and c:
 // 8 bilinear fetches. dx, dy: screen derivatives of the unwrapped tile coordinates.
@@ -71,6 +75,49 @@ VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 d
                fc);
   return VdmSample(s.x, s.y);
 }
+#else
+// The compressed table (gpu_vdm_table.h): d = sum_k W_k(x, y, phi) E_k(theta, c). Per layer of
+// 4 channels: W bilinear at the two azimuths (2 fetches), mixed in phi, and E bilinear in
+// (theta, c) (1 fetch): the same interpolation as the raw lookup, since d is linear in W and E.
+// The channels after the rank hold theta_max / (pi/2) of the convex slices: coverage is
+// theta < theta_max, interpolated in c, with no extra fetch. Layers: at most 4 (16 channels).
+VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 dy) {
+  vec2 texel_scale = vec2(u_vdm_dims.x, u_vdm_dims.y / u_vdm_sampling.w);
+  vec2 wrapped = tile / vec2(1.0, u_vdm_sampling.w);
+  vec2 texel = (wrapped - floor(wrapped)) * vec2(u_vdm_dims.x, u_vdm_dims.y);
+  vec2 gx = dx * texel_scale / u_vdm_atlas.xy, gy = dy * texel_scale / u_vdm_atlas.xy;
+  float pj = vdm_phi_index(phi);
+  int p0 = int(floor(pj)) % int(u_vdm_dims.w);
+  int p1 = (p0 + 1) % int(u_vdm_dims.w);
+  float fp = pj - floor(pj);
+  vec2 uv0 = (vec2(MT_ATLAS_COLUMN(0, p0, int(u_vdm_dims.x)), MT_ATLAS_ROW(0, 0, int(u_vdm_dims.y))) + texel) / u_vdm_atlas.xy;
+  vec2 uv1 = (vec2(MT_ATLAS_COLUMN(0, p1, int(u_vdm_dims.x)), MT_ATLAS_ROW(0, 0, int(u_vdm_dims.y))) + texel) / u_vdm_atlas.xy;
+  float ck = vdm_curvature_index(c);
+  vec2 e_uv = (vec2(vdm_theta_index(theta), ck) + 0.5) / vec2(u_vdm_dims.z, u_vdm_sampling.x);
+
+  int rank = int(u_vdm_atlas.w);
+  float n_c = u_vdm_sampling.x;
+  int n_neg = int(floor((n_c - 1.0) / 2.0));
+  int channels = rank + int(n_c) - 1 - n_neg;
+  float d = 0.0;
+  float w[16];
+  for (int layer = 0; layer * 4 < channels; ++layer) {
+    vec4 m = mix(textureGrad(u_vdm_table, vec3(uv0, float(layer)), gx, gy),
+                 textureGrad(u_vdm_table, vec3(uv1, float(layer)), gx, gy), fp);
+    if (layer * 4 < rank) d += dot(m, texture(u_vdm_components, vec3(e_uv, float(layer))));
+    w[layer * 4 + 0] = m.x; w[layer * 4 + 1] = m.y; w[layer * 4 + 2] = m.z; w[layer * 4 + 3] = m.w;
+  }
+  // theta_max of slice j: pi/2 unless convex (j > n_neg); interpolated linearly in c.
+  int c0 = int(floor(ck));
+  int c1 = min(c0 + 1, int(n_c) - 1);
+  float tm0 = c0 > n_neg ? w[rank + c0 - n_neg - 1] : 1.0;
+  float tm1 = c1 > n_neg ? w[rank + c1 - n_neg - 1] : 1.0;
+  float theta_max = mix(tm0, tm1, ck - float(c0)) * 1.5707963;
+  // Coverage from the angle margin, a soft edge half a degree wide (for soft silhouettes).
+  float coverage = clamp(0.5 + (theta_max - theta) / 0.0174533, 0.0, 1.0);
+  return VdmSample(d, coverage);
+}
+#endif
 
 // Normal curvature along tile-space azimuth phi from the tensor (k11, k12, k22) in the (T, B)
 // frame (Euler's formula, DESIGN 2). Tile y runs along -B, so the frame angle is -phi.

@@ -4,7 +4,10 @@
 #include <mesotile/material/material.h>
 #include <mesotile/render/gpu_material.h>
 #include <mesotile/vdm/atlas_file.h>
+#include <mesotile/vdm/compression.h>
 #include <mesotile/vdm/height_field.h>
+
+#include <algorithm>
 
 namespace mesotile::render {
 
@@ -55,12 +58,27 @@ std::unique_ptr<GpuMaterial> GpuMaterial::load(const material::Material& materia
   if (!normal_path.empty())
     gpu->normal_ = Texture::from_image(read_image(normal_path), TextureFormat::RGBA8);
   gpu->table_ = std::make_unique<GpuViewDependentTable>(atlas.table);
+  // The compressed form for vdm-compressed: cos(theta)-weighted SVD (vdm/compression.h) with as many
+  // components as fit in 2 RGBA layers beside theta_max of the convex slices (6 fetches a lookup,
+  // under the raw path's 8). Computed here (a fraction of a second) rather than read from the
+  // file, whose stored SVD is the unweighted one.
+  {
+    const auto& d = atlas.table.dims;
+    const int convex = d.n_c - 1 - (d.n_c - 1) / 2;
+    vdm::CompressionOptions options;
+    options.rank = std::clamp(8 - convex, 1, int(d.columns()));
+    gpu->compressed_table_ = std::make_unique<GpuViewDependentTable>(atlas.table, vdm::compress_table(atlas.table, options));
+  }
   return gpu;
 }
 
 GpuMaterial::~GpuMaterial() = default;
 
-SurfaceMaps GpuMaterial::maps() const { return {albedo_.get(), normal_.get(), height_.get(), table_.get()}; }
+SurfaceMaps GpuMaterial::maps() const {
+  return {albedo_.get(), normal_.get(), height_.get(), table_.get(), compressed_table_.get()};
+}
+
+std::size_t GpuMaterial::compressed_gpu_bytes() const { return compressed_table_->gpu_bytes(); }
 
 std::size_t GpuMaterial::gpu_bytes() const {
   std::size_t total = table_->gpu_bytes() + height_->gpu_bytes();

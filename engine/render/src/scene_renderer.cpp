@@ -21,7 +21,7 @@ std::string RenderMode::name() const {
   return surface_mode_name(surface);
 }
 
-const char* render_mode_names() { return "vdm, normal, pom, pom-N (N steps), reference, coverage, distance, curvature, theta, tile"; }
+const char* render_mode_names() { return "vdm, vdm-compressed, normal, pom, pom-N (N steps), reference, coverage, distance, curvature, theta, tile"; }
 
 std::optional<RenderMode> parse_render_mode(std::string_view name) {
   RenderMode mode;

@@ -7,10 +7,13 @@
 namespace mesotile::render {
 namespace {
 
-std::unique_ptr<ShaderProgram> surface_program(const char* name, const char* fragment, bool caster = false) {
+std::unique_ptr<ShaderProgram> surface_program(const char* name, const char* fragment, bool caster = false,
+                                               bool compressed = false) {
+  std::vector<std::string> defines;
+  if (caster) defines.push_back("MT_SHADOW_PASS 1");
+  if (compressed) defines.push_back("MT_VDM_COMPRESSED 1");
   return std::make_unique<ShaderProgram>(ShaderProgramDesc{
-      name, {{ShaderStage::Vertex, "surface/surface.vert"}, {ShaderStage::Fragment, fragment}},
-      caster ? std::vector<std::string>{"MT_SHADOW_PASS 1"} : std::vector<std::string>{}});
+      name, {{ShaderStage::Vertex, "surface/surface.vert"}, {ShaderStage::Fragment, fragment}}, defines});
 }
 
 Texture constant_texture(TextureFormat format, glm::vec4 value) {
@@ -28,6 +31,7 @@ const char* surface_mode_name(SurfaceMode mode) {
     case SurfaceMode::Pom: return "pom";
     case SurfaceMode::Vdm: return "vdm";
     case SurfaceMode::Reference: return "reference";
+    case SurfaceMode::VdmCompressed: return "vdm-compressed";
   }
   return "?";
 }
@@ -56,6 +60,7 @@ std::optional<SurfaceMode> parse_surface_mode(std::string_view name) {
   if (name == "pom") return SurfaceMode::Pom;
   if (name == "vdm") return SurfaceMode::Vdm;
   if (name == "reference") return SurfaceMode::Reference;
+  if (name == "vdm-compressed") return SurfaceMode::VdmCompressed;
   return std::nullopt;
 }
 
@@ -64,9 +69,11 @@ SurfaceRenderer::SurfaceRenderer()
       pom_(surface_program("surface/pom", "surface/pom.frag")),
       vdm_(surface_program("surface/vdm", "surface/vdm.frag")),
       reference_(surface_program("surface/reference", "surface/reference.frag")),
+      vdm_compressed_(surface_program("surface/vdm-compressed", "surface/vdm.frag", false, true)),
       depth_caster_(surface_program("surface/depth (shadow caster)", "surface/depth.frag", true)),
       pom_caster_(surface_program("surface/pom (shadow caster)", "surface/pom.frag", true)),
       vdm_caster_(surface_program("surface/vdm (shadow caster)", "surface/vdm.frag", true)),
+      vdm_compressed_caster_(surface_program("surface/vdm-compressed (shadow caster)", "surface/vdm.frag", true, true)),
       frame_ubo_(sizeof(FrameUniforms), MT_UBO_FRAME),
       object_ubo_(sizeof(ObjectUniforms), MT_UBO_OBJECT),
       surface_ubo_(sizeof(SurfaceUniforms), MT_UBO_SURFACE),
@@ -80,6 +87,7 @@ ShaderProgram& SurfaceRenderer::program(SurfaceMode mode, Pass pass) {
   switch (mode) {
     case SurfaceMode::Pom: return caster ? *pom_caster_ : *pom_;
     case SurfaceMode::Vdm: return caster ? *vdm_caster_ : *vdm_;
+    case SurfaceMode::VdmCompressed: return caster ? *vdm_compressed_caster_ : *vdm_compressed_;
     case SurfaceMode::Reference: return caster ? *depth_caster_ : *reference_;
     default: return caster ? *depth_caster_ : *normal_;
   }
@@ -87,8 +95,8 @@ ShaderProgram& SurfaceRenderer::program(SurfaceMode mode, Pass pass) {
 
 bool SurfaceRenderer::reload_shaders() {
   bool ok = true;  // every program is tried, even after one fails
-  for (ShaderProgram* p : {normal_.get(), pom_.get(), vdm_.get(), reference_.get(), depth_caster_.get(),
-                           pom_caster_.get(), vdm_caster_.get()})
+  for (ShaderProgram* p : {normal_.get(), pom_.get(), vdm_.get(), reference_.get(), vdm_compressed_.get(),
+                           depth_caster_.get(), pom_caster_.get(), vdm_caster_.get(), vdm_compressed_caster_.get()})
     ok = p->reload() && ok;
   return ok;
 }
@@ -120,10 +128,15 @@ void SurfaceRenderer::draw(const GpuMesh& mesh, const glm::mat4& model, const Su
     MESOTILE_ASSERT(maps.vdm, "vdm mode without a baked table");
     vdm_ubo_.update(maps.vdm->uniforms(p.vdm));
     maps.vdm->bind();
+  } else if (mode == SurfaceMode::VdmCompressed) {
+    MESOTILE_ASSERT(maps.vdm_compressed, "vdm-compressed mode without a compressed table");
+    vdm_ubo_.update(maps.vdm_compressed->uniforms(p.vdm));
+    maps.vdm_compressed->bind();
   }
   // Soft silhouettes: coverage as alpha, turned into MSAA sample coverage (alpha to coverage)
   // so that edges are smooth with --msaa N and need no sorting; without MSAA it is a 0.5 cut.
-  const bool soft = pass == Pass::Color && mode == SurfaceMode::Vdm && p.vdm.silhouettes == 2;
+  const bool soft = pass == Pass::Color && (mode == SurfaceMode::Vdm || mode == SurfaceMode::VdmCompressed) &&
+                    p.vdm.silhouettes == 2;
   if (soft) glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
   glEnable(GL_DEPTH_TEST);
   glEnable(GL_CULL_FACE);

@@ -31,7 +31,10 @@ class GpuMaterial {
   const SurfaceParams& params() const { return params_; }
   SurfaceParams& params() { return params_; }
   const vdm::HeightField& height_field() const { return *height_field_; }
-  std::size_t gpu_bytes() const;
+  std::size_t gpu_bytes() const;  // raw atlas and maps
+  std::size_t compressed_gpu_bytes() const;  // the compressed table alone
+  const GpuViewDependentTable& table() const { return *table_; }
+  const GpuViewDependentTable& compressed_table() const { return *compressed_table_; }
 
  private:
   GpuMaterial() = default;
@@ -40,6 +43,7 @@ class GpuMaterial {
   std::unique_ptr<vdm::HeightField> height_field_;
   std::unique_ptr<Texture> albedo_, normal_, height_;
   std::unique_ptr<GpuViewDependentTable> table_;
+  std::unique_ptr<GpuViewDependentTable> compressed_table_;  // vdm-compressed (gpu_vdm_table.h)
 };
 
 // The surface parameters a material file asks for (depth, repeat, shading, features).

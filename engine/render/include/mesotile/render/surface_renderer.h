@@ -16,7 +16,8 @@
 namespace mesotile::render {
 
 // Reference: draw the mesh made by displaced_reference() (reference_mesh.h) with this mode.
-enum class SurfaceMode { Normal, Pom, Vdm, Reference };
+// VdmCompressed: vdm with the SVD-compressed table (GpuViewDependentTable, compressed form).
+enum class SurfaceMode { Normal, Pom, Vdm, Reference, VdmCompressed };
 const char* surface_mode_name(SurfaceMode mode);
 std::optional<SurfaceMode> parse_surface_mode(std::string_view name);
 
@@ -33,6 +34,7 @@ struct SurfaceMaps {
   const Texture* normal = nullptr;  // RGBA8, glTF convention
   const Texture* height = nullptr;  // R8 / R16F / R32F, H in [0, 1]
   const GpuViewDependentTable* vdm = nullptr;  // required by SurfaceMode::Vdm
+  const GpuViewDependentTable* vdm_compressed = nullptr;  // required by SurfaceMode::VdmCompressed
 };
 
 struct SurfaceParams {
@@ -65,8 +67,8 @@ class SurfaceRenderer {
   ShaderProgram& program(SurfaceMode mode, Pass pass = Pass::Color);
 
  private:
-  std::unique_ptr<ShaderProgram> normal_, pom_, vdm_, reference_;
-  std::unique_ptr<ShaderProgram> depth_caster_, pom_caster_, vdm_caster_;
+  std::unique_ptr<ShaderProgram> normal_, pom_, vdm_, reference_, vdm_compressed_;
+  std::unique_ptr<ShaderProgram> depth_caster_, pom_caster_, vdm_caster_, vdm_compressed_caster_;
   UniformBuffer frame_ubo_, object_ubo_, surface_ubo_, vdm_ubo_;
   Texture white_, flat_normal_, top_height_;
 };

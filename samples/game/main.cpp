@@ -121,6 +121,7 @@ void write_sheet(World& world, const scene::Camera& camera, const scene::Directi
 struct Options {
   std::string scene, material = "bricks", size = "1280x720", mode = "vdm", camera, path = "none";
   std::string screenshot, window_shot, every_frame_dir, sheet, sheet_size = "640x360", screenshot_dir = "screenshots";
+  std::string reload_shots_list;
   std::vector<std::string> reload_shots;
   int frames = 0, msaa = 1;
   float render_scale = 0.0f;  // 0: 1 unattended, 0.5 interactive
@@ -388,8 +389,7 @@ int main(int argc, char** argv) {
   app.add_option("--path", o.path, "scripted camera for --frames: none, tour (walk 3 m ahead), turntable")->capture_default_str();
   app.add_option("--screenshot", o.screenshot, "PNG written after the last frame (8-bit sRGB, as mesotile-capture)");
   app.add_option("--window-shot", o.window_shot, "with a window: after the last frame, the window as shown (frame and panel)");
-  app.add_option("--reload-shots", o.reload_shots, "after --screenshot, wait for each hot reload and write the next of these")
-      ->delimiter(',');
+  app.add_option("--reload-shots", o.reload_shots_list, "FILE,FILE...: after --screenshot, wait for each hot reload and write the next");
   app.add_option("--every-frame", o.every_frame_dir, "write every frame into this folder as frame-NNN.png");
   app.add_option("--sheet", o.sheet, "after the frames, write the comparison sheet reference | vdm | pom | normal");
   app.add_option("--sheet-size", o.sheet_size, "size of each panel of the sheet")->capture_default_str();
@@ -401,6 +401,11 @@ int main(int argc, char** argv) {
   app.add_flag("--no-shadows", o.no_shadows, "no shadow map (objects do not shadow each other; self-shadows stay)");
   app.add_flag("--gl-debug", o.gl_debug, "KHR_debug messages to the log");
   CLI11_PARSE(app, argc, argv);
+  for (std::size_t start = 0; start < o.reload_shots_list.size();) {
+    const std::size_t comma = std::min(o.reload_shots_list.find(',', start), o.reload_shots_list.size());
+    if (comma > start) o.reload_shots.push_back(o.reload_shots_list.substr(start, comma - start));
+    start = comma + 1;
+  }
   try {
     if (!o.every_frame_dir.empty()) fs::create_directories(o.every_frame_dir);
     return run(o);

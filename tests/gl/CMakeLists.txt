@@ -3,7 +3,7 @@ mesotile_add_test(mesotile-gl-tests LABEL gl
   DEPS mesotile::render PkgConfig::EPOXY)
 # The fidelity cases need the baked atlases of materials/ (the build step bakes them).
 mesotile_add_test(mesotile-fidelity-tests LABEL gl
-  SOURCES fidelity_test.cpp seams_test.cpp intersection_test.cpp
+  SOURCES fidelity_test.cpp seams_test.cpp intersection_test.cpp pipeline_test.cpp
   DEPS mesotile::render)
 add_dependencies(mesotile-fidelity-tests mesotile-atlases)
 

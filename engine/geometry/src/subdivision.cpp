@@ -61,7 +61,8 @@ std::unique_ptr<Far::TopologyRefiner> make_refiner(const PolygonMesh& mesh, Subd
     desc.creaseWeights = sharpness.data();
   }
   Sdc::Options options;
-  options.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+  // Open meshes keep their corners (a plane stays a rectangle); boundaries are smooth creases.
+  options.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
   // Linear UVs everywhere: each base face keeps its UV chart exactly (tile counts stay whole).
   options.SetFVarLinearInterpolation(Sdc::Options::FVAR_LINEAR_ALL);
   using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;

@@ -1,0 +1,132 @@
+// End to end through the bake and the reference mode.
+#include "gl_test.h"
+
+#include <mesotile/core/paths.h>
+#include <mesotile/geometry/surface.h>
+#include <mesotile/image/compare.h>
+#include <mesotile/image/fidelity.h>
+#include <mesotile/material/material.h>
+#include <mesotile/render/capture.h>
+#include <mesotile/render/scene_loader.h>
+
+using namespace mesotile;
+
+namespace {
+fs::path scratch() {
+  const fs::path dir = fs::path(MESOTILE_TEST_BINARY_DIR) / "scratch" / "pipeline";
+  fs::create_directories(dir);
+  return dir;
+}
+}  // namespace
+
+using PipelineTest = test::GLTest;
+
+// DESIGN 8: a plane with a constant-depth material is the plane moved down by delta. Baked by
+// the real baker, rendered by vdm and by the reference (real geometry): the images agree to a
+// pixel. The albedo is a checkerboard, so a wrong parallax offset would move its edges.
+TEST_F(PipelineTest, ConstantDepthPlaneMatchesTheReferenceToAPixel) {
+  const fs::path dir = scratch();
+  write_png8(dir / "half.png", Image(32, 32, 1, 0.5f));  // H = 0.5: delta = depth / 2
+  Image checker(32, 32, 3);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x)
+      for (int c = 0; c < 3; ++c) checker.at(x, y, c) = ((x / 8 + y / 8) % 2) ? 0.9f : 0.2f;
+  write_png8(dir / "checker.png", checker);
+  write_file_atomic(dir / "constant.toml", std::string_view(R"(name = "constant"
+[mesostructure]
+height_map = "half.png"
+depth = 0.2
+[textures]
+albedo = "checker.png"
+[tiling]
+repeat = 1.0
+[bake]
+texels = 16
+polar_angles = 32
+[features]
+shadows = false
+)"));
+  const auto material = render::GpuMaterial::load(material::load_material(dir / "constant.toml"), dir / "atlas");
+  // A regular grid: Loop subdivision has linear precision on regular meshes, so the reference's
+  // refined plane keeps the linear UV parameterisation VDM sees (two big triangles would not).
+  geometry::TriangleMesh plane;
+  plane.name = "plane";
+  const int n = 24;
+  const float h = 2.0f;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const float u = float(i) / n, v = float(j) / n;
+      plane.positions.push_back({-h + 2 * h * u, 0.0f, -h + 2 * h * v});
+      plane.normals.push_back({0, 1, 0});
+      plane.uvs.push_back({2 * h * u, 2 * h * v});
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+      plane.indices.insert(plane.indices.end(), {a, c, d, a, d, b});
+    }
+  geometry::prepare_surface(plane, "plane");
+  render::SceneRenderer renderer;
+  renderer.set_shadows(false);
+  renderer.add({"plane", plane, material.get(), glm::mat4(1.0f)});
+  scene::Camera camera;
+  camera.eye = {0.4f, 1.1f, 1.6f};
+  camera.target = {0.0f, -0.1f, 0.0f};
+  camera.near_plane = 0.1f;
+  camera.far_plane = 10.0f;
+  const int w = 160, h_px = 120;
+  auto shoot = [&](const char* mode) {
+    return render::png_values(render::capture_offscreen({w, h_px, 1}, [&] {
+      renderer.render(camera, {}, w, h_px, *render::parse_render_mode(mode));
+    }).color);
+  };
+  const Image reference = shoot("reference"), vdm = shoot("vdm"), normal = shoot("normal");
+  // "To a pixel": a pixel may disagree with the reference only where a checker edge of the
+  // reference passes within one pixel of it (an edge pixel lands on either side). Count the
+  // disagreeing pixels away from every reference edge.
+  auto dark = [&](const Image& image, int x, int y) { return image.at(x, y, 0) < 0.5f; };
+  auto far_from_edges = [&](const Image& a) {
+    int wrong = 0;
+    for (int y = 1; y + 1 < h_px; ++y)
+      for (int x = 1; x + 1 < w; ++x) {
+        if (reference.at(x, y, 0) < 0.2f && reference.at(x, y, 1) < 0.2f) continue;  // background
+        if (dark(a, x, y) == dark(reference, x, y)) continue;
+        bool edge = false;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) edge = edge || dark(reference, x + dx, y + dy) != dark(reference, x, y);
+        wrong += !edge;
+      }
+    return wrong;
+  };
+  const int vdm_wrong = far_from_edges(vdm), normal_wrong = far_from_edges(normal);
+  std::printf("pixels on the wrong side of a checker edge, more than a pixel from it: vdm %d, normal mapping %d (of %d)\n",
+              vdm_wrong, normal_wrong, w * h_px);
+  EXPECT_LE(vdm_wrong, w * h_px / 1000) << "at most 0.1% (DESIGN 8's pixel tolerance)";
+  EXPECT_GT(normal_wrong, w * h_px / 20) << "normal mapping lacks the parallax offset, so it must disagree widely";
+}
+
+// Every shipped scene renders in every mode (issue 5). Shared-model scenes skip without ../shared.
+TEST_F(PipelineTest, EverySceneRendersInEveryMode) {
+  int scenes = 0;
+  for (const auto& entry : fs::directory_iterator(paths::asset_dir() / "scenes")) {
+    if (entry.path().extension() != ".toml") continue;
+    if (entry.path().filename().string().find("-shared-") != std::string::npos && !paths::shared_asset_dir()) continue;
+    auto loaded = render::load_scene(entry.path());
+    render::ReferenceParams coarse;
+    coarse.max_triangles = 30000;  // enough to render; fidelity is measured elsewhere
+    loaded.renderer->set_reference_params(coarse);
+    const bool all_views = entry.path().filename() == "bricks-torus.toml";  // the debug views on one scene
+    std::vector<const char*> modes{"vdm", "normal", "pom-16", "reference"};
+    if (all_views) modes.insert(modes.end(), {"pom", "coverage", "distance", "curvature", "theta", "tile"});
+    for (const char* mode : modes) {
+      const auto frame = render::capture_offscreen({48, 36, 1}, [&] {
+        loaded.renderer->render(loaded.camera(), loaded.description.light, 48, 36, *render::parse_render_mode(mode));
+      });
+      int covered = 0;
+      for (int i = 0; i < 48 * 36; ++i) covered += frame.color.pixels[std::size_t(i) * 4 + 3] > 0.5f;
+      EXPECT_GT(covered, 20) << entry.path().filename() << " in mode " << mode;
+    }
+    ++scenes;
+  }
+  EXPECT_GE(scenes, 16);
+}

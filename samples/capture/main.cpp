@@ -66,13 +66,12 @@ Image coverage_mask(const Image& color) {
 int main(int argc, char** argv) {
   CLI::App app{"mesotile-capture: render a scene offscreen and write the frame"};
   std::string size = "1280x720", out, depth_out, mask_out, orbit, light_angles, gltf, material_file, scene_file,
-              mode_name = "vdm", camera_name;
+              mode_name, camera_name;
   int msaa = 1;
   app.add_option("--scene", scene_file, "a scene file (assets/scenes/*.toml)");
   app.add_option("--gltf", gltf, "a glTF file (.gltf or .glb); every primitive gets --material");
   app.add_option("--material", material_file, "a material file (materials/*.toml) bound to every primitive of --gltf");
-  app.add_option("--mode", mode_name, std::string("vdm, pom, normal, reference or a debug view: ") + render::render_mode_names())
-      ->capture_default_str();
+  app.add_option("--mode", mode_name, std::string("render mode (default: the scene's, else vdm): ") + render::render_mode_names());
   app.add_option("--camera", camera_name, "a camera of the scene or glTF file, by name");
   app.add_option("--orbit", orbit, "camera AZ,EL,DIST (degrees, degrees, scene units) around the scene centre");
   app.add_option("--light", light_angles, "directional light arriving from AZ,EL (degrees); default: the scene's, else 45,45");
@@ -93,8 +92,8 @@ int main(int argc, char** argv) {
                   "both --gltf FILE and --material FILE, or neither");
     if (!orbit.empty() && !camera_name.empty())
       throw Error(ErrorId::CommandLine, "", "--orbit together with --camera", "one of them");
-    const auto mode = render::parse_render_mode(mode_name);
-    if (!mode) throw Error(ErrorId::CommandLine, "", "--mode '" + mode_name + "'", render::render_mode_names());
+    if (!mode_name.empty() && !render::parse_render_mode(mode_name))
+      throw Error(ErrorId::CommandLine, "", "--mode '" + mode_name + "'", render::render_mode_names());
     std::optional<scene::DirectionalLight> light_override;
     if (!light_angles.empty()) {
       const auto v = parse_numbers("--light", light_angles, 2, "AZ,EL, for example 45,45");
@@ -123,6 +122,7 @@ int main(int argc, char** argv) {
                                                       : render::load_scene(scene_file);
       camera = orbit_or(loaded.renderer->bounds(), loaded.camera(camera_name));
       const scene::DirectionalLight light = light_override.value_or(loaded.description.light);
+      const auto mode = render::parse_render_mode(mode_name.empty() ? loaded.description.mode : mode_name);
       frame = render::capture_offscreen({width, height, msaa},
                                         [&] { loaded.renderer->render(camera, light, width, height, *mode); });
     }

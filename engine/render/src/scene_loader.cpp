@@ -60,6 +60,9 @@ LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& mate
     loaded.description.objects.push_back(object);
   } else if (ext == ".toml") {
     loaded.description = scene::load_scene_file(path);
+    if (!parse_render_mode(loaded.description.mode))
+      throw Error(ErrorId::ConfigRange, path.string(), "mode = \"" + loaded.description.mode + "\" is not a render mode",
+                  render_mode_names());
   } else {
     throw Error(ErrorId::UnsupportedFormat, path.string(), "not a scene", "a scene file (.toml) or a glTF file (.gltf, .glb)");
   }

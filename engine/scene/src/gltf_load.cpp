@@ -14,8 +14,11 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -31,6 +34,22 @@ std::string cat(const Args&... args) {
   (out << ... << args);
   return out.str();
 }
+
+// Limits on what a file can make the loader allocate (docs/ERRORS.md, "Limits"). Sizes read from
+// a file are checked against them, and against the bytes actually there, before any allocation.
+constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t(2) << 30;  // a .gltf, .glb, .bin or image file
+constexpr int kMaxImageSide = 16384;                                // GL_MAX_TEXTURE_SIZE on llvmpipe
+constexpr std::uint64_t kMaxImagePixels = std::uint64_t(8192) * 8192;
+constexpr int kMaxNodeDepth = 1024;                                 // recursion of the node hierarchy
+
+// A JSON number as a float: out-of-range values become +-infinity instead of undefined behaviour.
+float to_float(double v) {
+  if (v > double(std::numeric_limits<float>::max())) return std::numeric_limits<float>::infinity();
+  if (v < -double(std::numeric_limits<float>::max())) return -std::numeric_limits<float>::infinity();
+  return float(v);
+}
+// A JSON number as an index: -1 when it is not a small non-negative integer.
+int to_index(double v) { return v >= 0.0 && v < 2147483647.0 ? int(v) : -1; }
 
 struct Context {
   const tinygltf::Model& model;
@@ -109,13 +128,18 @@ const std::uint8_t* view_data(const Context& ctx, int view_index, std::size_t of
   if (view.buffer < 0 || std::size_t(view.buffer) >= model.buffers.size())
     ctx.invalid(element, cat("bufferViews[", view_index, "].buffer ", view.buffer, " does not exist"));
   const tinygltf::Buffer& buffer = model.buffers[std::size_t(view.buffer)];
-  if (view.byteOffset + view.byteLength > buffer.data.size())
-    ctx.invalid(element, cat("bufferViews[", view_index, "] spans bytes ", view.byteOffset, "..", view.byteOffset + view.byteLength,
+  // Written so that no sum or product can wrap around: sizes come from the file.
+  if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
+    ctx.invalid(element, cat("bufferViews[", view_index, "] spans bytes ", view.byteOffset, "..+", view.byteLength,
                              " but buffers[", view.buffer, "] has ", buffer.data.size(), " bytes"));
-  const std::size_t needed = count == 0 ? 0 : offset + stride * (count - 1) + element_size;
-  if (needed > view.byteLength)
+  const std::size_t limit = view.byteLength;
+  const bool fits = count == 0 || (offset <= limit && element_size <= limit - offset &&
+                                   (count - 1) <= (limit - offset - element_size) / std::max<std::size_t>(stride, 1));
+  if (!fits) {
+    const double needed = double(offset) + double(stride) * double(count - 1) + double(element_size);
     ctx.invalid(element, cat("reads ", needed, " bytes of bufferViews[", view_index, "], which has ", view.byteLength),
                 "accessor byteOffset + stride * (count - 1) + element size <= bufferView byteLength");
+  }
   return buffer.data.data() + view.byteOffset + offset;
 }
 
@@ -133,21 +157,39 @@ std::vector<double> read_accessor(const Context& ctx, int index, const std::stri
   if (!allowed_types.count(a.type)) ctx.invalid(name, cat("has ", n, " components per element, which this attribute does not allow"));
   (void)allow_non_normalized_int;
   n_out = n;
-  std::vector<double> out(a.count * std::size_t(n), 0.0);
+  // Every check that bounds the allocation comes first: a view's elements must lie in its
+  // buffer's bytes, and an accessor without a view (zeros, maybe sparse) may not hold more
+  // elements than the file has buffer bytes (at least 1 Mi), so that a count of 10^12 is refused.
+  const std::uint8_t* data = nullptr;
+  const std::size_t element_size = std::size_t(n * size);
+  std::size_t stride = element_size;
   if (a.bufferView >= 0) {
-    const tinygltf::BufferView& view = model.bufferViews.size() > std::size_t(a.bufferView) ? model.bufferViews[std::size_t(a.bufferView)]
-                                                                                            : tinygltf::BufferView();
-    const std::size_t element_size = std::size_t(n * size);
-    const std::size_t stride = view.byteStride ? view.byteStride : element_size;
-    const std::uint8_t* data = view_data(ctx, a.bufferView, a.byteOffset, stride, a.count, element_size, name);
+    if (std::size_t(a.bufferView) < model.bufferViews.size() && model.bufferViews[std::size_t(a.bufferView)].byteStride)
+      stride = model.bufferViews[std::size_t(a.bufferView)].byteStride;
+    data = view_data(ctx, a.bufferView, a.byteOffset, stride, a.count, element_size, name);
+  } else {
+    std::size_t buffer_bytes = 0;
+    for (const auto& b : model.buffers) buffer_bytes += b.data.size();
+    if (a.count > std::max<std::size_t>(buffer_bytes, std::size_t(1) << 20))
+      ctx.invalid(name, cat("has no bufferView and ", a.count, " elements, more than the file's ", buffer_bytes, " buffer bytes"),
+                  "an accessor count the file's buffers can back");
+  }
+  if (a.sparse.isSparse && (a.sparse.count < 0 || std::size_t(a.sparse.count) > a.count))
+    ctx.invalid(name + ".sparse", cat("count ", a.sparse.count, " is not in [0, accessor count ", a.count, "]"));
+  std::vector<double> out(a.count * std::size_t(n), 0.0);
+  if (data) {
     for (std::size_t i = 0; i < a.count; ++i)
       for (int c = 0; c < n; ++c)
         out[i * std::size_t(n) + std::size_t(c)] = read_component(data + i * stride + std::size_t(c * size), a.componentType, a.normalized);
   }
   if (a.sparse.isSparse) {
     const auto count = std::size_t(a.sparse.count);
-    const int index_size = component_size(a.sparse.indices.componentType);
-    if (index_size == 0) ctx.invalid(name, "sparse.indices has a bad component type");
+    const int index_type = a.sparse.indices.componentType;
+    const int index_size = component_size(index_type);
+    if (index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      ctx.invalid(name + ".sparse.indices", cat("component type ", index_type, " is not an index type"),
+                  "UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
     const std::uint8_t* indices = view_data(ctx, a.sparse.indices.bufferView, std::size_t(a.sparse.indices.byteOffset),
                                             std::size_t(index_size), count, std::size_t(index_size), name + ".sparse.indices");
     const std::uint8_t* values = view_data(ctx, a.sparse.values.bufferView, std::size_t(a.sparse.values.byteOffset),
@@ -165,15 +207,15 @@ std::vector<double> read_accessor(const Context& ctx, int index, const std::stri
 glm::mat4 node_matrix(const tinygltf::Node& node) {
   if (node.matrix.size() == 16) {
     glm::mat4 m;
-    for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = float(node.matrix[std::size_t(i)]);  // column-major, as glTF
+    for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = to_float(node.matrix[std::size_t(i)]);  // column-major, as glTF
     return m;
   }
   glm::mat4 m(1.0f);
   if (node.translation.size() == 3)
-    m = glm::translate(m, glm::vec3(float(node.translation[0]), float(node.translation[1]), float(node.translation[2])));
+    m = glm::translate(m, glm::vec3(to_float(node.translation[0]), to_float(node.translation[1]), to_float(node.translation[2])));
   if (node.rotation.size() == 4)
-    m = m * glm::mat4_cast(glm::quat(float(node.rotation[3]), float(node.rotation[0]), float(node.rotation[1]), float(node.rotation[2])));
-  if (node.scale.size() == 3) m = glm::scale(m, glm::vec3(float(node.scale[0]), float(node.scale[1]), float(node.scale[2])));
+    m = m * glm::mat4_cast(glm::quat(to_float(node.rotation[3]), to_float(node.rotation[0]), to_float(node.rotation[1]), to_float(node.rotation[2])));
+  if (node.scale.size() == 3) m = glm::scale(m, glm::vec3(to_float(node.scale[0]), to_float(node.scale[1]), to_float(node.scale[2])));
   return m;
 }
 
@@ -190,11 +232,11 @@ TextureRef texture_ref(const Context& ctx, int texture, int tex_coord, const tin
     const tinygltf::Value& t = it->second;
     ref.has_transform = true;
     if (t.Has("offset") && t.Get("offset").ArrayLen() == 2)
-      ref.transform.offset = {float(t.Get("offset").Get(0).GetNumberAsDouble()), float(t.Get("offset").Get(1).GetNumberAsDouble())};
+      ref.transform.offset = {to_float(t.Get("offset").Get(0).GetNumberAsDouble()), to_float(t.Get("offset").Get(1).GetNumberAsDouble())};
     if (t.Has("scale") && t.Get("scale").ArrayLen() == 2)
-      ref.transform.scale = {float(t.Get("scale").Get(0).GetNumberAsDouble()), float(t.Get("scale").Get(1).GetNumberAsDouble())};
-    if (t.Has("rotation")) ref.transform.rotation = float(t.Get("rotation").GetNumberAsDouble());
-    if (t.Has("texCoord")) ref.tex_coord = t.Get("texCoord").GetNumberAsInt();
+      ref.transform.scale = {to_float(t.Get("scale").Get(0).GetNumberAsDouble()), to_float(t.Get("scale").Get(1).GetNumberAsDouble())};
+    if (t.Has("rotation")) ref.transform.rotation = to_float(t.Get("rotation").GetNumberAsDouble());
+    if (t.Has("texCoord")) ref.tex_coord = to_index(t.Get("texCoord").GetNumberAsDouble());
   }
   return ref;
 }
@@ -205,14 +247,14 @@ Material read_material(const Context& ctx, const tinygltf::Material& m, std::siz
   out.name = m.name.empty() ? element : m.name;
   const auto& pbr = m.pbrMetallicRoughness;
   if (pbr.baseColorFactor.size() == 4)
-    out.base_color = {float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2]), float(pbr.baseColorFactor[3])};
-  out.metallic = float(pbr.metallicFactor);
-  out.roughness = float(pbr.roughnessFactor);
+    out.base_color = {to_float(pbr.baseColorFactor[0]), to_float(pbr.baseColorFactor[1]), to_float(pbr.baseColorFactor[2]), to_float(pbr.baseColorFactor[3])};
+  out.metallic = to_float(pbr.metallicFactor);
+  out.roughness = to_float(pbr.roughnessFactor);
   out.base_color_texture = texture_ref(ctx, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
                                        pbr.baseColorTexture.extensions, element + ".pbrMetallicRoughness.baseColorTexture");
   out.normal_texture = texture_ref(ctx, m.normalTexture.index, m.normalTexture.texCoord, m.normalTexture.extensions,
                                    element + ".normalTexture");
-  out.normal_scale = float(m.normalTexture.scale);
+  out.normal_scale = to_float(m.normalTexture.scale);
   out.double_sided = m.doubleSided;
   if (m.extras.IsObject() && m.extras.Has("mesotile_material") && m.extras.Get("mesotile_material").IsString())
     out.mesotile_material = m.extras.Get("mesotile_material").Get<std::string>();
@@ -264,6 +306,75 @@ std::vector<std::uint32_t> triangle_list(const Context& ctx, const tinygltf::Pri
   }
 }
 
+// tinygltf's file reads, bounded: only regular files (a uri naming a FIFO or a device would block
+// or never end) of at most kMaxFileBytes, checked before reading.
+bool read_whole_file_bounded(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec || !fs::is_regular_file(status)) {
+    if (err) *err += cat(path, ": not a regular file");
+    return false;
+  }
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec || size > kMaxFileBytes) {
+    if (err) *err += cat(path, ": ", size, " bytes, more than the loader's limit of ", kMaxFileBytes);
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  out->resize(std::size_t(size));
+  if (size && !in.read(reinterpret_cast<char*>(out->data()), std::streamsize(size))) {
+    if (err) *err += cat(path, ": read error");
+    return false;
+  }
+  return true;
+}
+
+// Width and height from a PNG (IHDR) or JPEG (SOFn) header; false for anything else.
+bool image_header_size(const unsigned char* p, int n, std::uint64_t& w, std::uint64_t& h) {
+  if (n >= 24 && std::memcmp(p, "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(p + 12, "IHDR", 4) == 0) {
+    w = (std::uint64_t(p[16]) << 24) | (std::uint64_t(p[17]) << 16) | (std::uint64_t(p[18]) << 8) | p[19];
+    h = (std::uint64_t(p[20]) << 24) | (std::uint64_t(p[21]) << 16) | (std::uint64_t(p[22]) << 8) | p[23];
+    return true;
+  }
+  if (n >= 4 && p[0] == 0xff && p[1] == 0xd8) {
+    int i = 2;
+    while (i + 9 < n) {
+      if (p[i] != 0xff) return false;
+      const int marker = p[i + 1];
+      if (marker == 0xff) { ++i; continue; }
+      const int length = (p[i + 2] << 8) | p[i + 3];
+      const bool sof = marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc;
+      if (sof) {
+        h = (std::uint64_t(p[i + 5]) << 8) | p[i + 6];
+        w = (std::uint64_t(p[i + 7]) << 8) | p[i + 8];
+        return true;
+      }
+      if (length < 2) return false;
+      i += 2 + length;
+    }
+  }
+  return false;
+}
+
+// Images are decoded by tinygltf (stb_image), after their header's size is checked: stb
+// allocates width x height x channels before it reads the pixels, so a 300-byte PNG claiming
+// 60000 x 60000 would otherwise allocate gigabytes. glTF 2.0 images are PNG or JPEG.
+bool load_image_bounded(tinygltf::Image* image, const int index, std::string* err, std::string* warn, int req_width,
+                        int req_height, const unsigned char* bytes, int size, void* user_data) {
+  std::uint64_t w = 0, h = 0;
+  if (!image_header_size(bytes, size, w, h)) {
+    if (err) *err += cat("images[", index, "]: not a PNG or JPEG image (glTF 2.0 allows only these)\n");
+    return false;
+  }
+  if (w == 0 || h == 0 || w > std::uint64_t(kMaxImageSide) || h > std::uint64_t(kMaxImageSide) || w * h > kMaxImagePixels) {
+    if (err)
+      *err += cat("images[", index, "]: ", w, " x ", h, " pixels, outside the loader's limits (sides 1..", kMaxImageSide, ", at most ",
+                  kMaxImagePixels, " pixels)\n");
+    return false;
+  }
+  return tinygltf::LoadImageData(image, index, err, warn, req_width, req_height, bytes, size, user_data);
+}
+
 const std::set<std::string> supported_required_extensions = {"KHR_texture_transform", "KHR_lights_punctual",
                                                              "KHR_mesh_quantization", "KHR_materials_emissive_strength"};
 
@@ -288,9 +399,12 @@ Scene load_gltf(const fs::path& path, const GltfOptions& options) {
   const std::string file = path.string();
   if (!fs::exists(path)) throw Error(ErrorId::FileNotFound, file, "glTF file not found");
   tinygltf::TinyGLTF loader;
+  loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &read_whole_file_bounded, &tinygltf::WriteWholeFile, nullptr});
   if (!options.load_images)
     loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; },
                           nullptr);
+  else
+    loader.SetImageLoader(&load_image_bounded, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   std::string ext = path.extension().string();
@@ -338,10 +452,12 @@ Scene load_gltf(const fs::path& path, const GltfOptions& options) {
       if (!child[i]) roots.push_back(int(i));
   }
   std::vector<bool> visiting(model.nodes.size(), false);
+  int depth = 0;
   std::function<void(int, const glm::mat4&)> visit = [&](int node_index, const glm::mat4& parent) {
     const std::string node_element = cat("nodes[", node_index, "]");
     if (node_index < 0 || std::size_t(node_index) >= model.nodes.size()) ctx.invalid(node_element, "node does not exist");
     if (visiting[std::size_t(node_index)]) ctx.invalid(node_element, "node hierarchy has a cycle");
+    if (depth >= kMaxNodeDepth) ctx.invalid(node_element, cat("node hierarchy is deeper than ", kMaxNodeDepth, " levels"));
     visiting[std::size_t(node_index)] = true;
     const tinygltf::Node& node = model.nodes[std::size_t(node_index)];
     const glm::mat4 world = parent * node_matrix(node);
@@ -371,7 +487,11 @@ Scene load_gltf(const fs::path& path, const GltfOptions& options) {
         const auto pos = read_accessor(ctx, pos_it->second, attr + "POSITION", n, {TINYGLTF_TYPE_VEC3});
         const std::size_t count = pos.size() / 3;
         tm.positions.resize(count);
-        for (std::size_t i = 0; i < count; ++i) tm.positions[i] = glm::vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+        for (std::size_t i = 0; i < count; ++i) {
+          tm.positions[i] = glm::vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+          if (!std::isfinite(tm.positions[i].x) || !std::isfinite(tm.positions[i].y) || !std::isfinite(tm.positions[i].z))
+            ctx.invalid(attr + "POSITION", cat("position ", i, " is not finite"), "finite vertex positions");
+        }
         auto attribute = [&](const char* name, int type, std::size_t components) -> std::vector<double> {
           const auto it = prim.attributes.find(name);
           if (it == prim.attributes.end()) return {};
@@ -401,7 +521,12 @@ Scene load_gltf(const fs::path& path, const GltfOptions& options) {
           tm = geometry::subdivide(tm, options.subdivision_level);
           inst.file_tangents = false;
         }
-        if (options.world_space) tm.transform(inst.world);
+        if (options.world_space) {
+          tm.transform(inst.world);
+          for (const glm::vec3& p : tm.positions)
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+              ctx.invalid(node_element, "the node transform makes vertex positions non-finite", "finite node matrices / TRS");
+        }
         if (options.prepare_surfaces) {
           geometry::SurfaceOptions surface = options.surface;
           inst.surface = geometry::prepare_surface(tm, cat(file, ": ", element, " (", inst.name, ")"), surface);
@@ -419,37 +544,39 @@ Scene load_gltf(const fs::path& path, const GltfOptions& options) {
       cam.camera.target = cam.camera.eye + glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)));
       cam.camera.up = glm::normalize(glm::vec3(world * glm::vec4(0, 1, 0, 0)));
       if (cam.perspective) {
-        cam.camera.fov_y_degrees = float(glm::degrees(c.perspective.yfov));
-        cam.camera.near_plane = float(c.perspective.znear);
-        if (c.perspective.zfar > 0) cam.camera.far_plane = float(c.perspective.zfar);
-        cam.aspect_ratio = float(c.perspective.aspectRatio);
+        cam.camera.fov_y_degrees = to_float(glm::degrees(c.perspective.yfov));
+        cam.camera.near_plane = to_float(c.perspective.znear);
+        if (c.perspective.zfar > 0) cam.camera.far_plane = to_float(c.perspective.zfar);
+        cam.aspect_ratio = to_float(c.perspective.aspectRatio);
       } else {
-        cam.camera.near_plane = float(c.orthographic.znear);
-        cam.camera.far_plane = float(c.orthographic.zfar);
-        cam.magnification = {float(c.orthographic.xmag), float(c.orthographic.ymag)};
+        cam.camera.near_plane = to_float(c.orthographic.znear);
+        cam.camera.far_plane = to_float(c.orthographic.zfar);
+        cam.magnification = {to_float(c.orthographic.xmag), to_float(c.orthographic.ymag)};
       }
       scene.cameras.push_back(cam);
     }
     const auto light_it = node.extensions.find("KHR_lights_punctual");
     if (light_it != node.extensions.end() && light_it->second.IsObject() && light_it->second.Has("light")) {
-      const int li = light_it->second.Get("light").GetNumberAsInt();
+      const int li = to_index(light_it->second.Get("light").GetNumberAsDouble());
       if (li < 0 || std::size_t(li) >= model.lights.size())
         ctx.invalid(node_element + ".extensions.KHR_lights_punctual", cat("light ", li, " does not exist"));
       const tinygltf::Light& l = model.lights[std::size_t(li)];
       Light light;
       light.name = l.name.empty() ? cat("lights[", li, "]") : l.name;
       light.type = l.type == "point" ? Light::Type::Point : l.type == "spot" ? Light::Type::Spot : Light::Type::Directional;
-      if (l.color.size() == 3) light.color = {float(l.color[0]), float(l.color[1]), float(l.color[2])};
-      light.intensity = float(l.intensity);
-      light.range = float(l.range);
+      if (l.color.size() == 3) light.color = {to_float(l.color[0]), to_float(l.color[1]), to_float(l.color[2])};
+      light.intensity = to_float(l.intensity);
+      light.range = to_float(l.range);
       light.position = glm::vec3(world * glm::vec4(0, 0, 0, 1));
       // The light shines along the node's -Z; the direction toward it is +Z.
       light.direction = glm::normalize(glm::vec3(world * glm::vec4(0, 0, 1, 0)));
-      light.inner_cone = float(l.spot.innerConeAngle);
-      light.outer_cone = float(l.spot.outerConeAngle);
+      light.inner_cone = to_float(l.spot.innerConeAngle);
+      light.outer_cone = to_float(l.spot.outerConeAngle);
       scene.lights.push_back(light);
     }
+    ++depth;
     for (int child : node.children) visit(child, world);
+    --depth;
     visiting[std::size_t(node_index)] = false;
   };
   for (int root : roots) visit(root, glm::mat4(1.0f));

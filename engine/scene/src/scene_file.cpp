@@ -35,6 +35,7 @@ SceneFile parse_scene_file(std::string_view text, const fs::path& path) {
   SceneFile scene;
   scene.source = path;
   scene.name = r.string("name").value_or(path.stem().string());
+  scene.mode = r.string("mode").value_or("vdm");
   if (auto light = r.table("light")) {
     const double az = light->number("azimuth", 45.0, -360.0, 360.0);
     const double el = light->number("elevation", 45.0, -90.0, 90.0);

@@ -2,6 +2,7 @@
 // materials, cameras and a light. docs/SCENES.md gives every key.
 //
 //   name = "torus-weave"
+//   mode = "vdm"                  # the default render mode of this scene (vdm, pom, normal, reference, ...)
 //   [light]                       # a directional light arriving from (azimuth, elevation), DESIGN 10
 //   azimuth = 45.0
 //   elevation = 45.0
@@ -55,6 +56,7 @@ struct SceneFile {
   std::vector<SceneCameraDesc> cameras;
   DirectionalLight light;
   glm::vec3 clear_color{0.020f, 0.024f, 0.030f};  // linear
+  std::string mode = "vdm";  // the scene's default render mode (render::parse_render_mode checks it)
 };
 
 // Throws Error naming the file, line and key (ParseError, ConfigUnknownKey, ConfigType,

@@ -119,7 +119,7 @@ void write_sheet(World& world, const scene::Camera& camera, const scene::Directi
 }
 
 struct Options {
-  std::string scene, material = "bricks", size = "1280x720", mode = "vdm", camera, path = "none";
+  std::string scene, material = "bricks", size = "1280x720", mode = "vdm", camera, sheet_camera, path = "none";
   std::string screenshot, window_shot, every_frame_dir, sheet, sheet_size = "640x360", screenshot_dir = "screenshots";
   std::string reload_shots_list;
   std::vector<std::string> reload_shots;
@@ -308,8 +308,13 @@ int run(const Options& o) {
     }
 
     scene::Camera camera = interactive_camera(state, world.renderer().bounds());
-    if (unattended) camera = camera_on_path(*path, o.frames > 1 ? std::min(1.0f, float(frame) / float(o.frames - 1)) : 1.0f,
-                                            start, world.renderer().bounds());
+    if (unattended) {
+      // The tour ends where it arrives (t = 1 on the last frame); the turntable's last frame is
+      // one step short of the first, so that the frames loop.
+      const int steps = *path == CameraPath::Turntable ? o.frames : o.frames - 1;
+      const float t = steps > 0 ? std::min(1.0f, float(std::min(frame, o.frames - 1)) / float(steps)) : 1.0f;
+      camera = camera_on_path(*path, t, start, world.renderer().bounds());
+    }
     int fb_width = width, fb_height = height;
     if (window) context->framebuffer_size(fb_width, fb_height);
     const int rw = std::max(1, int(float(fb_width) * state.render_scale)), rh = std::max(1, int(float(fb_height) * state.render_scale));
@@ -358,7 +363,7 @@ int run(const Options& o) {
 
   if (unattended && status == 0) {
     world.renderer().set_shadows(state.shadows);
-    if (!o.sheet.empty()) write_sheet(world, start, state.light(), sheet_width, sheet_height, state.msaa, o.sheet);
+    if (!o.sheet.empty()) write_sheet(world, o.sheet_camera.empty() ? start : world.scene().camera(o.sheet_camera), state.light(), sheet_width, sheet_height, state.msaa, o.sheet);
     if (!render_ms.empty()) {
       std::vector<double> sorted = render_ms;
       std::sort(sorted.begin(), sorted.end());
@@ -392,6 +397,7 @@ int main(int argc, char** argv) {
   app.add_option("--reload-shots", o.reload_shots_list, "FILE,FILE...: after --screenshot, wait for each hot reload and write the next");
   app.add_option("--every-frame", o.every_frame_dir, "write every frame into this folder as frame-NNN.png");
   app.add_option("--sheet", o.sheet, "after the frames, write the comparison sheet reference | vdm | pom | normal");
+  app.add_option("--sheet-camera", o.sheet_camera, "the scene camera of the sheet (default: --camera)");
   app.add_option("--sheet-size", o.sheet_size, "size of each panel of the sheet")->capture_default_str();
   app.add_option("--screenshot-dir", o.screenshot_dir, "where F12 writes screenshots")->capture_default_str();
   app.add_option("--timeout", o.timeout, "unattended: give up (exit 2) after this many seconds")->capture_default_str();

@@ -41,6 +41,13 @@ std::string quoted(const std::string& s) {
 bool have_display() { return std::getenv("DISPLAY") && *std::getenv("DISPLAY"); }
 bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
 
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 struct GameRun {
   int status = -1;
   std::string log;
@@ -51,6 +58,17 @@ struct GameRun {
 GameRun run_game(const std::string& args, const fs::path& log_file, bool window, const std::string& env = {}) {
   std::ostringstream command;
   command << env << ' ';
+  // Under scripts/test.sh --sanitize, leaks inside X11, GLFW and Dear ImGui's GL loader are
+  // theirs, as Mesa's are: the suppressions test.sh gives plus these.
+  if (const char* lsan = std::getenv("LSAN_OPTIONS")) {
+    const fs::path supp = scratch_root / "lsan-game.supp";
+    std::string base = lsan;
+    const auto at = base.find("suppressions=");
+    std::string previous;
+    if (at != std::string::npos) previous = read_text(base.substr(at + 13, base.find(':', at) - at - 13));
+    std::ofstream(supp) << previous << "leak:libX11\nleak:libxcb\nleak:libglfw\nleak:libGLX\nleak:libGL.so\nleak:libdl\n";
+    command << "LSAN_OPTIONS=suppressions=" << quoted(supp.string()) << ":print_suppressions=0 ";
+  }
   if (window && !have_display()) command << "xvfb-run -a -s '-screen 0 1280x1024x24' ";
   command << quoted(MESOTILE_GAME) << ' ' << args << (window ? "" : " --headless") << " > " << quoted(log_file.string())
           << " 2>&1";
@@ -78,13 +96,6 @@ void write_atomic(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".tmp";
   std::ofstream(tmp) << text;
   fs::rename(tmp, path);
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // materials/bricks.toml with its image paths made absolute and its depth set, in `dir`.

@@ -168,8 +168,15 @@ scene::Camera camera_on_path(CameraPath path, float t, const scene::Camera& star
       return c;
     }
     case CameraPath::Turntable: {
-      const float radius = bounds.radius();
-      scene::Camera c = scene::orbit_camera(bounds, 30.0f + 360.0f * t, 25.0f, 1.6f * radius);
+      // A full circle around the start camera's target, at its distance and elevation.
+      const glm::vec3 offset = start.eye - start.target;
+      const float distance = glm::length(offset);
+      scene::Camera c = start;
+      if (distance <= 0.0f) return c;
+      const float azimuth = glm::degrees(std::atan2(offset.x, offset.z)) + 360.0f * t;
+      const float elevation = glm::degrees(std::asin(std::clamp(offset.y / distance, -1.0f, 1.0f)));
+      c.eye = start.target + distance * scene::direction_from_angles(azimuth, elevation);
+      fit_clip_planes(c, bounds);
       return c;
     }
   }

@@ -66,7 +66,7 @@ void fit_clip_planes(scene::Camera& camera, const geometry::Bounds& scene_bounds
 enum class CameraPath { None, Tour, Turntable };
 std::optional<CameraPath> parse_camera_path(std::string_view name);
 // Tour: from `start`, walk 3 m forward while the gaze sweeps 20 degrees left to right. Turntable:
-// a full orbit around the scene centre at 25 degrees elevation.
+// a full circle around `start`'s target at its distance and elevation.
 scene::Camera camera_on_path(CameraPath path, float t, const scene::Camera& start, const geometry::Bounds& scene_bounds);
 
 }  // namespace mesotile::game

@@ -1,4 +1,4 @@
-// mesotile-bench [bake|render|memory|all] [--json FILE] [--quick]: the measurements of DESIGN 9
+// mesotile-bench [bake|render|memory|all] [--json FILE] [--quick] [--no-shadows]: the measurements of DESIGN 9
 // and issue 8. Prints tables and writes JSON. Timings on a shared 2-core machine with llvmpipe:
 // compare within one run (ratios), never across runs.
 #include <mesotile/core/error.h>
@@ -152,10 +152,13 @@ void bench_memory(Json& json) {
   json.out << "]";
 }
 
-void bench_render(Json& json, bool quick) {
+void bench_render(Json& json, bool quick, bool shadows) {
   auto context = render::GLContext::create({.kind = render::ContextKind::Headless, .debug = false});
   context->make_current();
   auto scene = render::load_scene(paths::asset_dir() / "meshes/torus.glb", paths::material_dir() / "bricks.toml");
+  // The shadow map pass draws every object with its mode's displaced caster at the shadow map's
+  // fixed resolution: on llvmpipe it dominates small frames (docs/PERFORMANCE.md).
+  scene.renderer->set_shadows(shadows);
   const auto camera = scene.camera();
   const auto light = scene.description.light;
   std::vector<std::string> modes = {"normal", "pom-16", "pom-32", "pom-64", "vdm", "vdm-compressed", "reference"};
@@ -164,7 +167,9 @@ void bench_render(Json& json, bool quick) {
   const int frames = quick ? 3 : 8;
   GLuint query = 0;
   glGenQueries(1, &query);
-  std::printf("\nrender (torus.glb + bricks, %s)\n%-16s %10s %12s %12s\n", context->renderer().c_str(), "mode", "size", "gpu ms", "wall ms");
+  json.key("shadow_pass");
+  json.out << (shadows ? "true" : "false");
+  std::printf("\nrender (torus.glb + bricks, shadow pass %s, %s)\n%-16s %10s %12s %12s\n", shadows ? "on" : "off", context->renderer().c_str(), "mode", "size", "gpu ms", "wall ms");
   json.key("renderer");
   json.out << "\"" << context->renderer() << "\"";
   json.key("render");
@@ -182,10 +187,12 @@ void bench_render(Json& json, bool quick) {
           const auto t0 = Clock::now();
           glBeginQuery(GL_TIME_ELAPSED, query);
           scene.renderer->render(camera, light, w, h, *mode);
+          // llvmpipe rasterizes lazily, at a flush: without this glFinish the query measures
+          // command submission only (3 ms for a 28 ms frame).
+          glFinish();
           glEndQuery(GL_TIME_ELAPSED);
           GLuint64 ns = 0;
           glGetQueryObjectui64v(query, GL_QUERY_RESULT, &ns);
-          glFinish();
           wall.push_back(seconds_since(t0) * 1e3);
           gpu.push_back(double(ns) * 1e-6);
         }
@@ -213,14 +220,15 @@ void bench_render(Json& json, bool quick) {
 
 int main(int argc, char** argv) {
   std::string what = "all", json_path;
-  bool quick = false;
+  bool quick = false, shadows = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--json" && i + 1 < argc) json_path = argv[++i];
     else if (a == "--quick") quick = true;
+    else if (a == "--no-shadows") shadows = false;
     else if (a == "bake" || a == "render" || a == "memory" || a == "all") what = a;
     else {
-      std::fprintf(stderr, "usage: mesotile-bench [bake|render|memory|all] [--json FILE] [--quick]\n");
+      std::fprintf(stderr, "usage: mesotile-bench [bake|render|memory|all] [--json FILE] [--quick] [--no-shadows]\n");
       return 1;
     }
   }
@@ -229,7 +237,7 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     if (what == "bake" || what == "all") bench_bake(json, quick);
     if (what == "memory" || what == "all") bench_memory(json);
-    if (what == "render" || what == "all") bench_render(json, quick);
+    if (what == "render" || what == "all") bench_render(json, quick, shadows);
     json.key("total_seconds");
     json.out << seconds_since(t0);
     std::printf("\ntotal %.1f s\n", seconds_since(t0));

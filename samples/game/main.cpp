@@ -126,7 +126,7 @@ struct Options {
   int frames = 0, msaa = 1;
   float render_scale = 0.0f;  // 0: 1 unattended, 0.5 interactive
   double timeout = 300.0;
-  bool headless = false, gl_debug = false, no_shadows = false;
+  bool headless = false, gl_debug = false, no_shadows = false, mode_given = false;
   std::size_t reference_triangles = 1'000'000;
 };
 
@@ -242,6 +242,12 @@ int run(const Options& o) {
   render::ReferenceParams reference;
   reference.max_triangles = o.reference_triangles;
   world.renderer().set_reference_params(reference);
+  // The scene's own default mode (its `mode` key) unless --mode says otherwise.
+  if (!o.mode_given)
+    if (auto m = render::parse_render_mode(world.scene().description.mode)) {
+      state.mode = *m;
+      state.mode_name = world.scene().description.mode;
+    }
   auto query = std::make_unique<SceneQuery>(world.renderer());
   scene::Camera start = world.scene().camera(o.camera);
   reset_views(state, world, *query, start);
@@ -407,6 +413,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-shadows", o.no_shadows, "no shadow map (objects do not shadow each other; self-shadows stay)");
   app.add_flag("--gl-debug", o.gl_debug, "KHR_debug messages to the log");
   CLI11_PARSE(app, argc, argv);
+  o.mode_given = app.count("--mode") > 0;
   for (std::size_t start = 0; start < o.reload_shots_list.size();) {
     const std::size_t comma = std::min(o.reload_shots_list.find(',', start), o.reload_shots_list.size());
     if (comma > start) o.reload_shots.push_back(o.reload_shots_list.substr(start, comma - start));

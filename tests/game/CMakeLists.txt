@@ -3,7 +3,7 @@
 # time (RESOURCE_LOCK), since concurrent `xvfb-run -a` can pick the same display number. Named
 # mesotile-gl-* so that scripts/test.sh --sanitize builds and runs it too.
 add_executable(mesotile-gl-game game_test.cpp)
-target_link_libraries(mesotile-gl-game PRIVATE GTest::gtest_main mesotile::render)
+target_link_libraries(mesotile-gl-game PRIVATE GTest::gtest_main mesotile_game_core)
 target_compile_definitions(mesotile-gl-game PRIVATE
   MESOTILE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}/tests"
   MESOTILE_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}/tests"

@@ -1,10 +1,16 @@
 // mesotile-game as a program: the scripted tour of the default scene under Xvfb matches its
 // golden; hot reload of a material (new depth: the next screenshot changes; broken: the look is
 // kept and the error names file and line) and of a shader; every shared model loads from the
-// command line, and Box.glb (no UVs) fails with the documented error.
+// command line, and Box.glb (no UVs) fails with the documented error; the walker stands on the
+// floor and stops at walls and pedestals.
+#include "cameras.h"
+#include "world.h"
+
+#include <mesotile/core/log.h>
 #include <mesotile/core/paths.h>
 #include <mesotile/image/compare.h>
 #include <mesotile/image/image.h>
+#include <mesotile/render/context.h>
 
 #include <gtest/gtest.h>
 
@@ -236,4 +242,37 @@ TEST(Game, EverySharedModelLoadsFromTheCommandLineAndBoxFailsForLackOfUvs) {
   EXPECT_NE(box.log.find("error[mesh-invalid]"), std::string::npos) << box.log;
   EXPECT_NE(box.log.find("has no texture coordinates"), std::string::npos) << box.log;
   EXPECT_NE(box.log.find("Box.glb"), std::string::npos) << box.log;
+}
+
+TEST(Game, WalkingStandsOnTheFloorAndStopsAtWalls) {
+  auto context = render::GLContext::create({.kind = render::ContextKind::Headless, .width = 64, .height = 64, .debug = false});
+  log::Capture quiet;  // the loader's anisotropy warnings
+  game::World world;
+  world.load(game::default_scene());
+  const game::SceneQuery query(world.renderer());
+
+  // From the entrance camera, the feet settle on the floor's top (y = 0).
+  game::WalkCamera walker = game::WalkCamera::looking(world.scene().camera("entrance"));
+  walker.settle(query);
+  EXPECT_NEAR(walker.feet.y, 0.0f, 0.01f);
+  EXPECT_NEAR(walker.camera(world.renderer().bounds()).eye.y, 1.6f, 0.01f);
+
+  // Straight ahead (toward -Z) stands the capsule's pedestal (1 m high, front face at z = -4.05):
+  // the walker stops a body radius short of it and stays on the floor.
+  for (int i = 0; i < 100; ++i) walker.walk(0.2f, 0.0f, query);
+  EXPECT_NEAR(walker.feet.z, -4.05f + 0.3f, 0.05f);
+  EXPECT_NEAR(walker.feet.y, 0.0f, 0.01f);
+
+  // Along x = -2 nothing is in the way until the back wall (front face at z = -5.7).
+  walker.feet = {-2.0f, 0.0f, 0.0f};
+  walker.yaw = 180.0f;
+  for (int i = 0; i < 100; ++i) walker.walk(0.2f, 0.0f, query);
+  EXPECT_NEAR(walker.feet.z, -5.7f + 0.3f, 0.05f);
+  EXPECT_NEAR(walker.feet.y, 0.0f, 0.01f);
+
+  // A ray from the entrance toward the top of the torus's ring (its centre is the hole) picks it.
+  const glm::vec3 eye = world.scene().camera("entrance").eye;
+  const auto hit = query.cast(eye, glm::normalize(glm::vec3(1.2f, 1.62f + 0.45f, -2.6f) - eye));
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(world.renderer().object(hit->object).name.rfind("torus/", 0), 0u) << world.renderer().object(hit->object).name;
 }

@@ -1,14 +1,57 @@
 #!/usr/bin/env bash
 # The README's test command: installs what is missing, builds from scratch if needed, runs every
-# test with ctest (unit: no GL; gl and frame: headless EGL on Mesa llvmpipe). Exits non-zero on
-# any failure. Extra arguments go to ctest (for example: -L unit).
+# test with ctest (unit: no GL; gl and frame: headless EGL on Mesa llvmpipe; fuzz: the fuzz
+# corpora and regressions replayed). Exits non-zero on any failure. Extra arguments go to ctest
+# (for example: -L unit).
+#
+# --sanitize: the same tests built with clang, AddressSanitizer and UndefinedBehaviorSanitizer
+# (and libFuzzer's coverage, so the fuzz replays run in libFuzzer itself) in their own folder,
+# build-sanitize/ (MESOTILE_SANITIZE_BUILD_DIR); any sanitizer report fails its test. Only the
+# test programs are built. --build-only [TARGET...]: configure and build, run nothing
+# (scripts/fuzz.sh uses it).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+sanitize=0 build_only=0
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --sanitize) sanitize=1; shift ;;
+    --build-only) build_only=1; shift ;;
+    *) break ;;
+  esac
+done
 "$root/scripts/deps.sh"
 start=$(date +%s)
-"$root/scripts/build.sh"
+if [[ $sanitize -eq 1 ]]; then
+  export MESOTILE_BUILD_DIR=${MESOTILE_SANITIZE_BUILD_DIR:-$root/build-sanitize}
+  build=$MESOTILE_BUILD_DIR
+  # Flags through the environment (CMake reads CC, CXX, CXXFLAGS, LDFLAGS at the first
+  # configure): build.sh splits MESOTILE_CMAKE_ARGS on spaces. -O2 rather than -O3: half the
+  # compile time, about the same speed under ASan. Warnings are the gcc build's job, so no
+  # -Werror here (clang warns differently on third-party headers).
+  san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -gline-tables-only -fsanitize=fuzzer-no-link"
+  export CC=clang CXX=clang++ CFLAGS="$san" CXXFLAGS="$san" LDFLAGS="-fsanitize=address,undefined"
+  export MESOTILE_CMAKE_ARGS="-DMESOTILE_FUZZ=ON -DMESOTILE_WERROR=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O2 -DCMAKE_C_FLAGS_RELEASE=-O2"
+  if [[ $build_only -eq 1 && $# -gt 0 ]]; then
+    targets=("$@")
+    set --
+  else
+    "$root/scripts/build.sh" mesotile-unit-core >/dev/null  # configures on the first run
+    # Every test program (and mesotile-capture, which the gl tests run), not the samples or the bake step.
+    mapfile -t targets < <(ninja -C "$build" -t targets all | sed -n 's/^\(mesotile-\(unit\|gl\|frame\|fuzz\|reliability\)-[a-z0-9_-]*\): phony$/\1/p' |
+      grep -v '^mesotile-fuzz-seeds$' | sort -u)
+    targets+=(mesotile-capture)
+  fi
+  "$root/scripts/build.sh" "${targets[@]}"
+  supp=$root/tests/fuzz/lsan.supp  # leaks inside OpenImageIO, Mesa, LLVM: theirs
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$supp:print_suppressions=0}
+else
+  "$root/scripts/build.sh"
+  build=${MESOTILE_BUILD_DIR:-$root/build}
+fi
 echo "mesotile: build took $(( $(date +%s) - start )) s"
-build=${MESOTILE_BUILD_DIR:-$root/build}
+[[ $build_only -eq 1 ]] && exit 0
 start=$(date +%s)
 status=0
 (cd "$build" && ctest --output-on-failure -j "$(nproc)" "$@") || status=$?

@@ -137,7 +137,8 @@ std::optional<std::vector<double>> ConfigReader::numbers(const std::string& key,
   for (const auto& element : *n->as_array()) {
     if (!element.is_number()) fail(ErrorId::ConfigType, key, cat(full(key), " holds ", type_name(element)), expected);
     const double v = element.is_integer() ? double(*element.value<std::int64_t>()) : *element.value<double>();
-    if (v < lo || v > hi) fail(ErrorId::ConfigRange, key, cat(full(key), " holds ", number_text(v), ", out of range"), expected);
+    if (!(v >= lo && v <= hi))  // written so that NaN is out of range too
+      fail(ErrorId::ConfigRange, key, cat(full(key), " holds ", number_text(v), ", out of range"), expected);
     values.push_back(v);
   }
   return values;

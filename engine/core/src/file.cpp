@@ -1,6 +1,7 @@
 #include <mesotile/core/error.h>
 #include <mesotile/core/file.h>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -28,6 +29,15 @@ std::vector<std::uint8_t> read_bytes(const fs::path& path) {
   std::fclose(file);
   if (failed) throw Error(ErrorId::FileUnreadable, path.string(), "read error");
   return bytes;
+}
+
+// Flushes a file (or a folder's entries) to disk; best effort (some file systems refuse it for
+// folders, which changes nothing for the atomicity of the rename).
+void sync_path(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
 }
 
 }  // namespace
@@ -62,11 +72,16 @@ void write_file_atomic_with(const fs::path& path, const std::function<void(const
     fs::remove(temp, ec);
     throw;
   }
+  // The data reaches the disk before the rename makes it the file: after a power loss the name
+  // holds the old content or the new, never a renamed but empty file. (write_file_atomic has
+  // already synced; writers given only a name, OpenImageIO, have not.)
+  sync_path(temp);
   fs::rename(temp, path, ec);
   if (ec) {
     fs::remove(temp, ec);
     throw Error(ErrorId::FileWriteFailed, path.string(), "cannot rename temporary file into place: " + ec.message());
   }
+  sync_path(path.has_parent_path() ? path.parent_path() : fs::path("."));
 }
 
 void write_file_atomic(const fs::path& path, std::span<const std::uint8_t> bytes) {

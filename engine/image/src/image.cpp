@@ -5,8 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <sstream>
 
 namespace mesotile {
+
+namespace {
+// What an image file may make read_image allocate, checked on the header before any pixel is
+// read (docs/ERRORS.md, "Limits"): 1 GiB of float pixels (16384 x 16384 grey, 8192 x 8192 RGBA).
+constexpr std::uint64_t kMaxImageBytes = std::uint64_t(1) << 30;
+constexpr int kMaxImageChannels = 64;
+}  // namespace
 
 Image read_image(const fs::path& path) {
   std::error_code ec;
@@ -16,6 +25,17 @@ Image read_image(const fs::path& path) {
   const OIIO::ImageSpec& spec = input->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
     throw Error(ErrorId::ImageRead, path.string(), "image has no pixels", "width, height and channels > 0");
+  if (spec.deep) throw Error(ErrorId::ImageRead, path.string(), "deep image (several samples per pixel)", "a flat image");
+  const std::uint64_t bytes = std::uint64_t(spec.width) * std::uint64_t(spec.height) * std::uint64_t(spec.nchannels) * sizeof(float);
+  if (spec.nchannels > kMaxImageChannels || bytes > kMaxImageBytes) {
+    std::ostringstream msg;
+    msg << "image of " << spec.width << " x " << spec.height << " pixels, " << spec.nchannels << " channel(s) would need "
+        << (bytes >> 20) << " MiB as float";
+    std::ostringstream expected;
+    expected << "at most " << (kMaxImageBytes >> 20) << " MiB (width x height x channels x 4 bytes) and " << kMaxImageChannels
+             << " channels";
+    throw Error(ErrorId::ImageRead, path.string(), msg.str(), expected.str());
+  }
   Image image(spec.width, spec.height, spec.nchannels);
   if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
     throw Error(ErrorId::ImageRead, path.string(), "cannot decode pixels: " + input->geterror());

@@ -210,7 +210,7 @@ Material parse_material(std::string_view text, const fs::path& path) {
       const toml::node& e = *a->get(i);
       if (!e.is_number()) r.type_error("textures", "base_color", e, "an array of 3 numbers [r, g, b]");
       const double v = e.is_integer() ? double(*e.value<std::int64_t>()) : *e.value<double>();
-      if (v < 0.0 || v > 1.0) r.range_error("textures", "base_color", e, number_text(v), "components in [0, 1]");
+      if (!(v >= 0.0 && v <= 1.0)) r.range_error("textures", "base_color", e, number_text(v), "components in [0, 1]");
       tx.base_color[i] = v;
     }
   }

@@ -275,7 +275,9 @@ AtlasFile read_atlas_file(const fs::path& path) {
     corrupt(path, msg.str());
   }
   const std::uint8_t* data = bytes.data() + data_start;
-  if (h.values.at("data_checksum") != hex(Hasher().bytes(data, data_size).digest())) corrupt(path, "data checksum mismatch");
+  const auto checksum = h.values.find("data_checksum");
+  if (checksum == h.values.end()) corrupt(path, "no data checksum");
+  if (checksum->second != hex(Hasher().bytes(data, data_size).digest())) corrupt(path, "data checksum mismatch");
 
   AtlasFile out;
   out.name = h.values.count("name") ? h.values.at("name") : "";
@@ -283,24 +285,43 @@ AtlasFile read_atlas_file(const fs::path& path) {
   out.baker_version = int(parse_u64(path, h, "baker_version"));
   ViewDependentTable& t = out.table;
   TableDimensions& d = t.dims;
-  d.nx = int(parse_u64(path, h, "nx"));
-  d.ny = int(parse_u64(path, h, "ny"));
-  d.n_theta = int(parse_u64(path, h, "n_theta"));
-  d.n_phi = int(parse_u64(path, h, "n_phi"));
-  d.n_c = int(parse_u64(path, h, "n_c"));
+  // Dimensions are bounded before they are multiplied, and the table they describe must fit in
+  // the data the file has, before anything is allocated from them (docs/ERRORS.md, "Limits").
+  auto dimension = [&](const char* key, std::uint64_t max) {
+    const std::uint64_t v = parse_u64(path, h, key);
+    if (v == 0 || v > max) {
+      std::ostringstream msg;
+      msg << "bad dimension " << key << " = " << v << " (1.." << max << ")";
+      corrupt(path, msg.str());
+    }
+    return int(v);
+  };
+  d.nx = dimension("nx", 65536);
+  d.ny = dimension("ny", 65536);
+  d.n_theta = dimension("n_theta", 4096);
+  d.n_phi = dimension("n_phi", 4096);
+  d.n_c = dimension("n_c", 4096);
   if (parse_u64(path, h, "gutter") != MT_ATLAS_GUTTER) corrupt(path, "unexpected gutter");
-  if (d.nx <= 0 || d.ny <= 0 || d.n_theta <= 0 || d.n_phi <= 0 || d.n_c <= 0 || d.nx > 65536 || d.ny > 65536)
-    corrupt(path, "bad dimensions");
-  t.aspect = parse_f64(path, h, "aspect");
-  t.depth = parse_f64(path, h, "depth");
-  t.max_polar_angle = parse_f64(path, h, "max_polar_angle");
-  t.curvature_max = parse_f64(path, h, "curvature_max");
+  const long double distance_bytes = 2.0L * (long double)(d.n_c) * MT_ATLAS_SLICE_WIDTH((long double)(d.nx), (long double)(d.n_phi)) *
+                                     MT_ATLAS_SLICE_HEIGHT((long double)(d.ny), (long double)(d.n_theta));
+  if (distance_bytes > (long double)(data_size)) corrupt(path, "the dimensions need more data than the file has");
+  auto finite = [&](const char* key, double v) {
+    if (!std::isfinite(v)) corrupt(path, std::string("non-finite ") + key);
+    return v;
+  };
+  t.aspect = finite("aspect", parse_f64(path, h, "aspect"));
+  t.depth = finite("depth", parse_f64(path, h, "depth"));
+  t.max_polar_angle = finite("max_polar_angle", parse_f64(path, h, "max_polar_angle"));
+  t.curvature_max = finite("curvature_max", parse_f64(path, h, "curvature_max"));
   t.theta = parse_list(path, h, "theta", std::size_t(d.n_theta));
   t.phi = parse_list(path, h, "phi", std::size_t(d.n_phi));
   t.curvature = parse_list(path, h, "curvature", std::size_t(d.n_c));
-  out.distance_scale = parse_f64(path, h, "distance_scale");
-  const int rank = int(parse_u64(path, h, "rank"));
-  if (rank < 0 || std::size_t(rank) > d.columns()) corrupt(path, "bad rank");
+  for (const auto* samples : {&t.theta, &t.phi, &t.curvature})
+    for (double v : *samples) finite("sample position", v);
+  out.distance_scale = finite("distance_scale", parse_f64(path, h, "distance_scale"));
+  const std::uint64_t rank_value = parse_u64(path, h, "rank");
+  if (rank_value > d.columns()) corrupt(path, "bad rank");
+  const int rank = int(rank_value);
 
   std::map<std::string, Header::Section> sections;
   for (const auto& s : h.sections) {

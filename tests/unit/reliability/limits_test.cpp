@@ -1,0 +1,100 @@
+// The loaders bound what they allocate from sizes read in files: a file claiming a huge size is
+// refused before the allocation. This program replaces the global operator new to record the
+// largest single request, so "before any allocation" is measured, not assumed.
+#include "reliability.h"
+
+#include <mesotile/scene/gltf.h>
+#include <mesotile/vdm/atlas_file.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<std::size_t> g_largest{0};
+
+void* allocate(std::size_t n) {
+  std::size_t seen = g_largest.load(std::memory_order_relaxed);
+  while (n > seen && !g_largest.compare_exchange_weak(seen, n, std::memory_order_relaxed)) {
+  }
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+
+void* operator new(std::size_t n) { return allocate(n); }
+void* operator new[](std::size_t n) { return allocate(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace mesotile;
+using test::error_of;
+
+namespace {
+
+constexpr std::size_t kSmall = std::size_t(64) << 20;  // no allocation above 64 MiB
+
+// 4 vertices in a BIN chunk; `json_fix` rewrites the JSON before it is packed.
+std::vector<std::uint8_t> quad_glb(const std::string& buffer_length, const std::string& count, const std::string& view_length = "48") {
+  std::vector<std::uint8_t> bin(48, 0);
+  const std::string json = std::string(R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)") +
+                           R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)" + R"("buffers":[{"byteLength":)" +
+                           buffer_length + "}]," + R"("bufferViews":[{"buffer":0,"byteLength":)" + view_length + "}]," +
+                           R"("accessors":[{"bufferView":0,"componentType":5126,"type":"VEC3","count":)" + count + "}]}";
+  return test::glb(json, bin);
+}
+
+}  // namespace
+
+TEST(Limits, GlbClaimingAHundredGigabyteBufferIsRefusedBeforeAllocating) {
+  const fs::path dir = test::scratch("limits_glb_buffer");
+  const fs::path path = test::write_bytes(dir / "huge_buffer.glb", quad_glb("100000000000", "4", "100000000000"));
+  g_largest = 0;
+  const ErrorId id = error_of([&] { scene::load_gltf(path); });
+  EXPECT_TRUE(id == ErrorId::GltfParse || id == ErrorId::GltfInvalid) << error_id_name(id);
+  EXPECT_LT(g_largest.load(), kSmall);
+}
+
+TEST(Limits, GlbAccessorClaimingTenBillionVerticesIsRefusedBeforeAllocating) {
+  const fs::path dir = test::scratch("limits_glb_count");
+  const fs::path path = test::write_bytes(dir / "huge_count.glb", quad_glb("48", "10000000000"));
+  g_largest = 0;
+  std::string what;
+  EXPECT_EQ(error_of([&] { scene::load_gltf(path); }, &what), ErrorId::GltfInvalid);
+  EXPECT_NE(what.find("POSITION"), std::string::npos) << what;
+  EXPECT_LT(g_largest.load(), kSmall);
+}
+
+TEST(Limits, StrideTimesCountThatWrapsAroundIsRefused) {
+  // 2^62 + 1 elements with a 4-byte stride: stride * (count - 1) wraps to 0 in 64 bits.
+  const fs::path dir = test::scratch("limits_wrap");
+  const fs::path path = test::write_bytes(dir / "wrap.glb", quad_glb("48", "4611686018427387905"));
+  g_largest = 0;
+  const ErrorId id = error_of([&] { scene::load_gltf(path); });
+  EXPECT_TRUE(id == ErrorId::GltfParse || id == ErrorId::GltfInvalid) << error_id_name(id);
+  EXPECT_LT(g_largest.load(), kSmall);
+}
+
+TEST(Limits, AccessorWithoutBufferViewCannotClaimMoreElementsThanTheBuffersHold) {
+  const fs::path dir = test::scratch("limits_no_view");
+  std::vector<std::uint8_t> bin(48, 0);
+  const std::string json = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+                           R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"buffers":[{"byteLength":48}],)"
+                           R"("accessors":[{"componentType":5126,"type":"VEC3","count":1000000000000}]})";
+  const fs::path path = test::write_bytes(dir / "zeros.glb", test::glb(json, bin));
+  g_largest = 0;
+  std::string what;
+  EXPECT_EQ(error_of([&] { scene::load_gltf(path); }, &what), ErrorId::GltfInvalid);
+  EXPECT_NE(what.find("no bufferView"), std::string::npos) << what;
+  EXPECT_LT(g_largest.load(), kSmall);
+}
+
+TEST(Limits, ImageClaimingHugeSizeIsRefusedBeforeAllocating) {
+  const fs::path dir = test::scratch("limits_image");
+  const fs::path path = test::write_bytes(dir / "huge.png", test::png_header(200000, 200000));
+  g_largest = 0;
+  EXPECT_EQ(error_of([&] { read_image(path); }), ErrorId::ImageRead);
+  EXPECT_LT(g_largest.load(), kSmall);
+}

@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # Promotes the actual images of the frame tests to goldens. Run the tests first; look at each
-# build/tests/frame/actual/NAME.actual.png (and its .diff.png) yourself; then promote the ones
-# you checked by name, or all with --all.
+# build/tests/GROUP/actual/NAME.actual.png (and its .diff.png) yourself; then promote the ones
+# you checked by name, or all with --all. GROUP is frame (default) or game (--group game).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-actual_dir=${MESOTILE_BUILD_DIR:-$root/build}/tests/frame/actual
-golden_dir=$root/tests/frame/golden
+group=frame
+if [[ "${1:-}" == "--group" ]]; then
+  group=${2:?--group needs frame or game}
+  shift 2
+fi
+[[ "$group" == frame || "$group" == game ]] || { echo "unknown group '$group': frame or game" >&2; exit 2; }
+actual_dir=${MESOTILE_BUILD_DIR:-$root/build}/tests/$group/actual
+golden_dir=$root/tests/$group/golden
 [[ -d "$actual_dir" ]] || { echo "no actual images in $actual_dir: run scripts/test.sh first" >&2; exit 1; }
 names=()
 if [[ "${1:-}" == "--all" ]]; then
@@ -13,7 +19,7 @@ if [[ "${1:-}" == "--all" ]]; then
 elif [[ $# -gt 0 ]]; then
   names=("$@")
 else
-  echo "usage: scripts/update-goldens.sh NAME... | --all   (actual images: $actual_dir)" >&2
+  echo "usage: scripts/update-goldens.sh [--group frame|game] NAME... | --all   (actual images: $actual_dir)" >&2
   ls "$actual_dir" >&2
   exit 2
 fi

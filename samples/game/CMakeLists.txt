@@ -6,11 +6,9 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 # The game's logic without a window: world, cameras, hot reload, unattended runs. Tests and the
 # headless mode use it without GLFW or ImGui.
 add_library(mesotile_game_core STATIC
-  src/world.cpp src/cameras.cpp src/hot_reload.cpp src/present.cpp)
+  src/world.cpp src/cameras.cpp src/hot_reload.cpp)
 target_include_directories(mesotile_game_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mesotile_game_core PUBLIC mesotile::render PRIVATE PkgConfig::EPOXY Threads::Threads)
-target_compile_definitions(mesotile_game_core PRIVATE
-  MESOTILE_GAME_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
+target_link_libraries(mesotile_game_core PUBLIC mesotile::render PRIVATE Threads::Threads)
 mesotile_warnings(mesotile_game_core)
 
 mesotile_add_executable(mesotile-game SOURCES main.cpp src/window.cpp src/panel.cpp

@@ -7,7 +7,7 @@
 #include "cameras.h"
 #include "game_state.h"
 #include "panel.h"
-#include "present.h"
+#include <mesotile/render/window_presenter.h>
 #include "window.h"
 #include "world.h"
 
@@ -253,10 +253,10 @@ int run(const Options& o) {
   reset_views(state, world, *query, start);
 
   std::unique_ptr<Window> window;
-  std::unique_ptr<Presenter> presenter;
+  std::unique_ptr<render::WindowPresenter> presenter;
   if (!headless) {
     window = std::make_unique<Window>(*context);
-    presenter = std::make_unique<Presenter>();
+    presenter = std::make_unique<render::WindowPresenter>();
   }
   FileStamps present_shader;
   if (presenter) present_shader.watch(presenter->program().source_files());
@@ -328,7 +328,7 @@ int run(const Options& o) {
     world.renderer().set_shadows(state.shadows);
     world.render(camera, state.light(), state.mode, rw, rh, state.msaa);
     if (unattended) {
-      finish_gl();
+      render::finish_gl();
       if (path_frames) render_ms.push_back(seconds_since(render_start) * 1000.0);
     }
 
@@ -358,7 +358,7 @@ int run(const Options& o) {
       if (state.show_panel) draw_panel(state, world, gl_renderer);
       window->end_ui();
       if (unattended && frame == o.frames && !o.window_shot.empty() && next_reload_shot == o.reload_shots.size()) {
-        write_png8(o.window_shot, read_window(fb_width, fb_height));
+        write_png8(o.window_shot, render::read_window(fb_width, fb_height));
         log::info("game: window (frame and panel) ", o.window_shot);
       }
       context->swap_buffers();

@@ -25,13 +25,14 @@ void main() {
   float phi = atan(r.y, r.x);
   float c = u_vdm_options.y > 0.5 ? normal_curvature(v_in.curvature, phi) * tile_length : 0.0;
 
-  // Minification (DESIGN 5.8): where a tile covers fewer than 4 pixels along either screen axis
-  // its mesostructure is sub-pixel and the lookups alias, so VDM fades to (mipmapped) normal
-  // mapping, fully at 2 pixels per tile; beyond the material's LOD fade distance (metres, 0:
+  // Minification (DESIGN 5.8): where a tile covers few pixels along either screen axis its
+  // mesostructure is sub-pixel and the lookups alias, so VDM fades to (mipmapped) normal mapping:
+  // from 8 pixels per tile (a narrower band drew a visible line across walls whose tile size
+  // changes slowly, VDM's self-shadowed mortar against normal mapping's) to fully at 3; beyond the material's LOD fade distance (metres, 0:
   // none) too. Faded pixels still test the silhouette where a miss is possible at all: only
   // convex rays (c > 0) steeper than asin(1 - depth c) can leave the shell (DESIGN 3).
   float pixels_per_tile = 1.0 / max(max(length(dx), length(dy)), 1e-6);
-  float fade = clamp((4.0 - pixels_per_tile) / 2.0, 0.0, 1.0);
+  float fade = clamp((8.0 - pixels_per_tile) / 5.0, 0.0, 1.0);
   if (u_vdm_options.z > 0.0)
     fade = max(fade, clamp((distance_to_eye - u_vdm_options.z) / max(u_vdm_options.w, 1e-3), 0.0, 1.0));
   bool may_miss = u_vdm_options.x > 0.5 && c > 0.0 && theta > asin(clamp(1.0 - DEPTH * c, 0.0, 1.0)) - 0.05;

@@ -62,6 +62,7 @@ void SceneRenderer::add(SceneObject object) {
     b = moved;
   }
   bounds_.extend(b);
+  shadow_valid_ = false;
   entry->object = std::move(object);
   objects_.push_back(std::move(entry));
 }
@@ -75,9 +76,11 @@ void SceneRenderer::set_material(std::size_t index, const GpuMaterial* material)
   MESOTILE_ASSERT(index < objects_.size(), "object index");
   objects_[index]->object.material = material;
   objects_[index]->reference.reset();
+  shadow_valid_ = false;
 }
 
 void SceneRenderer::invalidate_references() {
+  shadow_valid_ = false;
   for (auto& e : objects_) e->reference.reset();
 }
 
@@ -108,15 +111,19 @@ void SceneRenderer::render(const scene::Camera& camera, const scene::Directional
   auto surface_mode = [&](const Entry& e) { return e.object.material ? mode.surface : SurfaceMode::Normal; };
   FrameUniforms frame = make_frame_uniforms(camera, light, width, height);
   if (shadows_enabled_ && !bounds_.empty()) {
-    GLint framebuffer = 0;
-    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &framebuffer);
-    surfaces_.begin_frame(shadow_map_.begin(bounds_, light));
-    for (auto& e : objects_) {
-      const SurfaceMaps maps = e->object.material ? e->object.material->maps() : SurfaceMaps{};
-      surfaces_.draw(mesh_for(*e, surface_mode(*e)), e->object.model, maps, params_for(*e, mode), surface_mode(*e),
-                     DebugView::None, SurfaceRenderer::Pass::Shadow);
+    const bool reuse = shadow_caching_ && shadow_valid_ && shadow_light_ == light.direction && shadow_mode_ == mode.surface;
+    if (!reuse) {
+      surfaces_.begin_frame(shadow_map_.begin(bounds_, light));
+      for (auto& e : objects_) {
+        const SurfaceMaps maps = e->object.material ? e->object.material->maps() : SurfaceMaps{};
+        surfaces_.draw(mesh_for(*e, surface_mode(*e)), e->object.model, maps, params_for(*e, mode), surface_mode(*e),
+                       DebugView::None, SurfaceRenderer::Pass::Shadow);
+      }
+      shadow_map_.end();
+      shadow_valid_ = true;
+      shadow_light_ = light.direction;
+      shadow_mode_ = mode.surface;
     }
-    shadow_map_.end();
     shadow_map_.apply(frame);
   }
   surfaces_.begin_frame(frame);

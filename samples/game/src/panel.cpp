@@ -72,10 +72,11 @@ void params_editor(World& world, MaterialSlot& slot) {
   bool geometry_changed = false;
   geometry_changed |= ImGui::SliderFloat("depth", &p.depth, 0.0f, 0.5f, "%.3f tiles");
   geometry_changed |= ImGui::SliderFloat("repeat", &p.repeat, 0.25f, 16.0f, "%.2f /uv");
-  ImGui::SliderInt("POM steps", &p.pom_steps, 4, 128);
+  bool casters_changed = false;  // what the shadow map holds: displaced depth and silhouettes
+  casters_changed |= ImGui::SliderInt("POM steps", &p.pom_steps, 4, 128);
   ImGui::Combo("self-shadows", &p.self_shadows, "off\0hard\0soft\0");
-  ImGui::Combo("silhouettes", &p.vdm.silhouettes, "off\0hard\0soft\0");
-  ImGui::Checkbox("curvature", &p.vdm.curvature);
+  casters_changed |= ImGui::Combo("silhouettes", &p.vdm.silhouettes, "off\0hard\0soft\0");
+  casters_changed |= ImGui::Checkbox("curvature", &p.vdm.curvature);
   ImGui::SliderFloat("ambient", &p.ambient, 0.0f, 1.0f);
   ImGui::SliderFloat("specular", &p.specular, 0.0f, 1.0f);
   ImGui::SliderFloat("shadow bias", &p.shadow_bias, 0.0f, 0.05f, "%.4f");
@@ -84,7 +85,8 @@ void params_editor(World& world, MaterialSlot& slot) {
     geometry_changed = true;
   }
   // The reference mesh is displaced by depth and repeat: rebuild it when they change.
-  if (geometry_changed) world.renderer().invalidate_references();
+  if (geometry_changed) world.renderer().invalidate_references();  // also drops the shadow map
+  if (casters_changed) world.renderer().invalidate_shadows();
 }
 
 void objects_section(GameState& state, World& world) {

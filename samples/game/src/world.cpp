@@ -65,6 +65,7 @@ bool World::load(const fs::path& path, const std::optional<fs::path>& material) 
     scene_path_ = path;
     last_error_.clear();
     watch_shaders();
+    scene_->renderer->set_shadow_caching(true);  // a walk only moves the camera (panel edits invalidate)
     log::info("game: loaded ", path.string(), ": ", scene_->renderer->object_count(), " objects, ", materials_.size(),
               " materials");
     return true;
@@ -160,7 +161,7 @@ void World::poll() {
     if (!surfaces.reload_shaders()) {
       using render::SurfaceMode;
       using Pass = render::SurfaceRenderer::Pass;
-      for (SurfaceMode m : {SurfaceMode::Normal, SurfaceMode::Pom, SurfaceMode::Vdm, SurfaceMode::Reference})
+      for (SurfaceMode m : {SurfaceMode::Normal, SurfaceMode::Pom, SurfaceMode::Vdm, SurfaceMode::VdmCompressed, SurfaceMode::Reference})
         for (Pass p : {Pass::Color, Pass::Shadow}) {
           const std::string& e = surfaces.program(m, p).last_error();
           if (!e.empty() && std::find(shader_errors_.begin(), shader_errors_.end(), e) == shader_errors_.end())
@@ -170,6 +171,7 @@ void World::poll() {
     } else {
       log::info("shader reload: all programs rebuilt");
     }
+    scene_->renderer->invalidate_shadows();  // the casters' programs may have changed
     ++reload_events_;
     watch_shaders();  // an edit may have added an #include
   }
@@ -180,7 +182,7 @@ void World::watch_shaders() {
   auto& surfaces = scene_->renderer->surfaces();
   using render::SurfaceMode;
   using Pass = render::SurfaceRenderer::Pass;
-  for (SurfaceMode m : {SurfaceMode::Normal, SurfaceMode::Pom, SurfaceMode::Vdm, SurfaceMode::Reference})
+  for (SurfaceMode m : {SurfaceMode::Normal, SurfaceMode::Pom, SurfaceMode::Vdm, SurfaceMode::VdmCompressed, SurfaceMode::Reference})
     for (Pass p : {Pass::Color, Pass::Shadow})
       for (const auto& f : surfaces.program(m, p).source_files())
         if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);

@@ -50,6 +50,11 @@ class SceneRenderer {
   SurfaceRenderer& surfaces() { return surfaces_; }
   void set_clear_color(const glm::vec3& linear) { clear_color_ = linear; }
   void set_shadows(bool on) { shadows_enabled_ = on; }
+  // Reuse the shadow map while the light direction, the mode's casters and the objects stay the
+  // same (a walk only moves the camera; the displaced casters are most of a frame's cost). Off by
+  // default. Whoever edits a material's parameters in place calls invalidate_shadows().
+  void set_shadow_caching(bool on) { shadow_caching_ = on; }
+  void invalidate_shadows() { shadow_valid_ = false; }
   void set_reference_params(const ReferenceParams& params) { reference_params_ = params; }
 
   // Clears the bound framebuffer (alpha 0, so alpha is the coverage mask) and draws every object.
@@ -67,6 +72,10 @@ class SceneRenderer {
   geometry::Bounds bounds_;
   glm::vec3 clear_color_{0.020f, 0.024f, 0.030f};
   bool shadows_enabled_ = true;
+  bool shadow_caching_ = false;
+  bool shadow_valid_ = false;
+  glm::vec3 shadow_light_{0.0f};
+  SurfaceMode shadow_mode_ = SurfaceMode::Normal;
   ReferenceParams reference_params_;
 };
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <sstream>
 
 namespace mesotile {
@@ -15,11 +16,57 @@ namespace {
 // read (docs/ERRORS.md, "Limits"): 1 GiB of float pixels (16384 x 16384 grey, 8192 x 8192 RGBA).
 constexpr std::uint64_t kMaxImageBytes = std::uint64_t(1) << 30;
 constexpr int kMaxImageChannels = 64;
+// OpenEXR 3.1 (Debian 12) allocates and fills each header attribute at the size the file claims
+// before it compares that size with the file: a 600-byte file claiming a 2 GB string attribute
+// costs gigabytes and seconds (found by fuzzing, tests/fuzz/regressions/height_map/timeout-*).
+// So an EXR header is walked here first: every attribute must fit in the file.
+void check_exr_header(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[8];
+  if (!in.read(reinterpret_cast<char*>(head), 8) || head[0] != 0x76 || head[1] != 0x2f || head[2] != 0x31 || head[3] != 0x01) return;
+  std::error_code ec;
+  const std::uint64_t file_size = fs::file_size(path, ec);
+  const bool multipart = (head[5] & 0x10) != 0;  // version flags, bit 12
+  auto read_name = [&](std::string& out) {
+    out.clear();
+    for (char c; in.get(c);) {
+      if (c == '\0') return true;
+      if (out.size() >= 256) return false;
+      out += c;
+    }
+    return false;
+  };
+  bool previous_empty = false;
+  for (int attributes = 0; attributes < 100000; ++attributes) {
+    std::string name, type;
+    if (!read_name(name)) return;  // truncated: OpenEXR reports it
+    if (name.empty()) {
+      if (!multipart || previous_empty) return;
+      previous_empty = true;
+      continue;
+    }
+    previous_empty = false;
+    unsigned char size_bytes[4];
+    if (!read_name(type) || !in.read(reinterpret_cast<char*>(size_bytes), 4)) return;
+    const std::int32_t size = std::int32_t(std::uint32_t(size_bytes[0]) | std::uint32_t(size_bytes[1]) << 8 |
+                                           std::uint32_t(size_bytes[2]) << 16 | std::uint32_t(size_bytes[3]) << 24);
+    const std::uint64_t at = std::uint64_t(in.tellg());
+    if (size < 0 || std::uint64_t(size) > file_size - std::min(at, file_size)) {
+      std::ostringstream msg;
+      msg << "EXR header attribute '" << name << "' claims " << size << " bytes, the file has " << file_size - std::min(at, file_size)
+          << " left";
+      throw Error(ErrorId::ImageRead, path.string(), msg.str(), "a complete OpenEXR file");
+    }
+    in.seekg(size, std::ios::cur);
+  }
+}
+
 }  // namespace
 
 Image read_image(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(ErrorId::FileNotFound, path.string(), "image file does not exist");
+  check_exr_header(path);
   auto input = OIIO::ImageInput::open(path.string());
   if (!input) throw Error(ErrorId::ImageRead, path.string(), "cannot read image: " + OIIO::geterror(), "an image file OpenImageIO can read (PNG, JPEG, EXR, TIFF, ...)");
   const OIIO::ImageSpec& spec = input->spec();

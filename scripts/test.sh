@@ -54,6 +54,14 @@ echo "mesotile: build took $(( $(date +%s) - start )) s"
 [[ $build_only -eq 1 ]] && exit 0
 start=$(date +%s)
 status=0
-(cd "$build" && ctest --output-on-failure -j "$(nproc)" "$@") || status=$?
+if [[ $sanitize -eq 1 ]]; then
+  # GL tests without leak detection: Mesa's driver is unloaded before LeakSanitizer runs, so its
+  # allocations show as leaks from an unknown module that no suppression can name. ASan's other
+  # checks and UBSan stay on for them.
+  (cd "$build" && ctest --output-on-failure -j "$(nproc)" -LE '^(gl|frame)$' "$@") || status=$?
+  (cd "$build" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -j "$(nproc)" -L '^(gl|frame)$' "$@") || status=$?
+else
+  (cd "$build" && ctest --output-on-failure -j "$(nproc)" "$@") || status=$?
+fi
 echo "mesotile: tests took $(( $(date +%s) - start )) s"
 exit $status

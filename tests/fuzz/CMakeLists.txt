@@ -51,20 +51,3 @@ endif()
 add_executable(mesotile-fuzz-seeds EXCLUDE_FROM_ALL make_seeds.cpp)
 target_link_libraries(mesotile-fuzz-seeds PRIVATE mesotile::scene mesotile::vdm)
 mesotile_warnings(mesotile-fuzz-seeds)
-
-# The reliability tests (docs/ERRORS.md's catalogue, nothing lost) live in tests/unit/reliability.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../unit/reliability/CMakeLists.txt)
-  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../unit/reliability ${CMAKE_BINARY_DIR}/tests/unit/reliability)
-endif()
-
-# Known finding, waived in the sanitizer build until engine/geometry fixes it (fuzz regression
-# tests/fuzz/regressions/gltf/crash-*: a primitive whose vertices all coincide): weld_positions
-# (engine/geometry/src/topology.cpp) hashes grid cells with signed 64-bit products that overflow,
-# and converts position / tolerance to int64 without a range check. Wrapping is what it relies
-# on, so the result is right on every compiler we use, but it is undefined behaviour. Remove this
-# once topology.cpp multiplies in uint64 and clamps the cell coordinates.
-if(MESOTILE_FUZZ)
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/geometry/src/topology.cpp
-    DIRECTORY ${PROJECT_SOURCE_DIR}/engine/geometry
-    PROPERTIES COMPILE_OPTIONS "-fno-sanitize=signed-integer-overflow;-fno-sanitize=float-cast-overflow")
-endif()

@@ -33,16 +33,19 @@ std::vector<std::uint32_t> weld_positions(const std::vector<glm::vec3>& position
   std::vector<std::uint32_t> index(positions.size());
   if (!(tolerance > 0.0f)) tolerance = 1e-12f;
   const float inv = 1.0f / tolerance;
+  // Spatial hash of Teschner et al. 2003 ("Optimized spatial hashing for collision detection"),
+  // in unsigned arithmetic: wrapping is intended, and defined only for unsigned integers.
   auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
-    return std::uint64_t((x * 73856093) ^ (y * 19349663) ^ (z * 83492791));
+    return (std::uint64_t(x) * 73856093u) ^ (std::uint64_t(y) * 19349663u) ^ (std::uint64_t(z) * 83492791u);
   };
+  // Cell coordinates clamped to int64's range (a position / tolerance beyond it cannot convert).
+  auto cell = [inv](float v) { return std::int64_t(std::clamp(std::floor(double(v) * double(inv)), -9e18, 9e18)); };
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
   cells.reserve(positions.size());
   const float tolerance2 = tolerance * tolerance;
   for (std::size_t i = 0; i < positions.size(); ++i) {
     const glm::vec3 p = positions[i];
-    const std::int64_t cx = std::int64_t(std::floor(p.x * inv)), cy = std::int64_t(std::floor(p.y * inv)),
-                       cz = std::int64_t(std::floor(p.z * inv));
+    const std::int64_t cx = cell(p.x), cy = cell(p.y), cz = cell(p.z);
     std::int64_t found = -1;
     for (std::int64_t dx = -1; dx <= 1 && found < 0; ++dx)
       for (std::int64_t dy = -1; dy <= 1 && found < 0; ++dy)

@@ -2,10 +2,10 @@ mesotile_add_test(mesotile-gl-tests LABEL gl
   SOURCES context_test.cpp shader_program_test.cpp builtin_scene_test.cpp surface_modes_test.cpp vdm_render_test.cpp vdm_compressed_test.cpp
   DEPS mesotile::render PkgConfig::EPOXY)
 # The fidelity cases need the baked atlases of materials/ (the build step bakes them).
-mesotile_add_test(mesotile-fidelity-tests LABEL gl
+mesotile_add_test(mesotile-gl-fidelity LABEL gl
   SOURCES fidelity_test.cpp seams_test.cpp intersection_test.cpp pipeline_test.cpp
   DEPS mesotile::render)
-add_dependencies(mesotile-fidelity-tests mesotile-atlases)
+add_dependencies(mesotile-gl-fidelity mesotile-atlases)
 
 # The headless path with DISPLAY unset, through the shipped program; and its errors.
 add_test(NAME gl.capture_headless_without_display

@@ -12,14 +12,6 @@ using namespace mesotile;
 
 namespace {
 
-// Ray from the camera through the centre of pixel (px, py) (top row 0).
-glm::vec3 pixel_ray(const scene::Camera& camera, int px, int py, int w, int h) {
-  const glm::vec2 ndc{(px + 0.5f) / w * 2.0f - 1.0f, 1.0f - (py + 0.5f) / h * 2.0f};
-  const glm::mat4 inverse = glm::inverse(camera.projection(float(w) / h) * camera.view());
-  glm::vec4 far = inverse * glm::vec4(ndc, 1.0f, 1.0f);
-  return glm::normalize(glm::vec3(far) / far.w - camera.eye);
-}
-
 // Blinn-Phong exactly as shaders/common/lighting.glsl.
 glm::vec3 blinn_phong(glm::vec3 albedo, glm::vec3 n, glm::vec3 l, glm::vec3 v, float ambient, float specular, float shininess) {
   const float n_dot_l = std::max(glm::dot(n, l), 0.0f);
@@ -48,7 +40,7 @@ TEST_F(BuiltinSceneTest, PixelsFollowFromTheLightAndTheSphereNormal) {
   int checked = 0;
   for (int py = 2; py < h; py += 4)
     for (int px = 2; px < w; px += 4) {
-      const glm::vec3 dir = pixel_ray(camera, px, py, w, h);
+      const glm::vec3 dir = test::pixel_ray(camera, px, py, w, h);
       // Ray-sphere intersection with the unit sphere at the origin.
       const float b = glm::dot(camera.eye, dir), c = glm::dot(camera.eye, camera.eye) - 1.0f;
       const float disc = b * b - c;

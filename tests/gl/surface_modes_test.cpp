@@ -12,30 +12,6 @@
 
 using namespace mesotile;
 
-namespace {
-
-// A plane y = 0 of size x size metres, UV (x + h, z + h): one UV unit per metre. In glTF's
-// convention B = cross(N, T) = -Z points against dP/dv = +Z (toward the image top), w = +1.
-geometry::TriangleMesh test_plane(float size) {
-  geometry::TriangleMesh mesh;
-  const float h = 0.5f * size;
-  mesh.positions = {{-h, 0, -h}, {-h, 0, h}, {h, 0, h}, {h, 0, -h}};
-  mesh.normals.assign(4, {0, 1, 0});
-  mesh.tangents.assign(4, {1, 0, 0, 1});
-  mesh.uvs = {{0, 0}, {0, size}, {size, size}, {size, 0}};
-  mesh.indices = {0, 1, 2, 0, 2, 3};
-  return mesh;
-}
-
-glm::vec3 pixel_ray(const scene::Camera& camera, int px, int py, int w, int h) {
-  const glm::vec2 ndc{(px + 0.5f) / w * 2.0f - 1.0f, 1.0f - (py + 0.5f) / h * 2.0f};
-  const glm::mat4 inverse = glm::inverse(camera.projection(float(w) / h) * camera.view());
-  const glm::vec4 far = inverse * glm::vec4(ndc, 1.0f, 1.0f);
-  return glm::normalize(glm::vec3(far) / far.w - camera.eye);
-}
-
-}  // namespace
-
 using SurfaceModesTest = test::GLTest;
 
 TEST_F(SurfaceModesTest, SurfaceBlockMatchesItsCppMirror) {
@@ -54,7 +30,7 @@ TEST_F(SurfaceModesTest, SurfaceBlockMatchesItsCppMirror) {
 
 TEST_F(SurfaceModesTest, ConstantHeightIsThePlaneMovedDownByDelta) {
   render::SurfaceRenderer renderer;
-  render::GpuMesh plane(test_plane(8.0f));
+  render::GpuMesh plane(test::test_plane(8.0f));
   Image half(4, 4, 1, 0.5f);
   const auto height = render::Texture::from_image(half, render::TextureFormat::R32F, false);
   render::SurfaceParams params;
@@ -84,7 +60,7 @@ TEST_F(SurfaceModesTest, ConstantHeightIsThePlaneMovedDownByDelta) {
     for (int py = 1; py < h; py += 3)
       for (int px = 1; px < w; px += 3) {
         if (frame.color.at(px, py, 3) == 0.0f) continue;  // not covered
-        const glm::vec3 dir = pixel_ray(camera, px, py, w, h);
+        const glm::vec3 dir = test::pixel_ray(camera, px, py, w, h);
         const glm::vec3 q = camera.eye + dir * ((plane_y - camera.eye.y) / dir.y);
         const glm::vec2 expected = (glm::vec2(q.x, q.z) + 4.0f) * params.repeat;
         const glm::vec2 got(frame.color.at(px, py, 0), frame.color.at(px, py, 1));

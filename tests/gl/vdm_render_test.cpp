@@ -56,23 +56,6 @@ vdm::ViewDependentTable constant_depth_table(double depth, double delta, int n_t
   return t;
 }
 
-geometry::TriangleMesh test_plane(float size) {
-  geometry::TriangleMesh mesh;
-  const float h = 0.5f * size;
-  mesh.positions = {{-h, 0, -h}, {-h, 0, h}, {h, 0, h}, {h, 0, -h}};
-  mesh.normals.assign(4, {0, 1, 0});
-  mesh.tangents.assign(4, {1, 0, 0, 1});
-  mesh.uvs = {{0, 0}, {0, size}, {size, size}, {size, 0}};
-  mesh.indices = {0, 1, 2, 0, 2, 3};
-  return mesh;
-}
-
-glm::vec3 pixel_ray(const scene::Camera& camera, int px, int py, int w, int h) {
-  const glm::vec2 ndc{(px + 0.5f) / w * 2.0f - 1.0f, 1.0f - (py + 0.5f) / h * 2.0f};
-  const glm::mat4 inverse = glm::inverse(camera.projection(float(w) / h) * camera.view());
-  const glm::vec4 far = inverse * glm::vec4(ndc, 1.0f, 1.0f);
-  return glm::normalize(glm::vec3(far) / far.w - camera.eye);
-}
 
 }  // namespace
 
@@ -96,7 +79,7 @@ TEST_F(VdmRenderTest, BlocksMatchTheirCppMirrors) {
 // delta, i.e. offset by delta tan(theta) (DESIGN 8).
 TEST_F(VdmRenderTest, ConstantDepthPlaneIsThePlaneMovedDownByDelta) {
   render::SurfaceRenderer renderer;
-  render::GpuMesh plane(test_plane(8.0f));
+  render::GpuMesh plane(test::test_plane(8.0f));
   const double depth = 0.1, delta = 0.05;
   const render::GpuViewDependentTable table(constant_depth_table(depth, delta, 32, 8, 1, 0.0));
   render::SurfaceParams params;
@@ -119,7 +102,7 @@ TEST_F(VdmRenderTest, ConstantDepthPlaneIsThePlaneMovedDownByDelta) {
   for (int py = 1; py < h; py += 3)
     for (int px = 1; px < w; px += 3) {
       if (frame.color.at(px, py, 3) == 0.0f) continue;
-      const glm::vec3 dir = pixel_ray(camera, px, py, w, h);
+      const glm::vec3 dir = test::pixel_ray(camera, px, py, w, h);
       const glm::vec3 q = camera.eye + dir * ((-drop - camera.eye.y) / dir.y);
       const glm::vec2 expected = (glm::vec2(q.x, q.z) + 4.0f) * params.repeat;
       // Tolerance: linear interpolation of delta / cos(theta) between 32 polar samples (at most

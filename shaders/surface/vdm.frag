@@ -36,19 +36,27 @@ void main() {
   if (u_vdm_options.z > 0.0)
     fade = max(fade, clamp((distance_to_eye - u_vdm_options.z) / max(u_vdm_options.w, 1e-3), 0.0, 1.0));
   bool may_miss = u_vdm_options.x > 0.5 && c > 0.0 && theta > asin(clamp(1.0 - DEPTH * c, 0.0, 1.0)) - 0.05;
-  if (fade >= 1.0 && !may_miss) {
-    gl_FragDepth = gl_FragCoord.z;
-    o_color = vec4(shade_surface(f, tile0, dx, dy, v, shadow_visibility(v_in.world_position)), 1.0);
-    return;
-  }
+  // Fully faded pixels that cannot miss stay on the reference surface (d = 0, covered). One code
+  // path rather than an early return: llvmpipe runs both sides of every branch (masked SIMD lanes,
+  // measured in docs/perf/shader-cost.md), so a second shading path cost 11 more fetches per pixel.
+  bool flat_lod = fade >= 1.0 && !may_miss;
 
   // 2. Lookup; 3. silhouette.
   VdmSample hit = vdm_lookup(tile0, theta, phi, c, dx, dy);
+  if (flat_lod) hit = VdmSample(0.0, 1.0);
   float alpha = 1.0;
   if (u_vdm_options.x > 0.5) {
     if (hit.coverage < 0.5) discard;
     if (u_vdm_options.x > 1.5) alpha = clamp(hit.coverage * 2.0 - 0.5, 0.0, 1.0);
   }
+
+  // 7. Depth of the hit: P + r d s (d is the straight distance along the ray, flat or curved).
+  vec3 world_hit = v_in.world_position + eye_to_fragment * hit.d * tile_length;
+  vec4 clip = u_view_projection * vec4(world_hit, 1.0);
+  gl_FragDepth = clamp(0.5 * clip.z / clip.w + 0.5, gl_FragCoord.z, 1.0);
+#ifdef MT_SHADOW_PASS
+  return;  // casting into the shadow map: the displaced depth is all that counts (no shading, no self-shadow)
+#endif
 
   // 4. The hit point: arc position and depth along the circle of curvature c.
   vec2 along = vdm_ray_point(hit.d, theta, c);
@@ -61,7 +69,7 @@ void main() {
   float lit = 1.0;
   vec3 l = to_tile_space(f, u_light_direction.xyz);
   if (l.z <= 0.0) {
-    lit = 0.0;
+    lit = flat_lod ? 1.0 : 0.0;  // faded pixels are normal-mapped: their light term decides alone
   } else if (u_surface_pbr.w > 0.5 && depth_hit > 0.0) {
     float theta_l = acos(clamp(l.z, -1.0, 1.0));
     float phi_l = atan(-l.y, -l.x);  // direction of travel of the light ray
@@ -77,16 +85,9 @@ void main() {
     lit = u_surface_pbr.w > 1.5 ? 1.0 - smoothstep(0.0, bias + 0.02 * DEPTH, blocked) : (blocked > 0.0 ? 0.0 : 1.0);
   }
 
-  // 7. Depth of the hit: P + r d s (d is the straight distance along the ray, flat or curved).
-  vec3 world_hit = v_in.world_position + eye_to_fragment * hit.d * tile_length;
-  vec4 clip = u_view_projection * vec4(world_hit, 1.0);
-  gl_FragDepth = clamp(0.5 * clip.z / clip.w + 0.5, gl_FragCoord.z, 1.0);
-#ifdef MT_SHADOW_PASS
-  return;  // casting into the shadow map: the displaced depth is all that counts
-#endif
-  lit *= shadow_visibility(world_hit);
+  float visibility = shadow_visibility(world_hit);
 
-  if (u_surface_debug.x > 0.5) {
+  if (u_surface_debug.x > 0.5 && !flat_lod) {
     // Debug views: 1 hit tile coordinates and depth, 2 coverage, 3 d, 4 curvature along the view, 5 theta.
     if (u_surface_debug.x < 1.5) o_color = vec4(tile_hit, depth_hit, 1.0);
     else if (u_surface_debug.x < 2.5) o_color = vec4(vec3(hit.coverage), 1.0);
@@ -95,7 +96,12 @@ void main() {
     else o_color = vec4(vec3(theta / 1.5707963), 1.0);
     return;
   }
-  vec3 color = shade_surface(f, tile_hit, dx, dy, v, lit);
-  if (fade > 0.0) color = mix(color, shade_surface(f, tile0, dx, dy, v, 1.0), fade);
+  // The fade band shades once, at the hit point slid toward the reference point and with the
+  // shadows faded out (the parallax and self-shadow fade as POM's depth scale does), rather than
+  // shading twice and cross-fading: 2 fetches and one shading less per pixel. As before, the band
+  // fades the shadow map's shadow of the displaced hit too (at grazing angles it darkens the
+  // silhouette band: the frame goldens' rims); fully faded pixels take it at the reference point.
+  float light = flat_lod ? visibility : mix(lit * visibility, 1.0, fade);
+  vec3 color = shade_surface(f, mix(tile_hit, tile0, fade), dx, dy, v, light);
   o_color = vec4(color, alpha);
 }

@@ -33,11 +33,30 @@ float vdm_curvature_index(float c) {
   return c >= 0.0 ? n_neg + n_pos * sqrt(a) : n_neg - n_neg * sqrt(a);
 }
 
+// Mip level of the atlas for screen derivatives dx, dy of the unwrapped tile coordinates: the
+// isotropic level of GL 4.5 section 8.14.1, lambda = log2(rho), rho = the longer of the two
+// derivative vectors in texels (texel_scale: texels per tile unit). Every fetch of a lookup shares
+// it, so one log2 here and textureLod replace textureGrad's per-fetch level computation (the atlas
+// has no anisotropic filtering, so the filtered result is the same).
+float vdm_mip_level(vec2 dx, vec2 dy, vec2 texel_scale) {
+  vec2 gx = dx * texel_scale, gy = dy * texel_scale;
+  return 0.5 * log2(max(dot(gx, gx), dot(gy, gy)));
+}
+
+// Azimuth sample pair around continuous index pj in [0, n_phi]: (p0, p1) and the weight of p1.
+// Comparisons instead of integer modulo, which has no SIMD instruction on x86 (llvmpipe runs it
+// lane by lane).
+ivec2 vdm_phi_pair(float pj) {
+  int n_phi = int(u_vdm_dims.w);
+  int p0 = min(int(pj), n_phi - 1);
+  return ivec2(p0, p0 + 1 == n_phi ? 0 : p0 + 1);
+}
+
 // One patch, bilinear in (x, y) with the wrapped gutter: (d, coverage).
-vec2 vdm_patch(vec2 texel, int theta_i, int phi_i, int c_i, vec2 gx, vec2 gy) {
+vec2 vdm_patch(vec2 texel, int theta_i, int phi_i, int c_i, float lod) {
   vec2 origin = vec2(MT_ATLAS_COLUMN(0, phi_i, int(u_vdm_dims.x)), MT_ATLAS_ROW(0, theta_i, int(u_vdm_dims.y)));
   vec2 uv = (origin + texel) / u_vdm_atlas.xy;
-  return textureGrad(u_vdm_table, vec3(uv, float(c_i)), gx, gy).rg;
+  return textureLod(u_vdm_table, vec3(uv, float(c_i)), lod).rg;
 }
 
 struct VdmSample {
@@ -53,25 +72,25 @@ VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 d
   vec2 texel_scale = vec2(u_vdm_dims.x, u_vdm_dims.y / u_vdm_sampling.w);  // texels per tile unit
   vec2 wrapped = tile / vec2(1.0, u_vdm_sampling.w);
   vec2 texel = (wrapped - floor(wrapped)) * vec2(u_vdm_dims.x, u_vdm_dims.y);
-  vec2 gx = dx * texel_scale / u_vdm_atlas.xy, gy = dy * texel_scale / u_vdm_atlas.xy;
+  float lod = vdm_mip_level(dx, dy, texel_scale);
 
   float ti = vdm_theta_index(theta);
   int t0 = int(floor(ti));
   int t1 = min(t0 + 1, int(u_vdm_dims.z) - 1);
   float ft = ti - float(t0);
   float pj = vdm_phi_index(phi);
-  int p0 = int(floor(pj)) % int(u_vdm_dims.w);
-  int p1 = (p0 + 1) % int(u_vdm_dims.w);
+  ivec2 p = vdm_phi_pair(pj);
+  int p0 = p.x, p1 = p.y;
   float fp = pj - floor(pj);
   float ck = vdm_curvature_index(c);
   int c0 = int(floor(ck));
   int c1 = min(c0 + 1, int(u_vdm_sampling.x) - 1);
   float fc = ck - float(c0);
 
-  vec2 s = mix(mix(mix(vdm_patch(texel, t0, p0, c0, gx, gy), vdm_patch(texel, t1, p0, c0, gx, gy), ft),
-                   mix(vdm_patch(texel, t0, p1, c0, gx, gy), vdm_patch(texel, t1, p1, c0, gx, gy), ft), fp),
-               mix(mix(vdm_patch(texel, t0, p0, c1, gx, gy), vdm_patch(texel, t1, p0, c1, gx, gy), ft),
-                   mix(vdm_patch(texel, t0, p1, c1, gx, gy), vdm_patch(texel, t1, p1, c1, gx, gy), ft), fp),
+  vec2 s = mix(mix(mix(vdm_patch(texel, t0, p0, c0, lod), vdm_patch(texel, t1, p0, c0, lod), ft),
+                   mix(vdm_patch(texel, t0, p1, c0, lod), vdm_patch(texel, t1, p1, c0, lod), ft), fp),
+               mix(mix(vdm_patch(texel, t0, p0, c1, lod), vdm_patch(texel, t1, p0, c1, lod), ft),
+                   mix(vdm_patch(texel, t0, p1, c1, lod), vdm_patch(texel, t1, p1, c1, lod), ft), fp),
                fc);
   return VdmSample(s.x, s.y);
 }
@@ -85,10 +104,10 @@ VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 d
   vec2 texel_scale = vec2(u_vdm_dims.x, u_vdm_dims.y / u_vdm_sampling.w);
   vec2 wrapped = tile / vec2(1.0, u_vdm_sampling.w);
   vec2 texel = (wrapped - floor(wrapped)) * vec2(u_vdm_dims.x, u_vdm_dims.y);
-  vec2 gx = dx * texel_scale / u_vdm_atlas.xy, gy = dy * texel_scale / u_vdm_atlas.xy;
+  float lod = vdm_mip_level(dx, dy, texel_scale);
   float pj = vdm_phi_index(phi);
-  int p0 = int(floor(pj)) % int(u_vdm_dims.w);
-  int p1 = (p0 + 1) % int(u_vdm_dims.w);
+  ivec2 p = vdm_phi_pair(pj);
+  int p0 = p.x, p1 = p.y;
   float fp = pj - floor(pj);
   vec2 uv0 = (vec2(MT_ATLAS_COLUMN(0, p0, int(u_vdm_dims.x)), MT_ATLAS_ROW(0, 0, int(u_vdm_dims.y))) + texel) / u_vdm_atlas.xy;
   vec2 uv1 = (vec2(MT_ATLAS_COLUMN(0, p1, int(u_vdm_dims.x)), MT_ATLAS_ROW(0, 0, int(u_vdm_dims.y))) + texel) / u_vdm_atlas.xy;
@@ -102,8 +121,8 @@ VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 d
   float d = 0.0;
   float w[16];
   for (int layer = 0; layer * 4 < channels; ++layer) {
-    vec4 m = mix(textureGrad(u_vdm_table, vec3(uv0, float(layer)), gx, gy),
-                 textureGrad(u_vdm_table, vec3(uv1, float(layer)), gx, gy), fp);
+    vec4 m = mix(textureLod(u_vdm_table, vec3(uv0, float(layer)), lod),
+                 textureLod(u_vdm_table, vec3(uv1, float(layer)), lod), fp);
     if (layer * 4 < rank) d += dot(m, texture(u_vdm_components, vec3(e_uv, float(layer))));
     w[layer * 4 + 0] = m.x; w[layer * 4 + 1] = m.y; w[layer * 4 + 2] = m.z; w[layer * 4 + 3] = m.w;
   }

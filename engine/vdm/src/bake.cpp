@@ -1,10 +1,10 @@
 // The VDM bake. DESIGN section 3, in two marchers:
 // * march_reference: the formulas evaluated at fixed steps of t, bisection at the crossing.
-// * the production bake: the trajectory (s(t), depth(t)) of a ray depends on theta and c only, not
-//   on the texel or the azimuth, so it is computed once per (theta, c) with adaptive steps (at most
-//   `march_step` height-map pixels of arc and a quarter of the maximal depth per step) and every
-//   texel and azimuth then only samples the height field along it; the crossing is refined by
-//   Illinois regula falsi on the exact formulas (exact for a linear crossing, e.g. constant depth).
+// * the production bake: one walk per (texel, azimuth, curvature slice) along the line of the
+//   azimuth, sampling the height field every `march_step` pixels of arc, resolves all polar angles
+//   at once (their hits are ordered by theta) and, on convex slices, finds the largest angle that
+//   hits as the largest angle under which the texel sees the surface; empty space is skipped with
+//   exact max-height bounds over 8- and 32-pixel cells. The comment above ArcRay derives it.
 #include <mesotile/core/error.h>
 #include <mesotile/vdm/bake.h>
 
@@ -13,6 +13,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <numbers>
 #include <sstream>
@@ -111,97 +112,103 @@ RayResult march_reference(const HeightField& field, double depth, double x, doub
 
 namespace {
 
-struct Trajectory {
-  double theta = 0, c = 0;
-  bool guaranteed_hit = true;
-  std::vector<double> t, s, depth;
-  std::vector<float> s_f, depth_f;  // float copies for the coarse march (the crossing is refined in double)
-  // reach[k]: the last sample within SkipGrid::kReachPixels of arc travel from sample k.
-  std::vector<std::uint32_t> reach;
-  std::size_t apex = 0;  // the deepest sample (depth rises to it, then falls: convex rays)
-  double max_depth(std::size_t a, std::size_t b) const {
-    if (apex >= a && apex <= b) return depth[apex];
-    return std::max(depth[a], depth[b]);
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---- The production bake: one walk per (texel, azimuth, curvature) resolves every polar angle.
+//
+// A ray's arc position s grows with t, so each ray is a function depth = D(s) over the line from
+// the texel along the azimuth. Solving the DESIGN 3 circles for the radial line at alpha = s |c|
+// through the circle's centre (law of sines in the triangle entry point, centre, ray point):
+//   flat:    D = s / tan(theta),                           t = s / sin(theta)
+//   convex:  D = R (1 - sin(theta) / sin(theta + alpha)),  t = R sin(alpha) / sin(theta + alpha)
+//   concave: D = R (sin(theta) / sin(theta - alpha) - 1),  t = R sin(alpha) / sin(theta - alpha)
+// dD/dtheta has the sign of -sin(alpha): at every s a larger angle is shallower. So the first hits
+// are ordered by theta, and one walk along the line, sampling the height field every `march_step`
+// pixels of arc, resolves the polar angles in increasing order, each at the first sample where
+// delta(s) <= D_theta(s); the crossing is then refined on the exact formulas. A convex ray leaves
+// the shell at alpha = pi - 2 theta (a miss); the largest angle that still hits is the largest
+// angle Theta(s) under which the entry point sees a surface point (arc s, depth delta(s)):
+//   tan Theta = rho sin(alpha) / (1 - rho cos(alpha)),  rho = 1 - c delta(s)   (convex),
+// at most pi/2 - alpha/2 (delta = 0), which ends the search.
+struct ArcRay {
+  double theta = 0, c = 0, R = 0, st = 0, ct = 0;
+  ArcRay(double theta_, double c_)
+      : theta(theta_), c(c_), R(c_ == 0.0 ? 0.0 : 1.0 / std::abs(c_)), st(std::sin(theta_)), ct(std::cos(theta_)) {}
+  // -inf once a convex ray has left the shell, +inf past a concave ray's asymptote.
+  double depth(double s) const {
+    if (c == 0.0) return s * ct / st;
+    const double a = s / R;
+    if (c > 0.0) return a >= std::numbers::pi - 2.0 * theta ? -kInf : R * (1.0 - st / std::sin(theta + a));
+    return a >= theta ? kInf : R * (st / std::sin(theta - a) - 1.0);
+  }
+  double distance(double s) const {
+    if (c == 0.0) return s / st;
+    const double a = s / R;
+    return R * std::sin(a) / std::sin(c > 0.0 ? theta + a : theta - a);
   }
 };
 
-// Empty-space skipping: per 8x8-pixel cell, the highest height over the cell and its 8
-// neighbours (periodic). Every point within kReachPixels of a point in the cell has its bilinear
+// Empty-space skipping: per cell of `cell` pixels, the highest height over the cell and its 8
+// neighbours (periodic). Every point within reach_pixels() of a point in the cell has its bilinear
 // footprint inside those 9 cells, so a ray segment of that length whose depth stays below
 // depth * (1 - that height) cannot hit, and its samples are skipped. Exact, not a heuristic.
+// With slopes: the largest |delta(i+1, j) - delta(i, j)| and |delta(i, j+1) - delta(i, j)| over
+// the same 9 cells bound the bilinear field's slope there (a bilinear derivative is a convex
+// combination of neighbour differences), which gives the Lipschitz skip of the walk.
 struct SkipGrid {
-  static constexpr int kCell = 8;
-  static constexpr double kReachPixels = kCell - 1.5;
-  int width = 0, height = 0, gw = 0, gh = 0;
-  std::vector<double> min_delta;  // depth * (1 - max H) over the 3x3 cells
-  std::vector<float> min_delta_f;  // the same, rounded down to float (stays conservative)
-  // Largest |delta(i+1, j) - delta(i, j)| and |delta(i, j+1) - delta(i, j)| (per pixel) over the 3x3
-  // cells: the bilinear field's slope bounds there (a bilinear derivative is a convex
-  // combination of neighbour differences), valid for every point within kReachPixels.
-  std::vector<float> slope_x, slope_y;
-  SkipGrid(const HeightField& f, double depth) : width(f.width()), height(f.height()) {
-    gw = (width + kCell - 1) / kCell;
-    gh = (height + kCell - 1) / kCell;
-    std::vector<float> cell(std::size_t(gw) * gh, 0.0f);
+  int cell = 8, width = 0, height = 0, gw = 0, gh = 0;
+  bool wrap_pow2 = false;
+  std::vector<float> min_delta;         // depth * (1 - max H) over the 3x3 cells, rounded down to float
+  std::vector<float> slope_x, slope_y;  // depth per pixel, rounded up
+  SkipGrid(const HeightField& f, double depth, int cell_pixels) : cell(cell_pixels), width(f.width()), height(f.height()) {
+    gw = (width + cell - 1) / cell;
+    gh = (height + cell - 1) / cell;
+    wrap_pow2 = pow2();
+    const std::size_t cells = std::size_t(gw) * gh;
+    std::vector<float> top(cells, 0.0f), cx(cells, 0.0f), cy(cells, 0.0f);
+    auto index = [&](int i, int j) { return std::size_t(((j % height) + height) % height / cell) * gw + ((i % width) + width) % width / cell; };
     for (int j = 0; j < height; ++j)
       for (int i = 0; i < width; ++i) {
-        float& c = cell[std::size_t(j / kCell) * gw + i / kCell];
-        c = std::max(c, f.at(i, j));
+        top[index(i, j)] = std::max(top[index(i, j)], f.at(i, j));
+        const float sx = float(depth * std::abs(double(f.at(i + 1, j)) - f.at(i, j)));
+        const float sy = float(depth * std::abs(double(f.at(i, j + 1)) - f.at(i, j)));
+        for (std::size_t c : {index(i, j), index(i + 1, j)}) cx[c] = std::max(cx[c], sx);  // the pair touches both cells
+        for (std::size_t c : {index(i, j), index(i, j + 1)}) cy[c] = std::max(cy[c], sy);
       }
-    min_delta.resize(cell.size());
+    min_delta.assign(cells, 0.0f);
+    slope_x.assign(cells, 0.0f);
+    slope_y.assign(cells, 0.0f);
     for (int cj = 0; cj < gh; ++cj)
       for (int ci = 0; ci < gw; ++ci) {
-        float h = 0.0f;
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int di = -1; di <= 1; ++di) h = std::max(h, cell[std::size_t((cj + dj + gh) % gh) * gw + (ci + di + gw) % gw]);
-        min_delta[std::size_t(cj) * gw + ci] = depth * (1.0 - h);
-      }
-    std::vector<float> cx(cell.size(), 0.0f), cy(cell.size(), 0.0f);
-    for (int j = 0; j < height; ++j)
-      for (int i = 0; i < width; ++i) {
-        const std::size_t c = std::size_t(j / kCell) * gw + i / kCell;
-        cx[c] = std::max(cx[c], float(depth * std::abs(double(f.at(i + 1, j)) - f.at(i, j))));
-        cy[c] = std::max(cy[c], float(depth * std::abs(double(f.at(i, j + 1)) - f.at(i, j))));
-        // the pair reaching into this cell from the left / above
-        const std::size_t cl = std::size_t(j / kCell) * gw + ((i + 1) % width) / kCell;
-        const std::size_t cu = std::size_t(((j + 1) % height) / kCell) * gw + i / kCell;
-        cx[cl] = std::max(cx[cl], float(depth * std::abs(double(f.at(i + 1, j)) - f.at(i, j))));
-        cy[cu] = std::max(cy[cu], float(depth * std::abs(double(f.at(i, j + 1)) - f.at(i, j))));
-      }
-    slope_x.assign(cell.size(), 0.0f);
-    slope_y.assign(cell.size(), 0.0f);
-    for (int cj = 0; cj < gh; ++cj)
-      for (int ci = 0; ci < gw; ++ci)
+        float h = 0.0f, sx = 0.0f, sy = 0.0f;
         for (int dj = -1; dj <= 1; ++dj)
           for (int di = -1; di <= 1; ++di) {
-            const std::size_t src = std::size_t((cj + dj + gh) % gh) * gw + (ci + di + gw) % gw, dst = std::size_t(cj) * gw + ci;
-            slope_x[dst] = std::max(slope_x[dst], cx[src] * 1.0001f + 1e-9f);
-            slope_y[dst] = std::max(slope_y[dst], cy[src] * 1.0001f + 1e-9f);
+            const std::size_t src = std::size_t((cj + dj + gh) % gh) * gw + (ci + di + gw) % gw;
+            h = std::max(h, top[src]), sx = std::max(sx, cx[src]), sy = std::max(sy, cy[src]);
           }
-    min_delta_f.resize(min_delta.size());
-    for (std::size_t k = 0; k < min_delta.size(); ++k)
-      min_delta_f[k] = std::nextafter(float(min_delta[k]), -1.0f);
+        const std::size_t dst = std::size_t(cj) * gw + ci;
+        min_delta[dst] = std::nextafter(float(depth * (1.0 - h)), -1.0f);
+        slope_x[dst] = sx * 1.0001f + 1e-9f;
+        slope_y[dst] = sy * 1.0001f + 1e-9f;
+      }
   }
-  // The same cell from pixel coordinates p = x * width - 0.5 (DeltaField's convention).
-  std::size_t cell_at_pixel(float px, float py) const {
+  double reach_pixels() const { return cell - 1.5; }
+  bool pow2() const { return (width & (width - 1)) == 0 && (height & (height - 1)) == 0; }
+  // The cell of pixel coordinates p = x * width - 0.5 (DeltaField's convention).
+  std::size_t at_pixel(float px, float py) const {
     const float qx = px + 0.5f, qy = py + 0.5f;
     const int i = int(qx) - (qx < 0.0f), j = int(qy) - (qy < 0.0f);
-    const int wi = ((i % width) + width) % width, wj = ((j % height) + height) % height;
-    return std::size_t(std::min(gh - 1, wj / kCell)) * gw + std::min(gw - 1, wi / kCell);
-  }
-  double at(double x, double y) const {
-    const double px = x * width, py = y * width;  // pixel units
-    double wx = px - width * std::floor(px / width), wy = py - height * std::floor(py / height);
-    const int ci = std::min(gw - 1, int(wx) / kCell), cj = std::min(gh - 1, int(wy) / kCell);
-    return min_delta[std::size_t(cj) * gw + ci];
+    const int wi = wrap_pow2 ? i & (width - 1) : ((i % width) + width) % width;
+    const int wj = wrap_pow2 ? j & (height - 1) : ((j % height) + height) % height;
+    return std::size_t(wj / cell) * gw + std::size_t(wi / cell);
   }
 };
 
-// The coarse march's view of the height field (the profile showed HeightField::sample, in double
-// with a floating modulo per call, at 63% of the bake): delta = depth (1 - H) in float, with one
-// wrapped column and row appended so the second texel of a bilinear sample never wraps, and
-// power-of-two masks instead of a modulo where the map allows. Coordinates are in pixels
-// (p = x * width - 0.5, the HeightField::sample convention).
+// The walk's view of the height field: delta = depth (1 - H) in float, with one wrapped column and
+// row appended so the second texel of a bilinear sample never wraps, and power-of-two masks
+// instead of a modulo where the map allows. Coordinates are in pixels (p = x * width - 0.5, the
+// HeightField::sample convention). The profile of the first fast bake showed HeightField::sample
+// (double, a floating modulo per call) at 63% of the time.
 struct DeltaField {
   int w = 0, h = 0, stride = 0;
   bool pow2 = false;
@@ -219,152 +226,263 @@ struct DeltaField {
     // the texel to the left with weight 1, the same value).
     const int ix = int(px) - (px < 0.0f), iy = int(py) - (py < 0.0f);
     const float ax = px - float(ix), ay = py - float(iy);
-    const int i = wrap_x(ix), j = wrap_y(iy);
-    const float* r0 = v.data() + std::size_t(j) * stride + i;
+    const float* r0 = v.data() + std::size_t(wrap_y(iy)) * stride + wrap_x(ix);
     const float* r1 = r0 + stride;
     const float top = r0[0] + ax * (r0[1] - r0[0]);
     const float bottom = r1[0] + ax * (r1[1] - r1[0]);
     return top + ay * (bottom - top);
   }
+  // The same in double (the refinement of a crossing).
+  double sample(double px, double py) const {
+    const double fx = std::floor(px), fy = std::floor(py);
+    const double ax = px - fx, ay = py - fy;
+    const long long lx = (long long)fx, ly = (long long)fy;
+    const int ix = pow2 ? int(lx & (w - 1)) : int(((lx % w) + w) % w), iy = pow2 ? int(ly & (h - 1)) : int(((ly % h) + h) % h);
+    const float* r0 = v.data() + std::size_t(iy) * stride + std::size_t(ix);
+    const float* r1 = r0 + stride;
+    const double top = r0[0] + ax * (double(r0[1]) - r0[0]);
+    const double bottom = r1[0] + ax * (double(r1[1]) - r1[0]);
+    return top + ay * (bottom - top);
+  }
 };
 
-Trajectory make_trajectory(double theta, double c, double m, double step_s, double step_depth, double pixel) {
-  Trajectory tr;
-  tr.theta = theta;
-  tr.c = c;
-  const RayExtent extent = ray_extent(theta, c, m);
-  tr.guaranteed_hit = extent.guaranteed_hit;
-  const double st = std::sin(theta), ct = std::cos(theta);
-  double t = 0.0;
-  for (;;) {
-    const RayPoint p = ray_point(t, theta, c);
-    tr.t.push_back(t);
-    tr.s.push_back(p.s);
-    tr.depth.push_back(p.depth);
-    if (t >= extent.t_end) break;
-    // Rates of arc position and depth along the ray (derivatives of the DESIGN 3 formulas).
-    double ds = st, dd = ct;
-    if (c != 0.0) {
-      const double R = 1.0 / std::abs(c);
-      const double u = t * st, w = t * ct;
-      if (c > 0.0) {
-        const double r2 = u * u + (R - w) * (R - w);
-        ds = R * (st * (R - w) + u * ct) / r2;
-        dd = ((R - w) * ct - u * st) / std::sqrt(r2);
-      } else {
-        const double r2 = u * u + (R + w) * (R + w);
-        ds = R * R * st / r2;
-        dd = (u * st + (R + w) * ct) / std::sqrt(r2);
-      }
-    }
-    double dt = std::min(step_s / std::max(std::abs(ds), 1e-12), step_depth / std::max(std::abs(dd), 1e-12));
-    dt = std::max(dt, 1e-9);
-    t = t + dt >= extent.t_end || tr.t.size() > (std::size_t(1) << 22) ? extent.t_end : t + dt;
-  }
-  const std::size_t n = tr.t.size();
-  tr.s_f.assign(tr.s.begin(), tr.s.end());
-  tr.depth_f.assign(tr.depth.begin(), tr.depth.end());
-  tr.apex = std::size_t(std::max_element(tr.depth.begin(), tr.depth.end()) - tr.depth.begin());
-  tr.reach.resize(n);
-  const double reach = SkipGrid::kReachPixels * pixel;
-  std::size_t j = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    j = std::max(j, k);
-    // Never past n - 2: the last sample is always evaluated (a guaranteed hit is forced there).
-    while (j + 2 < n && tr.s[j + 1] - tr.s[k] <= reach) ++j;
-    tr.reach[k] = std::uint32_t(j);
-  }
-  return tr;
-}
-
-RayResult march_trajectory(const Trajectory& tr, const HeightField& field, const DeltaField& delta, const SkipGrid& skip,
-                           double depth, double x, double y, double cphi, double sphi) {
-  const std::size_t n = tr.t.size();
-  const RayFunction fn{field, depth, x, y, tr.theta, cphi, sphi, tr.c};
-  // The crossing test in double at sample k (the old marcher's value, bit for bit).
-  auto exact = [&](std::size_t k) {
-    const double f = tr.depth[k] - depth_below(field, depth, x + tr.s[k] * cphi, y + tr.s[k] * sphi);
-    return k + 1 == n && tr.guaranteed_hit ? std::max(f, 0.0) : f;
-  };
-  const float x0 = float(x * field.width() - 0.5), y0 = float(y * field.width() - 0.5);
-  const float cx = float(cphi * field.width()), cy = float(sphi * field.width());
-  const float* s_f = tr.s_f.data();
-  const float* depth_f = tr.depth_f.data();
-  const float ax = std::abs(cx), ay = std::abs(cy);  // |d pixel / d arc| along x and y
-  const float margin = 1e-3f * float(depth);            // float error of the coarse test, with room
-  std::size_t cell = 0;
-  double f_prev = 0.0;
-  bool have_prev = false;
-  std::size_t next_check = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const float px = x0 + s_f[k] * cx, py = y0 + s_f[k] * cy;
-    if (k >= next_check && k + 1 < n) {
-      const std::size_t j = tr.reach[k];
-      cell = skip.cell_at_pixel(px, py);
-      if (j > k && tr.max_depth(k, j) < skip.min_delta_f[cell]) {
-        k = j;  // samples k .. j cannot hit; continue after j
-        have_prev = false;
-        next_check = j + 1;
-        continue;
-      }
-      next_check = j;  // deep enough to possibly hit: march sample by sample up to j, then check again
-    }
-    // Coarse test in float with a margin; a candidate is confirmed in double, so the bracket is
-    // the one the double marcher finds.
-    const float fc = depth_f[k] - delta.sample(px, py);
-    if (fc < -margin && !(k + 1 == n && tr.guaranteed_hit)) {
-      // Lipschitz skip (exact): up to reach[k], delta changes by at most `slope` per tile of arc,
-      // so f(j) <= f(k) + (depth(j) - depth(k)) + slope (s(j) - s(k)): every following sample
-      // where that bound stays below zero is above the surface without sampling the field.
-      if (k >= next_check) cell = skip.cell_at_pixel(px, py);
-      const float slope = ax * skip.slope_x[cell] + ay * skip.slope_y[cell];
-      const float gap = -fc - margin;
-      const std::size_t limit = std::min<std::size_t>(tr.reach[k], next_check > k ? next_check : tr.reach[k]);
-      std::size_t j = k;
-      while (j < limit && depth_f[j + 1] - depth_f[k] + slope * (s_f[j + 1] - s_f[k]) < gap) ++j;
-      k = j;
-      have_prev = false;
-      continue;
-    }
-    const double f = exact(k);
-    if (f >= 0.0) {
-      if (k == 0) return {0.0, true};
-      if (!have_prev) f_prev = std::min(exact(k - 1), -1e-300);
-      double a = tr.t[k - 1], fa = f_prev, b = tr.t[k], fb = f;
-      double t = b;
-      int side = 0;
-      for (int i = 0; i < 12; ++i) {
-        if (fb - fa <= 0.0) break;
-        t = b - fb * (b - a) / (fb - fa);
-        if (!(t > a && t < b)) { t = std::clamp(t, a, b); break; }
-        const double ft = fn(t);
-        if (std::abs(ft) <= 1e-13 * (depth + 1.0)) break;
-        if (ft < 0.0) {
-          a = t, fa = ft;
-          if (side == -1) fb *= 0.5;
-          side = -1;
-        } else {
-          b = t, fb = ft;
-          if (side == 1) fa *= 0.5;
-          side = 1;
-        }
-        if (b - a < 1e-13) break;
-      }
-      return {t, true};
-    }
-    f_prev = f;
-    have_prev = true;
-  }
-  return {miss_fill(tr.theta, tr.c), false};
-}
-
-// theta_max refinement grid of a convex slice: every angle up to asin(1 - m c) surely hits (the ray
-// reaches depth R (1 - sin(theta)) >= m), so only [theta_lo, pi/2) is searched.
-struct ThetaMaxGrid {
+// One curvature slice's rays, sampled at s_k = k * ds.
+struct Slice {
+  double c = 0, R = 0;
+  std::vector<ArcRay> rays;               // per polar angle
+  std::vector<std::vector<float>> depth;  // per polar angle: D(s_k); +inf from the first sample where D >= m (a sure hit)
+  std::vector<int> apex;                  // per polar angle: the deepest sample (rows rise to it, then fall)
+  // Convex slices: every angle below theta_lo = asin(1 - m c) reaches depth m and surely hits; the
+  // largest angle that hits is searched in [theta_lo, pi/2) up to sample search_end. search_rows
+  // holds D of kSearchRays angles spread over that range (-inf out of the shell): the row of the
+  // largest one at most the best angle seen bounds, from below, where a larger angle can be seen.
+  static constexpr int kSearchRays = 64;
+  bool search = false;
   double theta_lo = kHalfPi;
-  std::vector<Trajectory> rays;  // angle theta_lo + (pi/2 - theta_lo) * f / kFine
-  static constexpr int kFine = 64;
-  double angle(int f) const { return theta_lo + (kHalfPi - theta_lo) * double(f) / kFine; }
+  int search_end = -1;
+  std::vector<float> sin_a, cos_a, vers_a;  // per sample: sin, cos and 1 - cos of alpha
+  std::vector<double> bound_tan;            // per sample: tan(pi/2 - alpha/2), the most a point there can be seen under
+  std::vector<std::vector<float>> search_rows;
+  std::vector<int> search_apex;
+  std::vector<double> search_tan;  // tan of the search rays' angles
+  std::vector<double> ray_tan;     // tan of the polar angles
+  int last(std::size_t i) const { return int(depth[i].size()) - 1; }
+  // The largest search ray whose angle is at most atan(tan_theta).
+  std::size_t search_index(double tan_theta, std::size_t from) const {
+    while (from + 1 < search_tan.size() && search_tan[from + 1] <= tan_theta) ++from;
+    return from;
+  }
+};
+
+Slice make_slice(const std::vector<double>& thetas, double c, double m, double ds) {
+  Slice sl;
+  sl.c = c;
+  sl.R = c == 0.0 ? 0.0 : 1.0 / std::abs(c);
+  constexpr int kMaxSamples = 1 << 22;
+  constexpr float kFloatInf = std::numeric_limits<float>::infinity();
+  for (double theta : thetas) {
+    const ArcRay ray(theta, c);
+    sl.rays.push_back(ray);
+    sl.ray_tan.push_back(std::tan(theta));
+    std::vector<float> d;
+    if (ray.st > 0.0)
+      for (int k = 0; k < kMaxSamples; ++k) {
+        const double v = ray.depth(k * ds);
+        if (v >= m || k + 1 == kMaxSamples) {
+          d.push_back(kFloatInf);
+          break;
+        }
+        if (v == -kInf) break;  // out of the shell: a miss if nothing was hit before
+        d.push_back(float(v));
+      }
+    if (d.empty()) d.push_back(kFloatInf);  // theta = 0: the hit is straight below the entry
+    sl.apex.push_back(int(std::max_element(d.begin(), d.end()) - d.begin()));
+    sl.depth.push_back(std::move(d));
+  }
+  if (c > 0.0 && m > 0.0) {
+    sl.search = true;
+    sl.theta_lo = std::asin(std::max(0.0, 1.0 - m * c));
+    sl.search_end = int(std::min<double>(kMaxSamples - 1, std::ceil(sl.R * (std::numbers::pi - 2.0 * sl.theta_lo) / ds)));
+    for (int k = 0; k <= sl.search_end; ++k) {
+      const double a = k * ds / sl.R, h = std::sin(0.5 * a);
+      sl.sin_a.push_back(float(std::sin(a)));
+      sl.cos_a.push_back(float(std::cos(a)));
+      sl.vers_a.push_back(float(2.0 * h * h));
+      sl.bound_tan.push_back(k == 0 ? kInf : 1.0 / std::tan(0.5 * a));
+    }
+    for (int f = 0; f < Slice::kSearchRays; ++f) {
+      const ArcRay ray(sl.theta_lo + (kHalfPi - sl.theta_lo) * f / Slice::kSearchRays, c);
+      sl.search_tan.push_back(f == 0 ? -kInf : std::tan(ray.theta));  // the first row serves any angle from theta_lo
+      std::vector<float> d(std::size_t(sl.search_end) + 1);
+      for (int k = 0; k <= sl.search_end; ++k) d[std::size_t(k)] = std::nextafter(float(ray.depth(k * ds)), kFloatInf);
+      sl.search_apex.push_back(int(std::max_element(d.begin(), d.end()) - d.begin()));
+      sl.search_rows.push_back(std::move(d));
+    }
+  }
+  return sl;
+}
+
+
+struct WalkResult {
+  std::vector<double> distance;  // per polar angle
+  std::vector<char> hit;
+  double theta_max = kHalfPi;
+};
+
+// Everything a walk reads.
+struct Walker {
+  const DeltaField& delta;
+  const SkipGrid& fine;
+  const SkipGrid& coarse;
+  double ds = 0;        // tile units of arc per sample
+  double pixels = 0;    // height-map pixels per tile unit
+  int fine_reach = 0;   // samples a fine / coarse cell check covers
+  int coarse_reach = 0;
+
+  // The first s in (a, b] with D(s) >= delta(s), by Illinois regula falsi on the exact formulas
+  // (g(a) < 0 <= g(b); exact for a linear crossing such as constant depth).
+  double refine(const ArcRay& ray, double a, double b, double px0, double py0, double cx, double cy) const {
+    auto g = [&](double s) { return ray.depth(s) - delta.sample(px0 + s * cx, py0 + s * cy); };
+    double ga = g(a), gb = g(b);
+    if (!(ga < 0.0)) return a;
+    if (!(gb > 0.0)) return b;  // on b, or below it by rounding (a sure hit, the float test)
+    int side = 0;
+    for (int it = 0; it < 24 && b - a > 1e-10; ++it) {
+      double s = b - gb * (b - a) / (gb - ga);
+      if (!(s > a && s < b)) s = 0.5 * (a + b);  // gb = +inf past a concave asymptote: bisect
+      const double gs = g(s);
+      if (std::abs(gs) <= 1e-14) return s;
+      if (gs < 0.0) {
+        a = s, ga = gs;
+        if (side == -1) gb *= 0.5;
+        side = -1;
+      } else {
+        b = s, gb = gs;
+        if (side == 1) ga *= 0.5;
+        side = 1;
+      }
+    }
+    return b;
+  }
+
+  // Theta of a convex slice's surface point at arc s and field depth dl; 1 - rho cos(alpha) is
+  // written 2 sin^2(alpha / 2) + c dl cos(alpha) to keep its precision near grazing.
+  static double seen_angle(const Slice& sl, double s, double dl) {
+    const double a = s / sl.R, h = std::sin(0.5 * a);
+    return std::atan2((1.0 - sl.c * dl) * std::sin(a), 2.0 * h * h + sl.c * dl * std::cos(a));
+  }
+
+  void walk(const Slice& sl, double x, double y, double cphi, double sphi, WalkResult& out) const {
+    const std::size_t n = sl.rays.size();
+    out.distance.assign(n, 0.0);
+    out.hit.assign(n, 0);
+    out.theta_max = kHalfPi;
+    const double px0 = x * pixels - 0.5, py0 = y * pixels - 0.5;
+    const double cx = cphi * pixels, cy = sphi * pixels;  // pixels per tile unit of arc
+    const double d0 = delta.sample(px0, py0);
+    if (d0 <= 0.0) {  // on the highest point: every ray hits where it enters
+      out.hit.assign(n, 1);
+      return;
+    }
+    std::size_t i = 0;
+    for (; i < n && sl.rays[i].st == 0.0; ++i) out.distance[i] = d0, out.hit[i] = true;  // straight down
+    const float fx0 = float(px0), fy0 = float(py0), fcx = float(cx * ds), fcy = float(cy * ds);
+    const float slope_per_x = std::abs(fcx), slope_per_y = std::abs(fcy);  // pixels per sample along x and y
+    bool searching = sl.search;
+    // The best angle seen, in tangent form (an update is one division; atan once at the end).
+    double tan_best = sl.search ? std::tan(sl.theta_lo) : 0.0;
+    float tan_best_f = float(tan_best);
+    std::size_t search_f = 0;
+    int k_best = -1;
+    // The deepest ray that still matters, as a row of D per sample: the smallest unresolved angle,
+    // or the searched angles above the best one seen, whichever is deeper. Every skip below proves
+    // that the row stays above the surface.
+    const float* row = nullptr;
+    int row_end = -1, row_apex = 0;
+    auto pick_row = [&] {
+      row = nullptr, row_end = -1;
+      if (i < n && (!searching || sl.ray_tan[i] <= tan_best)) {
+        row = sl.depth[i].data(), row_end = sl.last(i), row_apex = sl.apex[i];
+      } else if (searching) {
+        search_f = sl.search_index(tan_best, search_f);
+        row = sl.search_rows[search_f].data(), row_end = sl.search_end, row_apex = sl.search_apex[search_f];
+      }
+    };
+    pick_row();
+    auto row_max = [&](int a, int b) {  // rows rise to their apex, then fall
+      b = std::min(b, row_end);
+      return row_apex >= a && row_apex <= b ? row[row_apex] : std::max(row[a], row[b]);
+    };
+    int next_check = 0;
+    for (int k = 1;; ++k) {
+      // Angles whose rays left the shell before sample k missed, and every larger one with them.
+      if (i < n && k > sl.last(i)) {
+        for (; i < n; ++i) out.distance[i] = miss_fill(sl.rays[i].theta, sl.c), out.hit[i] = false;
+        pick_row();
+      }
+      if (searching && (k > sl.search_end || sl.bound_tan[std::size_t(k)] <= tan_best)) {
+        searching = false;
+        pick_row();
+      }
+      if (!row) break;
+      const float px = fx0 + float(k) * fcx, py = fy0 + float(k) * fcy;
+      const std::size_t cell = fine.at_pixel(px, py);
+      if (k >= next_check) {
+        if (k + coarse_reach <= row_end && row_max(k, k + coarse_reach) < coarse.min_delta[coarse.at_pixel(px, py)]) {
+          k += coarse_reach;
+          continue;
+        }
+        if (row_max(k, k + fine_reach) < fine.min_delta[cell]) {
+          k += fine_reach;
+          continue;
+        }
+        next_check = k + std::max(1, fine_reach / 2);  // deep enough to hit: sample (and Lipschitz-skip) a while
+      }
+      const float dk = delta.sample(px, py);
+      bool resolved = false;
+      while (i < n && k <= sl.last(i) && dk <= sl.depth[i][std::size_t(k)]) {
+        const ArcRay& ray = sl.rays[i];
+        const double s = refine(ray, (k - 1) * ds, k * ds, px0, py0, cx, cy);
+        out.distance[i] = ray.distance(s);
+        out.hit[i] = true;
+        ++i;
+        resolved = true;
+      }
+      if (searching) {
+        const float cd = float(sl.c) * dk;
+        const std::size_t a = std::size_t(k);
+        const float num = (1.0f - cd) * sl.sin_a[a], den = sl.vers_a[a] + cd * sl.cos_a[a];
+        if (num > tan_best_f * den) {
+          tan_best = double(num) / double(den), tan_best_f = float(tan_best), k_best = k;
+          resolved = true;
+        }
+      }
+      if (resolved) {
+        pick_row();
+        if (!row || k > row_end) continue;
+      }
+      // Lipschitz skip (exact): within the fine cell's reach delta falls by at most `slope` per
+      // sample, so every following sample where row + slope (j - k) stays below delta(k) is above
+      // the surface without sampling the field.
+      const float slope = slope_per_x * fine.slope_x[cell] + slope_per_y * fine.slope_y[cell];
+      const int limit = std::min(k + fine_reach, row_end);
+      int j = k;
+      while (j < limit && row[j + 1] + slope * float(j + 1 - k) < dk) ++j;
+      k = j;
+    }
+    if (!sl.search) return;
+    // Between samples (the peak may sit on a crest between two): the best of the quarter and half
+    // steps to either side, all true values of Theta (a fitted vertex overshoots at a crest's kink).
+    double theta_best = std::atan(tan_best);
+    if (k_best >= 1) {
+      const double s0 = k_best * ds;
+      for (double f : {0.0, -0.5, -0.25, 0.25, 0.5}) {
+        const double s = s0 + f * ds;
+        theta_best = std::max(theta_best, seen_angle(sl, s, delta.sample(px0 + s * cx, py0 + s * cy)));
+      }
+    }
+    out.theta_max = theta_best;
+  }
 };
 
 void validate(const BakeParameters& p, const HeightField& field) {
@@ -404,22 +522,15 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
 
   const double m = p.depth * (1.0 - field.min_value());
   const double pixel = 1.0 / field.width();
-  const double step_s = p.march_step * pixel;
-  const SkipGrid skip(field, p.depth);
   const DeltaField delta(field, p.depth);
-  const double step_depth = std::max(m, 1e-9) / 4.0;
-  std::vector<Trajectory> rays;  // [c][theta]
-  std::vector<ThetaMaxGrid> grids(std::size_t(dims.n_c));
-  for (int ci = 0; ci < dims.n_c; ++ci) {
-    const double c = table.curvature[std::size_t(ci)];
-    for (int ti = 0; ti < dims.n_theta; ++ti)
-      rays.push_back(make_trajectory(table.theta[std::size_t(ti)], c, m, step_s, step_depth, pixel));
-    if (c > 0.0 && m > 0.0) {
-      ThetaMaxGrid& g = grids[std::size_t(ci)];
-      g.theta_lo = std::asin(std::max(0.0, 1.0 - m * c));
-      for (int f = 0; f < ThetaMaxGrid::kFine; ++f) g.rays.push_back(make_trajectory(g.angle(f), c, m, step_s, step_depth, pixel));
-    }
-  }
+  const SkipGrid fine(field, p.depth, 8), coarse(field, p.depth, 32);
+  Walker walker{delta, fine, coarse};
+  walker.ds = p.march_step * pixel;
+  walker.pixels = field.width();
+  walker.fine_reach = int(std::floor(fine.reach_pixels() / p.march_step));
+  walker.coarse_reach = int(std::floor(coarse.reach_pixels() / p.march_step));
+  std::vector<Slice> slices;
+  for (int ci = 0; ci < dims.n_c; ++ci) slices.push_back(make_slice(table.theta, table.curvature[std::size_t(ci)], m, walker.ds));
 
   const std::uint64_t items = std::uint64_t(dims.n_c) * dims.n_phi * dims.ny;  // one texel row each
   const std::uint64_t rays_per_item = std::uint64_t(dims.nx) * dims.n_theta;
@@ -432,6 +543,7 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
 
   auto work = [&] {
     try {
+      WalkResult r;
       for (;;) {
         if (failed.load(std::memory_order_relaxed)) break;
         if (options.cancel && options.cancel->load(std::memory_order_relaxed)) break;
@@ -441,36 +553,15 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
         const int pi = int(item / dims.ny % dims.n_phi);
         const int ci = int(item / (std::uint64_t(dims.ny) * dims.n_phi));
         const double cphi = std::cos(table.phi[std::size_t(pi)]), sphi = std::sin(table.phi[std::size_t(pi)]);
-        const ThetaMaxGrid& grid = grids[std::size_t(ci)];
+        const Slice& slice = slices[std::size_t(ci)];
         for (int x = 0; x < dims.nx; ++x) {
-          const double tx = table.texel_x(x), ty = table.texel_y(y);
-          int last_hit = -1, first_miss = dims.n_theta;
+          walker.walk(slice, table.texel_x(x), table.texel_y(y), cphi, sphi, r);
           for (int ti = 0; ti < dims.n_theta; ++ti) {
-            const Trajectory& tr = rays[std::size_t(ci) * dims.n_theta + ti];
-            const RayResult r = march_trajectory(tr, field, delta, skip, p.depth, tx, ty, cphi, sphi);
             const std::size_t i = table.index(x, y, ti, pi, ci);
-            table.distance[i] = float(r.distance);
-            table.coverage[i] = r.hit ? 1 : 0;
-            if (r.hit && first_miss == dims.n_theta) last_hit = ti;
-            if (!r.hit && first_miss == dims.n_theta) first_miss = ti;
+            table.distance[i] = float(r.distance[std::size_t(ti)]);
+            table.coverage[i] = r.hit[std::size_t(ti)] ? 1 : 0;
           }
-          if (grid.rays.empty()) continue;  // flat or concave: every ray hits, theta_max = pi/2
-          // Bracket [lo hits, hi misses] on the fine grid, narrowed by the coarse samples.
-          int lo = 0, hi = ThetaMaxGrid::kFine;  // hi == kFine: "pi/2" (a virtual miss)
-          const double span = kHalfPi - grid.theta_lo;
-          if (last_hit >= 0 && table.theta[std::size_t(last_hit)] > grid.theta_lo)
-            lo = std::clamp(int(std::floor((table.theta[std::size_t(last_hit)] - grid.theta_lo) / span * ThetaMaxGrid::kFine)), 0, ThetaMaxGrid::kFine - 1);
-          if (first_miss < dims.n_theta)
-            hi = std::clamp(int(std::ceil((table.theta[std::size_t(first_miss)] - grid.theta_lo) / span * ThetaMaxGrid::kFine)), lo + 1, ThetaMaxGrid::kFine);
-          while (hi - lo > 1) {
-            const int mid = (lo + hi) / 2;
-            const RayResult r = march_trajectory(grid.rays[std::size_t(mid)], field, delta, skip, p.depth, tx, ty, cphi, sphi);
-            (r.hit ? lo : hi) = mid;
-          }
-          const double theta_hit = grid.angle(lo);
-          const double theta_miss = hi == ThetaMaxGrid::kFine ? kHalfPi : grid.angle(hi);
-          table.theta_max[table.theta_max_index(x, y, pi, ci)] =
-              float(hi == ThetaMaxGrid::kFine ? kHalfPi : 0.5 * (theta_hit + theta_miss));
+          table.theta_max[table.theta_max_index(x, y, pi, ci)] = float(r.theta_max);
         }
         done.fetch_add(rays_per_item, std::memory_order_relaxed);
       }

@@ -85,8 +85,9 @@ TEST(Bake, ConvexConstantDepthMissesBeyondAsinOneMinusDeltaC) {
   const ViewDependentTable t = bake_table(field, p, test::threads(2));
   const double delta = p.depth, c = t.curvature[2];
   const double expected = std::asin(1 - delta * c);
-  // theta_max is the midpoint of a bracket 1/64 of [asin(1 - m c), pi/2] wide: half of that.
-  const double tolerance = (kHalfPi - std::asin(1 - delta * c)) / 64 / 2 + 1e-6;
+  // theta_max is the largest angle under which the texel sees the surface, sampled every half
+  // pixel of arc and refined by a parabola: at constant depth the maximum is a smooth peak.
+  const double tolerance = 1e-5;
   for (int pi = 0; pi < t.dims.n_phi; ++pi)
     for (int y = 0; y < t.dims.ny; ++y)
       for (int x = 0; x < t.dims.nx; ++x) {

@@ -8,8 +8,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 using namespace mesotile::vdm;
+
+namespace {
+constexpr double kHalfPi = std::numbers::pi / 2;
+}  // namespace
 
 namespace {
 // A rough field: sharp box edges plus fine waves, so Lipschitz steps are short in places and
@@ -27,12 +32,7 @@ HeightField rough_field(int n) {
 
 TEST(FastBake, MatchesTheReferenceMarcherOnARoughField) {
   const HeightField field = rough_field(64);
-  BakeParameters p;
-  p.texels = 16;
-  p.polar_angles = 8;
-  p.azimuths = 8;
-  p.curvatures = 3;
-  p.depth = 0.06;
+  const BakeParameters p = test::table_params({});
   const ViewDependentTable t = bake_table(field, p, test::threads(2));
   const double pixel = 1.0 / field.width();
   std::size_t n = 0, close = 0, coverage_differs = 0, within_step = 0;
@@ -61,13 +61,39 @@ TEST(FastBake, MatchesTheReferenceMarcherOnARoughField) {
   EXPECT_LT(double(coverage_differs) / double(n), 0.005);
 }
 
+TEST(FastBake, ThetaMaxSeparatesHitsFromMissesOfTheReferenceMarcher) {
+  // The walk's largest angle that hits, on convex slices of the rough field: the reference
+  // marcher (1/20-pixel steps) must hit just below it and miss just above it.
+  const HeightField field = rough_field(64);
+  const BakeParameters p = test::table_params({.polar_angles = 4, .curvatures = 5, .curvature_max = 2.0});
+  const ViewDependentTable t = bake_table(field, p, test::threads(2));
+  const double pixel = 1.0 / field.width();
+  // Radians either side, under the compressed path's half-degree soft edge: a crest between two
+  // half-pixel samples moves theta_max by less (at c = 2 a sample is 0.9 degrees of alpha).
+  const double margin = 0.008;
+  std::size_t checked = 0, agree = 0;
+  for (int ci = 0; ci < t.dims.n_c; ++ci) {
+    if (t.curvature[ci] <= 0) continue;
+    for (int pi = 0; pi < t.dims.n_phi; ++pi)
+      for (int y = 0; y < t.dims.ny; y += 3)
+        for (int x = 0; x < t.dims.nx; x += 3) {
+          const double theta_max = t.theta_max[t.theta_max_index(x, y, pi, ci)];
+          ASSERT_GE(theta_max, std::asin(1 - p.depth * (1 - field.min_value()) * t.curvature[ci]) - 1e-9);
+          ASSERT_LT(theta_max, kHalfPi);
+          if (theta_max + margin >= kHalfPi) continue;
+          auto hit = [&](double theta) {
+            return march_reference(field, p.depth, t.texel_x(x), t.texel_y(y), theta, t.phi[pi], t.curvature[ci], pixel * 0.05).hit;
+          };
+          ++checked;
+          if (hit(theta_max - margin) && !hit(theta_max + margin)) ++agree;
+        }
+  }
+  ASSERT_GT(checked, 100u);
+  EXPECT_GT(double(agree) / double(checked), 0.99) << agree << " of " << checked;
+}
+
 TEST(Compression, CosThetaWeightingBoundsTheHitDepthErrorAndKeepsTheStructure) {
-  BakeParameters p;
-  p.texels = 16;
-  p.polar_angles = 8;
-  p.azimuths = 8;
-  p.curvatures = 3;
-  p.depth = 0.08;
+  const BakeParameters p = test::table_params({.depth = 0.08});
   const ViewDependentTable t = bake_table(test::wavy_field(32, 32), p, test::threads(2));
   auto hit_depth_rms = [&](const CompressedTable& c) {
     double sum2 = 0;

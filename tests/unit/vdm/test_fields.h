@@ -25,6 +25,23 @@ inline BakeOptions cancelled_by(const std::atomic<bool>& flag) {
   return o;
 }
 
+// A table's sampling: texels x polar angles x azimuths x curvatures, depth (tile units), the rest
+// the defaults.
+struct TableSize {
+  int texels = 16, polar_angles = 8, azimuths = 8, curvatures = 3;
+  double depth = 0.06, curvature_max = 0.5;
+};
+inline BakeParameters table_params(const TableSize& size) {
+  BakeParameters p;
+  p.texels = size.texels;
+  p.polar_angles = size.polar_angles;
+  p.azimuths = size.azimuths;
+  p.curvatures = size.curvatures;
+  p.depth = size.depth;
+  p.curvature_max = size.curvature_max;
+  return p;
+}
+
 inline HeightField constant_field(int w, int h, float value) {
   return HeightField(w, h, std::vector<float>(std::size_t(w) * h, value));
 }

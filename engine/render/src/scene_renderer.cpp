@@ -111,7 +111,8 @@ void SceneRenderer::render(const scene::Camera& camera, const scene::Directional
   auto surface_mode = [&](const Entry& e) { return e.object.material ? mode.surface : SurfaceMode::Normal; };
   FrameUniforms frame = make_frame_uniforms(camera, light, width, height);
   if (shadows_enabled_ && !bounds_.empty()) {
-    const bool reuse = shadow_caching_ && shadow_valid_ && shadow_light_ == light.direction && shadow_mode_ == mode.surface;
+    const bool reuse = shadow_caching_ && shadow_valid_ && shadow_light_ == light.direction && shadow_mode_ == mode.surface &&
+                       shadow_pom_steps_ == mode.pom_steps;  // the POM caster marches pom_steps
     if (!reuse) {
       surfaces_.begin_frame(shadow_map_.begin(bounds_, light));
       for (auto& e : objects_) {
@@ -123,6 +124,7 @@ void SceneRenderer::render(const scene::Camera& camera, const scene::Directional
       shadow_valid_ = true;
       shadow_light_ = light.direction;
       shadow_mode_ = mode.surface;
+      shadow_pom_steps_ = mode.pom_steps;
     }
     shadow_map_.apply(frame);
   }

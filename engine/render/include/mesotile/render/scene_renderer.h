@@ -76,6 +76,7 @@ class SceneRenderer {
   bool shadow_valid_ = false;
   glm::vec3 shadow_light_{0.0f};
   SurfaceMode shadow_mode_ = SurfaceMode::Normal;
+  int shadow_pom_steps_ = 0;
   ReferenceParams reference_params_;
 };
 

@@ -4,7 +4,7 @@
 //   azimuth, sampling the height field every `march_step` pixels of arc, resolves all polar angles
 //   at once (their hits are ordered by theta) and, on convex slices, finds the largest angle that
 //   hits as the largest angle under which the texel sees the surface; empty space is skipped with
-//   exact max-height bounds over 8- and 32-pixel cells. The comment above ArcRay derives it.
+//   exact max-height bounds over 4- and 16-pixel cells. The comment above ArcRay derives it.
 #include <mesotile/core/error.h>
 #include <mesotile/vdm/bake.h>
 
@@ -523,7 +523,7 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
   const double m = p.depth * (1.0 - field.min_value());
   const double pixel = 1.0 / field.width();
   const DeltaField delta(field, p.depth);
-  const SkipGrid fine(field, p.depth, 8), coarse(field, p.depth, 32);
+  const SkipGrid fine(field, p.depth, 4), coarse(field, p.depth, 16);  // the best pair by instruction count (callgrind)
   Walker walker{delta, fine, coarse};
   walker.ds = p.march_step * pixel;
   walker.pixels = field.width();

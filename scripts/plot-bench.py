@@ -48,7 +48,7 @@ def render_modes(data, out):
     for i, state in enumerate(states):
         values = [next((r["wall_ms"] for r in rows if r["mode"] == m and r.get("shadows", True) == state), 0) for m in modes]
         ax.bar([j + i * width for j in range(len(modes))], values, width, label="shadow pass " + ("on" if state else "off"))
-    ax.set_xticks([j + width * (len(states) - 1) / 2 for j in range(len(modes))], modes)
+    ax.set_xticks([j + width * (len(states) - 1) / 2 for j in range(len(modes))], modes, rotation=20, fontsize=8)
     ax.set_ylabel("wall ms per frame")
     ax.set_title("Frame time per mode, default scene at 1280x720 (" + data.get("renderer", "") + ")", fontsize=9)
     ax.legend()

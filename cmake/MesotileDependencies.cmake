@@ -10,6 +10,7 @@ find_package(OpenMesh REQUIRED)      # targets OpenMeshCore, OpenMeshTools (no n
 find_package(TinyGLTF REQUIRED)      # TinyGLTF::TinyGLTF; never define TINYGLTF_IMPLEMENTATION
 find_package(glfw3 3.3 REQUIRED)
 find_package(TBB QUIET)
+find_package(benchmark REQUIRED)   # Google Benchmark: mesotile-bench micro
 
 # libepoxy ships no CMake config. It loads libEGL / libGL at run time, so no -lEGL / -lGL.
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)

@@ -1,4 +1,4 @@
-// mesotile-bench [bake|render|memory|all] [--json FILE] [--quick] [--shadows on|off|both]: the measurements of DESIGN 9
+// mesotile-bench [bake|render|memory|micro|all] [--json FILE] [--quick] [--shadows on|off|both]: the measurements of DESIGN 9
 // and issue 8. Prints tables and writes JSON. Timings on a shared 2-core machine with llvmpipe:
 // compare within one run (ratios), never across runs.
 #include <mesotile/core/error.h>
@@ -11,6 +11,8 @@
 #include <mesotile/vdm/bake.h>
 #include <mesotile/vdm/compression.h>
 #include <mesotile/vdm/height_field.h>
+
+#include "micro.h"
 
 #include <CLI/CLI.hpp>
 #include <epoxy/gl.h>
@@ -252,7 +254,8 @@ int main(int argc, char** argv) {
   CLI::App app{"mesotile-bench: bake, render and memory measurements (DESIGN 9, docs/PERFORMANCE.md)"};
   std::string what = "all", json_path, shadows = "both";
   bool quick = false, no_shadows = false;
-  app.add_option("what", what, "what to measure")->check(CLI::IsMember({"bake", "render", "memory", "all"}));
+  app.add_option("what", what, "what to measure (micro: Google Benchmark runs of the walk, the reference marcher and the SVD)")
+      ->check(CLI::IsMember({"bake", "render", "memory", "micro", "all"}));
   app.add_option("--json", json_path, "also write the measurements as JSON to this file");
   app.add_flag("--quick", quick, "smaller run: no paper-size table, one screen size, 3 frames per mode");
   app.add_option("--shadows", shadows, "render with the shadow pass on, off or both")->check(CLI::IsMember({"on", "off", "both"}));
@@ -268,6 +271,14 @@ int main(int argc, char** argv) {
     if (what == "bake" || what == "all") bench_bake(json, quick);
     if (what == "memory" || what == "all") bench_memory(json, quick);
     if (what == "render" || what == "all") bench_render(json, quick, shadow_states);
+    if (what == "micro" || what == "all") {
+      const std::string micro_json = json_path.empty() ? "" : json_path.substr(0, json_path.rfind('.')) + "-micro.json";
+      bench::run_micro(micro_json, quick ? 0.05 : 0.3);
+      if (!micro_json.empty()) {
+        json.key("micro_json");
+        json.out << "\"" << micro_json << "\"";
+      }
+    }
     json.key("total_seconds");
     json.out << seconds_since(t0);
     std::printf("\ntotal %.1f s\n", seconds_since(t0));

@@ -192,6 +192,13 @@ std::vector<std::pair<std::string, std::string>> ConfigReader::string_map(const 
 }
 
 void ConfigReader::missing(const std::string& key, const std::string& what) const {
+  // "section.key": at the [section] line when the section is there, and say where the key goes.
+  if (const auto dot = key.find('.'); dot != std::string::npos) {
+    const std::string section = key.substr(0, dot);
+    const int l = line(section);
+    throw Error(ErrorId::ConfigMissingKey, file_.string(), l ? l : line(), cat(full(key), " is required: ", what),
+                cat("[", full(section), "] with ", key.substr(dot + 1), " = ..."));
+  }
   throw Error(ErrorId::ConfigMissingKey, file_.string(), line(), cat(full(key), " is required: ", what), cat(key, " = ..."));
 }
 

@@ -42,14 +42,7 @@ struct Json {
 };
 
 vdm::BakeParameters default_table() { return {}; }
-vdm::BakeParameters paper_table() {
-  vdm::BakeParameters p;
-  p.texels = 128;
-  p.azimuths = 32;
-  p.polar_angles = 8;
-  p.curvatures = 16;
-  return p;
-}
+vdm::BakeParameters paper_table() { return bench::table_sampling(128, 32, 8, 16); }  // DESIGN 3: the paper's size
 
 struct BakeRun {
   std::string name;

@@ -20,14 +20,7 @@ namespace mesotile::bench {
 
 namespace {
 
-vdm::BakeParameters small_table() {
-  vdm::BakeParameters p;
-  p.texels = 16;
-  p.azimuths = 8;
-  p.polar_angles = 8;
-  p.curvatures = 5;
-  return p;
-}
+vdm::BakeParameters small_table() { return table_sampling(16, 8, 8, 5); }
 
 void register_material(const std::string& name) {
   const auto field = std::make_shared<vdm::HeightField>(vdm::load_height_field(paths::asset_dir() / "textures" / (name + "_height.png"), {}));

@@ -148,6 +148,14 @@ struct ArcRay {
   }
 };
 
+// A periodic pixel index over n pixels: a mask where n is a power of two, else a modulo.
+struct Wrap {
+  int n = 1;
+  bool pow2 = true;
+  explicit Wrap(int n_) : n(n_), pow2((n_ & (n_ - 1)) == 0) {}
+  int operator()(long long i) const { return pow2 ? int(i & (n - 1)) : int(((i % n) + n) % n); }
+};
+
 // Empty-space skipping: per cell of `cell` pixels, the highest height over the cell and its 8
 // neighbours (periodic). Every point within reach_pixels() of a point in the cell has its bilinear
 // footprint inside those 9 cells, so a ray segment of that length whose depth stays below
@@ -156,19 +164,18 @@ struct ArcRay {
 // the same 9 cells bound the bilinear field's slope there (a bilinear derivative is a convex
 // combination of neighbour differences), which gives the Lipschitz skip of the walk.
 struct SkipGrid {
-  int cell = 8, width = 0, height = 0, gw = 0, gh = 0;
-  bool wrap_pow2 = false;
+  int cell = 8, gw = 0, gh = 0;
+  Wrap wrap_x, wrap_y;
   std::vector<float> min_delta;         // depth * (1 - max H) over the 3x3 cells, rounded down to float
   std::vector<float> slope_x, slope_y;  // depth per pixel, rounded up
-  SkipGrid(const HeightField& f, double depth, int cell_pixels) : cell(cell_pixels), width(f.width()), height(f.height()) {
-    gw = (width + cell - 1) / cell;
-    gh = (height + cell - 1) / cell;
-    wrap_pow2 = pow2();
+  SkipGrid(const HeightField& f, double depth, int cell_pixels) : cell(cell_pixels), wrap_x(f.width()), wrap_y(f.height()) {
+    gw = (f.width() + cell - 1) / cell;
+    gh = (f.height() + cell - 1) / cell;
     const std::size_t cells = std::size_t(gw) * gh;
     std::vector<float> top(cells, 0.0f), cx(cells, 0.0f), cy(cells, 0.0f);
-    auto index = [&](int i, int j) { return std::size_t(((j % height) + height) % height / cell) * gw + ((i % width) + width) % width / cell; };
-    for (int j = 0; j < height; ++j)
-      for (int i = 0; i < width; ++i) {
+    auto index = [&](int i, int j) { return std::size_t(wrap_y(j) / cell) * gw + std::size_t(wrap_x(i) / cell); };
+    for (int j = 0; j < f.height(); ++j)
+      for (int i = 0; i < f.width(); ++i) {
         top[index(i, j)] = std::max(top[index(i, j)], f.at(i, j));
         const float sx = float(depth * std::abs(double(f.at(i + 1, j)) - f.at(i, j)));
         const float sy = float(depth * std::abs(double(f.at(i, j + 1)) - f.at(i, j)));
@@ -193,14 +200,11 @@ struct SkipGrid {
       }
   }
   double reach_pixels() const { return cell - 1.5; }
-  bool pow2() const { return (width & (width - 1)) == 0 && (height & (height - 1)) == 0; }
   // The cell of pixel coordinates p = x * width - 0.5 (DeltaField's convention).
   std::size_t at_pixel(float px, float py) const {
     const float qx = px + 0.5f, qy = py + 0.5f;
     const int i = int(qx) - (qx < 0.0f), j = int(qy) - (qy < 0.0f);
-    const int wi = wrap_pow2 ? i & (width - 1) : ((i % width) + width) % width;
-    const int wj = wrap_pow2 ? j & (height - 1) : ((j % height) + height) % height;
-    return std::size_t(wj / cell) * gw + std::size_t(wi / cell);
+    return std::size_t(wrap_y(j) / cell) * gw + std::size_t(wrap_x(i) / cell);
   }
 };
 
@@ -210,17 +214,14 @@ struct SkipGrid {
 // HeightField::sample convention). The profile of the first fast bake showed HeightField::sample
 // (double, a floating modulo per call) at 63% of the time.
 struct DeltaField {
-  int w = 0, h = 0, stride = 0;
-  bool pow2 = false;
+  int stride = 0;
+  Wrap wrap_x, wrap_y;
   std::vector<float> v;
-  DeltaField(const HeightField& f, double depth) : w(f.width()), h(f.height()), stride(f.width() + 1) {
-    pow2 = (w & (w - 1)) == 0 && (h & (h - 1)) == 0;
-    v.resize(std::size_t(stride) * (h + 1));
-    for (int j = 0; j <= h; ++j)
-      for (int i = 0; i <= w; ++i) v[std::size_t(j) * stride + i] = float(depth * (1.0 - double(f.at(i, j))));
+  DeltaField(const HeightField& f, double depth) : stride(f.width() + 1), wrap_x(f.width()), wrap_y(f.height()) {
+    v.resize(std::size_t(stride) * (f.height() + 1));
+    for (int j = 0; j <= f.height(); ++j)
+      for (int i = 0; i <= f.width(); ++i) v[std::size_t(j) * stride + i] = float(depth * (1.0 - double(f.at(i, j))));
   }
-  int wrap_x(int i) const { return pow2 ? (i & (w - 1)) : ((i % w) + w) % w; }
-  int wrap_y(int j) const { return pow2 ? (j & (h - 1)) : ((j % h) + h) % h; }
   float sample(float px, float py) const {
     // floor without libm: truncation, minus one below zero (at a negative whole number this picks
     // the texel to the left with weight 1, the same value).
@@ -236,9 +237,7 @@ struct DeltaField {
   double sample(double px, double py) const {
     const double fx = std::floor(px), fy = std::floor(py);
     const double ax = px - fx, ay = py - fy;
-    const long long lx = (long long)fx, ly = (long long)fy;
-    const int ix = pow2 ? int(lx & (w - 1)) : int(((lx % w) + w) % w), iy = pow2 ? int(ly & (h - 1)) : int(((ly % h) + h) % h);
-    const float* r0 = v.data() + std::size_t(iy) * stride + std::size_t(ix);
+    const float* r0 = v.data() + std::size_t(wrap_y((long long)fy)) * stride + std::size_t(wrap_x((long long)fx));
     const float* r1 = r0 + stride;
     const double top = r0[0] + ax * (double(r0[1]) - r0[0]);
     const double bottom = r1[0] + ax * (double(r1[1]) - r1[0]);

@@ -63,15 +63,17 @@ TEST(FastBake, MatchesTheReferenceMarcherOnARoughField) {
 
 TEST(FastBake, ThetaMaxSeparatesHitsFromMissesOfTheReferenceMarcher) {
   // The walk's largest angle that hits, on convex slices of the rough field: the reference
-  // marcher (1/20-pixel steps) must hit just below it and miss just above it.
+  // marcher (1/200-pixel steps) must hit just below it and miss just above it.
   const HeightField field = rough_field(64);
   const BakeParameters p = test::table_params({.polar_angles = 4, .curvatures = 5, .curvature_max = 2.0});
   const ViewDependentTable t = bake_table(field, p, test::threads(2));
   const double pixel = 1.0 / field.width();
-  // Radians either side, under the compressed path's half-degree soft edge: a crest between two
-  // half-pixel samples moves theta_max by less (at c = 2 a sample is 0.9 degrees of alpha).
-  const double margin = 0.008;
-  std::size_t checked = 0, agree = 0;
+  // Radians either side: the walk samples every half pixel of arc, where the angle at the circle's
+  // centre moves by alpha = c ds, so a crest between two samples can hide up to one sample of it
+  // (0.016 rad at c = 2 here, 0.004 at c = 0.5), plus 0.001 for the crest's own curvature. Every
+  // Theta the walk keeps is a true value, so it must never exceed the reference's theta_max.
+  const double arc_step = p.march_step / field.width();
+  std::size_t checked = 0, agree = 0, too_high = 0;
   for (int ci = 0; ci < t.dims.n_c; ++ci) {
     if (t.curvature[ci] <= 0) continue;
     for (int pi = 0; pi < t.dims.n_phi; ++pi)
@@ -80,16 +82,20 @@ TEST(FastBake, ThetaMaxSeparatesHitsFromMissesOfTheReferenceMarcher) {
           const double theta_max = t.theta_max[t.theta_max_index(x, y, pi, ci)];
           ASSERT_GE(theta_max, std::asin(1 - p.depth * (1 - field.min_value()) * t.curvature[ci]) - 1e-9);
           ASSERT_LT(theta_max, kHalfPi);
+          const double margin = t.curvature[ci] * arc_step + 0.001;
           if (theta_max + margin >= kHalfPi) continue;
           auto hit = [&](double theta) {
-            return march_reference(field, p.depth, t.texel_x(x), t.texel_y(y), theta, t.phi[pi], t.curvature[ci], pixel * 0.05).hit;
+            return march_reference(field, p.depth, t.texel_x(x), t.texel_y(y), theta, t.phi[pi], t.curvature[ci], pixel * 0.005).hit;
           };
           ++checked;
-          if (hit(theta_max - margin) && !hit(theta_max + margin)) ++agree;
+          const bool below = hit(theta_max - margin), above = hit(theta_max + margin);
+          if (below && !above) ++agree;
+          if (!below) ++too_high;
         }
   }
   ASSERT_GT(checked, 100u);
   EXPECT_GT(double(agree) / double(checked), 0.99) << agree << " of " << checked;
+  EXPECT_EQ(too_high, 0u);
 }
 
 TEST(Compression, CosThetaWeightingBoundsTheHitDepthErrorAndKeepsTheStructure) {

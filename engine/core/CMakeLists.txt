@@ -1,5 +1,5 @@
 mesotile_add_module(core
-  SOURCES src/error.cpp src/log.cpp src/file.cpp src/paths.cpp src/config.cpp
+  SOURCES src/error.cpp src/log.cpp src/file.cpp src/paths.cpp src/config.cpp src/hash.cpp
   PUBLIC_DEPS Threads::Threads tomlplusplus::tomlplusplus)
 target_compile_definitions(mesotile_core PRIVATE
   MESOTILE_DEFAULT_SHADER_DIR="${MESOTILE_SHADER_DIR}"

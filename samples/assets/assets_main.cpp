@@ -1,5 +1,8 @@
 // mesotile-assets: writes the project's procedural closed meshes (geometry::procedural_assets)
 // as binary glTF into assets/meshes/ (or --out), atomically, and prints what it wrote.
+// Each mesh says extras.mesotile_tiling = "uv": its UVs were laid out for tiling (whole tiles
+// around every wrap, about one UV unit per metre), so the loader keeps them instead of making
+// its own coordinates, which it does for every other model (scene/scene_file.h).
 #include <mesotile/core/error.h>
 #include <mesotile/core/paths.h>
 #include <mesotile/geometry/procedural.h>
@@ -20,10 +23,14 @@ int main(int argc, char** argv) {
   try {
     for (const auto& asset : geometry::procedural_assets()) {
       const std::filesystem::path path = std::filesystem::path(out) / asset.file_name;
-      scene::write_glb(path, asset.mesh, "mesotile-assets");
+      scene::GlbWriteOptions options;
+      options.generator = "mesotile-assets";
+      options.tiling_hint = tiling::TilingMode::Uv;
+      scene::write_glb(path, asset.mesh, options);
       const geometry::Topology t = geometry::weld(asset.mesh);
       std::cout << path.string() << ": " << asset.mesh.vertex_count() << " vertices, " << asset.mesh.triangle_count()
-                << " triangles, " << t.summary() << " (expected genus " << asset.genus << ")\n";
+                << " triangles, " << t.summary() << " (expected genus " << asset.genus << "), tiling hint "
+                << tiling::tiling_mode_name(*options.tiling_hint) << "\n";
       if (!t.closed() || t.genus != asset.genus) {
         std::cerr << "mesotile-assets: " << asset.file_name << " is not the expected closed genus-" << asset.genus << " surface\n";
         return 1;

@@ -5,7 +5,7 @@
 #include "fuzz_support.h"
 
 #include <mesotile/vdm/atlas_file.h>
-#include <mesotile/vdm/hash.h>
+#include <mesotile/core/hash.h>
 
 #include <cstdio>
 #include <sstream>
@@ -29,9 +29,9 @@ std::string with_checksums(const std::string& in) {
   std::istringstream lines(in.substr(0, e));
   std::string header, line;
   while (std::getline(lines, line)) {
-    if (line.rfind("data_checksum = ", 0) == 0) line = "data_checksum = " + hex(mesotile::vdm::Hasher().bytes(data.data(), data.size()).digest());
+    if (line.rfind("data_checksum = ", 0) == 0) line = "data_checksum = " + hex(mesotile::Hasher().bytes(data.data(), data.size()).digest());
     if (line.rfind("header_checksum = ", 0) == 0)
-      line = "header_checksum = " + hex(mesotile::vdm::Hasher().bytes(header.data(), header.size()).digest());
+      line = "header_checksum = " + hex(mesotile::Hasher().bytes(header.data(), header.size()).digest());
     header += line;
     header += '\n';
   }

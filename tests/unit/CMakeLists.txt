@@ -8,7 +8,7 @@ mesotile_add_test(mesotile-unit-render LABEL unit
   SOURCES render/shader_source_test.cpp render/camera_test.cpp
   DEPS mesotile::render)
 # One folder per further module (geometry, scene, vdm, material), each with its own CMakeLists.txt.
-foreach(module geometry scene vdm material reliability)
+foreach(module geometry tiling scene vdm material reliability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -43,8 +43,19 @@ std::string explain_material(const Material& m) {
     << "]  # linear, [0, 1]\n"
     << "roughness = " << number(tx.roughness) << "  # [0, 1]\n"
     << "metallic = " << number(tx.metallic) << "  # [0, 1]\n\n"
-    << "[tiling]\n"
-    << "repeat = " << number(m.tiling.repeat) << "  # tiles per UV unit, > 0\n\n"
+    << "[tiling]\n";
+  const auto& tl = m.tiling;
+  // An unset mode stays unset (a comment), so that the explained file parses to the same material.
+  if (tl.mode)
+    o << "mode = " << quoted(tiling::tiling_mode_name(*tl.mode))
+      << "  # auto | uv: engine-made tile coordinates, or the mesh's UVs times repeat; a scene object's tiling overrides it\n";
+  else
+    o << "# mode: unset, the loader decides: a scene object's tiling, else the glTF model's extras.mesotile_tiling, else auto\n";
+  o << "repeat = " << number(tl.repeat) << "  # tiles per UV unit (uv mode), > 0\n"
+    << "tile_size = " << number(tl.options.tile_size) << "  # metres, the world width of one tile (auto mode), [0.001, 100]\n"
+    << "symmetry = " << tl.options.symmetry << "  # 1 | 2 | 4: the tile looks the same turned by 360/symmetry degrees\n"
+    << "align = " << quoted(tiling::alignment_name(tl.options.align))
+    << "  # smooth | curvature | up: the smoothest field, principal curvature directions, or tile y along world +Y (level courses)\n\n"
     << "[bake]\n"
     << "texels = " << b.texels << "  # table texels along x, [4, 2048]\n"
     << "polar_angles = " << b.polar_angles << "  # [2, 64]\n"

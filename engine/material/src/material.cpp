@@ -2,8 +2,12 @@
 #include <mesotile/core/error.h>
 #include <mesotile/material/material.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <optional>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace mesotile::material {
 namespace {
@@ -71,7 +75,29 @@ Material parse_material(std::string_view text, const fs::path& path) {
   tx.roughness = r.number("textures.roughness", 0.6, 0.0, 1.0);
   tx.metallic = r.number("textures.metallic", 0.0, 0.0, 1.0);
 
-  m.tiling.repeat = r.number("tiling.repeat", 4.0, 0.0, 10000.0, true);
+  // [tiling]: the defaults are TilingOptions' own, so the material and the tiling module agree.
+  auto& tl = m.tiling;
+  const std::string mode = r.choice("tiling.mode", "", {tiling::tiling_mode_name(tiling::TilingMode::Auto),
+                                                        tiling::tiling_mode_name(tiling::TilingMode::Uv)});
+  if (!mode.empty()) tl.mode = tiling::parse_tiling_mode(mode);  // absent: the loader decides
+  tl.repeat = r.number("tiling.repeat", 4.0, 0.0, 10000.0, true);
+  const tiling::TilingOptions defaults;
+  // 1 mm to 100 m: a tile below a millimetre is finer than any texel a renderer can show, one
+  // above 100 m a whole scene; both are typos for another unit (centimetres, a UV scale).
+  tl.options.tile_size = r.number("tiling.tile_size", defaults.tile_size, 0.001, 100.0);
+  // The lattice transitions rotate by 360/N degrees, so only N dividing the square's 4-fold
+  // symmetry is a tiling: 3 is an integer in range but no lattice symmetry.
+  if (const toml::node* n = r.node("tiling.symmetry"); n && n->is_integer()) {
+    const std::int64_t v = *n->value<std::int64_t>();
+    if (v != 1 && v != 2 && v != 4)
+      r.fail(ErrorId::ConfigRange, "tiling.symmetry", cat("tiling.symmetry = ", v, " is not allowed"),
+             "1, 2 or 4: the tile looks the same turned by 360, 180 or 90 degrees");
+  }
+  tl.options.symmetry = r.integer("tiling.symmetry", defaults.symmetry, 1, 4);  // the type check
+  std::vector<std::string> aligns;
+  for (tiling::Alignment a : {tiling::Alignment::Smooth, tiling::Alignment::Curvature, tiling::Alignment::Up})
+    aligns.push_back(tiling::alignment_name(a));
+  tl.options.align = *tiling::parse_alignment(r.choice("tiling.align", tiling::alignment_name(defaults.align), aligns));
 
   // [bake]
   vdm::BakeParameters& b = m.bake.parameters;

@@ -19,6 +19,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -261,6 +262,19 @@ Material read_material(const Context& ctx, const tinygltf::Material& m, std::siz
   return out;
 }
 
+// extras.mesotile_tiling of a mesh or of the asset: none when absent; a value that is not one of
+// the modes is an error, not ignored: the file meant to say something about its UVs, and a
+// misspelt hint silently falling back to auto would retile a mesh its author laid out by hand.
+std::optional<tiling::TilingMode> tiling_hint(const Context& ctx, const tinygltf::Value& extras, const std::string& element) {
+  if (!extras.IsObject() || !extras.Has("mesotile_tiling")) return std::nullopt;
+  const tinygltf::Value& v = extras.Get("mesotile_tiling");
+  const char* expected = "\"auto\" or \"uv\" (the tiling mode the mesh's UVs were made for)";
+  if (!v.IsString()) ctx.invalid(element + ".extras.mesotile_tiling", "is not a string", expected);
+  const auto mode = tiling::parse_tiling_mode(v.Get<std::string>());
+  if (!mode) ctx.invalid(element + ".extras.mesotile_tiling", cat("\"", v.Get<std::string>(), "\" is not a tiling mode"), expected);
+  return mode;
+}
+
 // Triangle list of a primitive from its mode; empty (with a warning) for points and lines.
 std::vector<std::uint32_t> triangle_list(const Context& ctx, const tinygltf::Primitive& prim, std::size_t vertex_count,
                                          const std::string& element) {
@@ -425,6 +439,7 @@ Scene load_gltf(const fs::path& path, const GltfOptions& options) {
 
   Scene scene;
   scene.source = path;
+  const std::optional<tiling::TilingMode> asset_tiling = tiling_hint(ctx, model.asset.extras, "asset");
   for (std::size_t i = 0; i < model.materials.size(); ++i) scene.materials.push_back(read_material(ctx, model.materials[i], i));
   for (const auto& image : model.images) {
     Image out;
@@ -464,6 +479,9 @@ Scene load_gltf(const fs::path& path, const GltfOptions& options) {
     if (node.mesh >= 0) {
       if (std::size_t(node.mesh) >= model.meshes.size()) ctx.invalid(node_element + ".mesh", cat("mesh ", node.mesh, " does not exist"));
       const tinygltf::Mesh& mesh = model.meshes[std::size_t(node.mesh)];
+      // The mesh's own hint over the asset's (a file merged from several sources keeps each mesh's).
+      std::optional<tiling::TilingMode> mesh_tiling = tiling_hint(ctx, mesh.extras, cat("meshes[", node.mesh, "]"));
+      if (!mesh_tiling) mesh_tiling = asset_tiling;
       for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
         const tinygltf::Primitive& prim = mesh.primitives[p];
         const std::string element = cat("meshes[", node.mesh, "].primitives[", p, "]");
@@ -479,6 +497,7 @@ Scene load_gltf(const fs::path& path, const GltfOptions& options) {
         inst.name = mesh.name.empty() ? cat("meshes[", node.mesh, "]") : mesh.name;
         if (p > 0) inst.name = cat(inst.name, "#", p);
         inst.skinned = node.skin >= 0;
+        inst.tiling_hint = mesh_tiling;
         inst.world = inst.skinned ? glm::mat4(1.0f) : world;
         geometry::TriangleMesh& tm = inst.mesh;
         tm.name = inst.name;

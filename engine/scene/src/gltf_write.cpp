@@ -41,6 +41,12 @@ std::string json_string(const std::string& s) {
 }  // namespace
 
 void write_glb(const std::filesystem::path& path, const geometry::TriangleMesh& mesh, const std::string& generator) {
+  GlbWriteOptions options;
+  options.generator = generator;
+  write_glb(path, mesh, options);
+}
+
+void write_glb(const std::filesystem::path& path, const geometry::TriangleMesh& mesh, const GlbWriteOptions& options) {
   const std::size_t n = mesh.vertex_count();
   MESOTILE_ASSERT(mesh.normals.empty() || mesh.normals.size() == n, "normals per vertex");
   std::vector<std::uint8_t> bin;
@@ -74,10 +80,14 @@ void write_glb(const std::filesystem::path& path, const geometry::TriangleMesh& 
   const int indices = add(mesh.indices.data(), mesh.indices.size() * 4, mesh.indices.size(), "SCALAR", 5125, "", 34963);
 
   std::ostringstream json;
-  json << "{\"asset\":{\"version\":\"2.0\",\"generator\":" << json_string(generator) << "},"
+  json << "{\"asset\":{\"version\":\"2.0\",\"generator\":" << json_string(options.generator) << "},"
        << "\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0,\"name\":" << json_string(mesh.name) << "}],"
        << "\"meshes\":[{\"name\":" << json_string(mesh.name) << ",\"primitives\":[{\"attributes\":{" << attributes.str()
-       << "},\"indices\":" << indices << ",\"mode\":4}]}],"
+       << "},\"indices\":" << indices << ",\"mode\":4}]";
+  // The tiling hint rides on the mesh (not the asset), so that it stays with the mesh when a tool
+  // merges this file into a bigger scene.
+  if (options.tiling_hint) json << ",\"extras\":{\"mesotile_tiling\":" << json_string(tiling::tiling_mode_name(*options.tiling_hint)) << '}';
+  json << "}],"
        << "\"buffers\":[{\"byteLength\":" << bin.size() << "}],\"bufferViews\":[" << views.str() << "],\"accessors\":["
        << accessors.str() << "]}";
   std::string text = json.str();

@@ -1,6 +1,7 @@
 #include <mesotile/core/config.h>
 #include <mesotile/core/paths.h>
 #include <mesotile/scene/scene_file.h>
+#include <mesotile/tiling/tiling.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -72,6 +73,10 @@ SceneFile parse_scene_file(std::string_view text, const fs::path& path) {
     object.gltf = *gltf;
     object.name = o.string("name").value_or(gltf->stem().string());
     if (auto m = o.string("material")) object.material = material_or_fail(o, "material", *m);
+    // Absent: the material's tiling.mode, then the model's hint decide (scene_file.h).
+    const std::string tiling = o.choice("tiling", "", {tiling::tiling_mode_name(tiling::TilingMode::Auto),
+                                                       tiling::tiling_mode_name(tiling::TilingMode::Uv)});
+    if (!tiling.empty()) object.tiling = tiling::parse_tiling_mode(tiling);
     for (auto& [name, reference] : o.string_map("materials")) {
       const auto resolved = resolve_material_reference(reference, path);
       if (!resolved)
@@ -99,6 +104,11 @@ SceneFile parse_scene_file(std::string_view text, const fs::path& path) {
   if (scene.objects.empty()) r.missing("objects", "at least one [[objects]] table with a gltf");
   r.reject_unknown();
   return scene;
+}
+
+tiling::TilingMode effective_tiling_mode(std::optional<tiling::TilingMode> object, std::optional<tiling::TilingMode> material,
+                                         std::optional<tiling::TilingMode> model_hint) {
+  return object.value_or(material.value_or(model_hint.value_or(tiling::TilingMode::Auto)));
 }
 
 SceneFile load_scene_file(const fs::path& path) { return parse_scene_file(read_text_file(path), path); }

@@ -1,7 +1,7 @@
 #include <mesotile/core/error.h>
 #include <mesotile/image/image.h>
 #include <mesotile/vdm/atlas_file.h>
-#include <mesotile/vdm/hash.h>
+#include <mesotile/core/hash.h>
 
 #include <common/atlas_layout.h>
 

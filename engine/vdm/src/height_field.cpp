@@ -1,6 +1,6 @@
 #include <mesotile/core/error.h>
 #include <mesotile/core/log.h>
-#include <mesotile/vdm/hash.h>
+#include <mesotile/core/hash.h>
 #include <mesotile/vdm/height_field.h>
 
 #include <algorithm>

@@ -3,8 +3,12 @@
 
 #include <mesotile/core/error.h>
 #include <mesotile/material/material.h>
+#include <mesotile/vdm/atlas_file.h>
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
 
 using namespace mesotile;
 using namespace mesotile::material;
@@ -40,6 +44,10 @@ TEST(Material, MinimalFileGetsEveryDefault) {
   EXPECT_FALSE(m.mesostructure.height.invert);
   EXPECT_DOUBLE_EQ(m.mesostructure.depth, 0.05);
   EXPECT_DOUBLE_EQ(m.tiling.repeat, 4.0);
+  EXPECT_FALSE(m.tiling.mode) << "unset: the loader decides";
+  EXPECT_DOUBLE_EQ(m.tiling.options.tile_size, tiling::TilingOptions{}.tile_size);
+  EXPECT_EQ(m.tiling.options.symmetry, 4);
+  EXPECT_EQ(m.tiling.options.align, tiling::Alignment::Smooth);
   EXPECT_EQ(m.bake.parameters.texels, 64);
   EXPECT_EQ(m.bake.parameters.polar_angles, 8);
   EXPECT_EQ(m.bake.parameters.azimuths, 16);
@@ -56,7 +64,8 @@ TEST(Material, ExplainIsACompleteMaterialThatParsesToTheSame) {
   const Material m = load_material(test::write_text(dir / "a.toml", kHeader + "depth = 0.07\ninvert = true\n[bake]\ntexels = 32\n"));
   const std::string text = explain_material(m);
   for (const char* key : {"channel = \"luminance\"", "invert = true", "texels = 32", "azimuths = 16", "rank = 16",
-                          "model = \"blinn-phong\"", "lod_fade_distance = 30.0", "repeat = 4.0"})
+                          "model = \"blinn-phong\"", "lod_fade_distance = 30.0", "repeat = 4.0", "# mode: unset",
+                          "tile_size = 0.25", "symmetry = 4", "align = \"smooth\""})
     EXPECT_NE(text.find(key), std::string::npos) << key << "\n" << text;
   const Material again = load_material(test::write_text(dir / "b.toml", text));
   EXPECT_EQ(explain_material(again).substr(text.find('\n')), text.substr(text.find('\n')));
@@ -126,4 +135,135 @@ TEST(Material, ShippedMaterialsLoad) {
       ++n;
     }
   EXPECT_GE(n, 4);
+}
+
+TEST(MaterialTiling, ParsesEveryKey) {
+  const fs::path dir = test::material_scratch("tiling");
+  const Material m = load_material(test::write_text(
+      dir / "t.toml", kHeader + "[tiling]\nmode = \"uv\"\nrepeat = 2.5\ntile_size = 0.3\nsymmetry = 2\nalign = \"up\"\n"));
+  EXPECT_EQ(m.tiling.mode, tiling::TilingMode::Uv);
+  EXPECT_DOUBLE_EQ(m.tiling.repeat, 2.5);
+  EXPECT_DOUBLE_EQ(m.tiling.options.tile_size, 0.3);
+  EXPECT_EQ(m.tiling.options.symmetry, 2);
+  EXPECT_EQ(m.tiling.options.align, tiling::Alignment::Up);
+  EXPECT_EQ(m.line_of("tiling.tile_size"), 6);
+  EXPECT_EQ(m.line_of("tiling.symmetry"), 7);
+  const Material a = load_material(test::write_text(
+      dir / "a.toml", kHeader + "[tiling]\nmode = \"auto\"\ntile_size = 2\nsymmetry = 1\nalign = \"curvature\"\n"));
+  EXPECT_EQ(a.tiling.mode, tiling::TilingMode::Auto);
+  EXPECT_DOUBLE_EQ(a.tiling.options.tile_size, 2.0) << "an integer is a number of metres too";
+  EXPECT_EQ(a.tiling.options.symmetry, 1);
+  EXPECT_EQ(a.tiling.options.align, tiling::Alignment::Curvature);
+  // A dotted key at the top level is the same key.
+  const Material d = load_material(test::write_text(dir / "d.toml", "tiling.symmetry = 2\n" + kHeader));
+  EXPECT_EQ(d.tiling.options.symmetry, 2);
+}
+
+TEST(MaterialTiling, ExplainShowsTheKeysAndParsesToTheSame) {
+  const fs::path dir = test::material_scratch("tiling_explain");
+  const Material m = load_material(test::write_text(
+      dir / "a.toml", kHeader + "[tiling]\nmode = \"auto\"\ntile_size = 0.075\nsymmetry = 2\nalign = \"up\"\n"));
+  const std::string text = explain_material(m);
+  for (const char* key : {"mode = \"auto\"", "tile_size = 0.075", "symmetry = 2", "align = \"up\"", "smooth | curvature | up", "metres"})
+    EXPECT_NE(text.find(key), std::string::npos) << key << "\n" << text;
+  const Material again = load_material(test::write_text(dir / "b.toml", text));
+  EXPECT_EQ(again.tiling.mode, m.tiling.mode);
+  EXPECT_DOUBLE_EQ(again.tiling.options.tile_size, m.tiling.options.tile_size);
+  EXPECT_EQ(again.tiling.options.symmetry, m.tiling.options.symmetry);
+  EXPECT_EQ(again.tiling.options.align, m.tiling.options.align);
+  EXPECT_EQ(explain_material(again).substr(text.find('\n')), text.substr(text.find('\n')));
+}
+
+TEST(MaterialTiling, BadValuesNameTheLineKeyAndWhatIsAllowed) {
+  const std::string t = kHeader + "[tiling]\n";  // the key under test is on line 4
+  struct Case {
+    std::string body;
+    ErrorId id;
+    std::string needle;
+  };
+  const Case cases[] = {
+      {"symmetry = 3\n", ErrorId::ConfigRange, "tiling.symmetry = 3 is not allowed"},
+      {"symmetry = 3\n", ErrorId::ConfigRange, "1, 2 or 4"},
+      {"symmetry = 8\n", ErrorId::ConfigRange, "1, 2 or 4"},
+      {"symmetry = 0\n", ErrorId::ConfigRange, "1, 2 or 4"},
+      {"symmetry = 2.0\n", ErrorId::ConfigType, "tiling.symmetry is a number"},
+      {"symmetry = \"4\"\n", ErrorId::ConfigType, "tiling.symmetry is a string"},
+      {"tile_size = 0\n", ErrorId::ConfigRange, "tiling.tile_size = 0 is out of range"},
+      {"tile_size = 0.0\n", ErrorId::ConfigRange, "[0.001, 100]"},
+      {"tile_size = -0.25\n", ErrorId::ConfigRange, "tiling.tile_size = -0.25 is out of range"},
+      {"tile_size = 250.0\n", ErrorId::ConfigRange, "[0.001, 100]"},
+      {"tile_size = nan\n", ErrorId::ConfigRange, "tiling.tile_size"},
+      {"tile_size = \"25cm\"\n", ErrorId::ConfigType, "tiling.tile_size is a string"},
+      {"align = \"vertical\"\n", ErrorId::ConfigRange, "tiling.align = \"vertical\" is not allowed"},
+      {"align = \"vertical\"\n", ErrorId::ConfigRange, "\"smooth\" \"curvature\" \"up\""},
+      {"align = 1\n", ErrorId::ConfigType, "tiling.align is an integer"},
+      {"mode = \"atlas\"\n", ErrorId::ConfigRange, "tiling.mode = \"atlas\" is not allowed"},
+      {"mode = \"Auto\"\n", ErrorId::ConfigRange, "one of \"auto\" \"uv\""},
+      {"mode = true\n", ErrorId::ConfigType, "tiling.mode is a boolean"},
+      {"tile_sise = 0.3\n", ErrorId::ConfigUnknownKey, "unknown key tiling.tile_sise"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.body);
+    const Failure f = fail(t + c.body);
+    EXPECT_EQ(f.id, c.id) << f.text;
+    EXPECT_EQ(f.line, 4) << f.text;
+    EXPECT_NE(f.text.find(c.needle), std::string::npos) << f.text;
+  }
+  // A later line: the error names the key's own line, not the section's.
+  const Failure late = fail(t + "repeat = 2.0\ntile_size = 0.3\n\nsymmetry = 3\n");
+  EXPECT_EQ(late.id, ErrorId::ConfigRange);
+  EXPECT_EQ(late.line, 7);
+  const Failure wrong_table = fail(kHeader + "tiling = 0.3\n");
+  EXPECT_EQ(wrong_table.id, ErrorId::ConfigUnknownKey) << "mesostructure.tiling: " << wrong_table.text;
+}
+
+namespace {
+// Every material this project ships: materials/*.toml and materials/shared/*.toml.
+std::vector<fs::path> shipped_materials() {
+  const fs::path dir = fs::path(MESOTILE_TEST_SOURCE_DIR) / ".." / "materials";
+  std::vector<fs::path> out;
+  for (const fs::path& d : {dir, dir / "shared"})
+    for (const auto& entry : fs::directory_iterator(d))
+      if (entry.path().extension() == ".toml") out.push_back(entry.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+}  // namespace
+
+TEST(MaterialTiling, EveryShippedMaterialWritesItsTileSizeAndSymmetry) {
+  // The text itself, not the parsed defaults: a material that forgets them gets 0.25 m and 4-fold,
+  // which is wrong for most tiles (docs/MATERIALS.md, "Tile size and symmetry").
+  int n = 0;
+  for (const fs::path& path : shipped_materials()) {
+    SCOPED_TRACE(path.string());
+    Material m;
+    try {
+      m = load_material(path);
+    } catch (const Error& e) {
+      // materials/shared/ reads ../shared/assets/, which may be absent (the height map is then
+      // FileNotFound before [tiling] is read): check the keys on the text alone.
+      ASSERT_EQ(e.id(), ErrorId::FileNotFound) << e.what();
+      ASSERT_NE(path.parent_path().filename(), "materials") << e.what();
+      const std::string text = read_text_file(path);
+      EXPECT_NE(text.find("tile_size ="), std::string::npos);
+      EXPECT_NE(text.find("symmetry ="), std::string::npos);
+      ++n;
+      continue;
+    }
+    EXPECT_GT(m.line_of("tiling.tile_size"), 0) << "tiling.tile_size not written";
+    EXPECT_GT(m.line_of("tiling.symmetry"), 0) << "tiling.symmetry not written";
+    EXPECT_FALSE(m.tiling.mode) << "shipped materials leave the mode to the scene and the model, so the generated meshes keep uv";
+    ++n;
+  }
+  EXPECT_EQ(n, 8);
+}
+
+TEST(MaterialTiling, TheKeysDoNotChangeTheBakeCacheKey) {
+  // Retiling a material must not rebake it: the atlas is per tile, whatever the coordinates.
+  const fs::path dir = test::material_scratch("tiling_cache");
+  const Material plain = load_material(test::write_text(dir / "a.toml", kHeader));
+  const Material tiled = load_material(test::write_text(
+      dir / "b.toml", kHeader + "[tiling]\nmode = \"auto\"\nrepeat = 7.0\ntile_size = 0.3\nsymmetry = 2\nalign = \"up\"\n"));
+  const vdm::HeightField field = vdm::load_height_field(plain.mesostructure.height_map, plain.mesostructure.height);
+  EXPECT_EQ(vdm::bake_cache_key(field, plain.bake.parameters), vdm::bake_cache_key(field, tiled.bake.parameters));
 }

@@ -11,7 +11,7 @@
 #include <mesotile/scene/scene_file.h>
 #include <mesotile/vdm/atlas_file.h>
 #include <mesotile/vdm/bake.h>
-#include <mesotile/vdm/hash.h>
+#include <mesotile/core/hash.h>
 #include <mesotile/vdm/height_field.h>
 
 #include <limits>
@@ -365,7 +365,7 @@ TEST_F(AtlasFiles, HugeDimensionsWithValidChecksumsAreCorruptNotAllocated) {
   const std::string data = text.substr(e + end.size());
   std::string header = text.substr(0, text.find("header_checksum = "));
   char sum[17];
-  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(vdm::Hasher().bytes(header.data(), header.size()).digest()));
+  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(mesotile::Hasher().bytes(header.data(), header.size()).digest()));
   text = header + "header_checksum = " + sum + "\n" + end + data;
   test::write_bytes(atlas_, {text.begin(), text.end()});
   std::string what;

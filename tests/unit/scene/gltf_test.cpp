@@ -171,3 +171,76 @@ TEST(Gltf, SubdivisionOnLoadRefinesEveryMesh) {
   EXPECT_TRUE(s.meshes[0].surface.topology.closed());
   EXPECT_EQ(s.meshes[0].surface.topology.genus, 1);
 }
+
+namespace {
+// A one-triangle .gltf (its buffer a data URI) with the given mesh and asset extras, as JSON text.
+fs::path triangle_gltf(const std::string& name, const std::string& mesh_extras, const std::string& asset_extras = "") {
+  const std::string text =
+      "{\"asset\":{\"version\":\"2.0\"" + (asset_extras.empty() ? "" : ",\"extras\":" + asset_extras) + "},"
+      "\"scene\":0,\"scenes\":[{\"nodes\":[0,1]}],\"nodes\":[{\"mesh\":0},{\"mesh\":1}],"
+      "\"meshes\":[{\"name\":\"a\",\"primitives\":[{\"attributes\":{\"POSITION\":0}}]" +
+      (mesh_extras.empty() ? "" : ",\"extras\":" + mesh_extras) + "},"
+      "{\"name\":\"b\",\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}],"
+      "\"buffers\":[{\"byteLength\":36,\"uri\":\"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA\"}],"
+      "\"bufferViews\":[{\"buffer\":0,\"byteLength\":36}],"
+      "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\",\"min\":[0,0,0],\"max\":[1,1,0]}]}";
+  const fs::path path = scratch(name);
+  write_file_atomic(path, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  return path;
+}
+}  // namespace
+
+TEST(Gltf, TilingHintRoundTripsThroughWriteGlb) {
+  const geometry::TriangleMesh torus = geometry::make_torus(1.0f, 0.3f, 16, 8, 2, 1);
+  for (const auto mode : {tiling::TilingMode::Uv, tiling::TilingMode::Auto}) {
+    GlbWriteOptions options;
+    options.generator = "gltf_test";
+    options.tiling_hint = mode;
+    const fs::path path = scratch(std::string("hinted_") + tiling::tiling_mode_name(mode) + ".glb");
+    write_glb(path, torus, options);
+    const Scene s = load_gltf(path, quiet());
+    ASSERT_EQ(s.meshes.size(), 1u);
+    EXPECT_EQ(s.meshes[0].tiling_hint, mode);
+    EXPECT_EQ(s.meshes[0].mesh.indices, torus.indices) << "the hint changes nothing else";
+  }
+  const fs::path plain = scratch("unhinted.glb");
+  write_glb(plain, torus, "gltf_test");
+  EXPECT_FALSE(load_gltf(plain, quiet()).meshes[0].tiling_hint) << "no extras: no hint (the loader's default applies)";
+}
+
+TEST(Gltf, TilingHintOfTheMeshOverridesTheAssetsAndABadOneIsAnError) {
+  const Scene s = load_gltf(triangle_gltf("hint_mesh_over_asset.gltf", "{\"mesotile_tiling\":\"auto\"}", "{\"mesotile_tiling\":\"uv\"}"), quiet());
+  ASSERT_EQ(s.meshes.size(), 2u);
+  EXPECT_EQ(s.meshes[0].tiling_hint, tiling::TilingMode::Auto) << "mesh a's own hint";
+  EXPECT_EQ(s.meshes[1].tiling_hint, tiling::TilingMode::Uv) << "mesh b has none: the asset's";
+  const Scene other = load_gltf(triangle_gltf("hint_other_extras.gltf", "{\"mesotile_material\":\"bricks\"}"), quiet());
+  EXPECT_FALSE(other.meshes[0].tiling_hint) << "other extras are no hint";
+
+  expect_error(triangle_gltf("hint_bad_value.gltf", "{\"mesotile_tiling\":\"UV\"}"), ErrorId::GltfInvalid,
+               "meshes[0].extras.mesotile_tiling: \"UV\" is not a tiling mode");
+  expect_error(triangle_gltf("hint_bad_type.gltf", "{\"mesotile_tiling\":1}"), ErrorId::GltfInvalid,
+               "meshes[0].extras.mesotile_tiling: is not a string");
+  expect_error(triangle_gltf("hint_bad_asset.gltf", "", "{\"mesotile_tiling\":\"atlas\"}"), ErrorId::GltfInvalid,
+               "asset.extras.mesotile_tiling");
+  try {
+    load_gltf(triangle_gltf("hint_expected.gltf", "{\"mesotile_tiling\":\"none\"}"), quiet());
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("\"auto\" or \"uv\""), std::string::npos) << "says what is allowed: " << e.what();
+  }
+}
+
+TEST(Gltf, GeneratedMeshesSayTheirUvsAreForTiling) {
+  // assets/meshes/*.glb (mesotile-assets) keep uv mode through this hint (scene/scene_file.h).
+  const fs::path dir = fs::path(MESOTILE_TEST_SOURCE_DIR) / ".." / "assets" / "meshes";
+  GltfOptions o = quiet();
+  o.prepare_surfaces = false;
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".glb") continue;
+    const Scene s = load_gltf(entry.path(), o);
+    for (const auto& m : s.meshes) EXPECT_EQ(m.tiling_hint, tiling::TilingMode::Uv) << entry.path() << ": rerun mesotile-assets";
+    ++n;
+  }
+  EXPECT_GE(n, 9);
+}

@@ -73,3 +73,30 @@ TEST(SceneFile, ErrorsNameFileLineAndKey) {
   expect_error("name = \"x\"\n", ErrorId::ConfigMissingKey, 1, "objects is required");
   expect_error("name = \"x\n", ErrorId::ParseError, 1, "");
 }
+
+TEST(SceneFile, ObjectTilingIsOptionalAndEitherMode) {
+  const auto s = parse(kObject + "tiling = \"uv\"\n" + kObject + "tiling = \"auto\"\n" + kObject);
+  ASSERT_EQ(s.objects.size(), 3u);
+  EXPECT_EQ(s.objects[0].tiling, tiling::TilingMode::Uv);
+  EXPECT_EQ(s.objects[1].tiling, tiling::TilingMode::Auto);
+  EXPECT_FALSE(s.objects[2].tiling) << "absent: the material and the model decide";
+}
+
+TEST(SceneFile, ObjectTilingErrorsNameTheLineAndTheChoices) {
+  // Line 4: the key's own line inside the second table's body (kObject is 3 lines).
+  expect_error(kObject + "tiling = \"UV\"\n", ErrorId::ConfigRange, 4, "objects[0].tiling = \"UV\" is not allowed");
+  expect_error(kObject + "tiling = \"atlas\"\n", ErrorId::ConfigRange, 4, "\"auto\" \"uv\"");
+  expect_error(kObject + kObject + "tiling = true\n", ErrorId::ConfigType, 7, "objects[1].tiling is a boolean");
+  expect_error(kObject + "[objects.tiling]\nmode = \"uv\"\n", ErrorId::ConfigType, 4, "objects[0].tiling is a table");
+}
+
+TEST(SceneFile, TilingPrecedenceIsObjectThenMaterialThenModelThenAuto) {
+  using tiling::TilingMode;
+  const std::optional<TilingMode> none;
+  EXPECT_EQ(scene::effective_tiling_mode(none, none, none), TilingMode::Auto) << "a model's UVs are an atlas unless it says so";
+  EXPECT_EQ(scene::effective_tiling_mode(none, none, TilingMode::Uv), TilingMode::Uv) << "the generated meshes keep their UVs";
+  EXPECT_EQ(scene::effective_tiling_mode(none, TilingMode::Auto, TilingMode::Uv), TilingMode::Auto) << "the material over the model";
+  EXPECT_EQ(scene::effective_tiling_mode(none, TilingMode::Uv, TilingMode::Auto), TilingMode::Uv);
+  EXPECT_EQ(scene::effective_tiling_mode(TilingMode::Uv, TilingMode::Auto, TilingMode::Auto), TilingMode::Uv) << "the scene over all";
+  EXPECT_EQ(scene::effective_tiling_mode(TilingMode::Auto, TilingMode::Uv, TilingMode::Uv), TilingMode::Auto);
+}

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <mesotile/core/file.h>
+#include <mesotile/tiling/tiling.h>
 #include <mesotile/vdm/height_field.h>
 #include <mesotile/vdm/sampling.h>
 
@@ -36,8 +37,18 @@ struct Material {
     double metallic = 0.0;
   } textures;
 
+  // How a surface gets its tile coordinates (DESIGN 6, docs/MATERIALS.md). None of these keys
+  // changes the bake (the VDM table is per tile, whatever the coordinates), so none of them is in
+  // the atlas cache key: retiling a material never rebakes it.
   struct Tiling {
-    double repeat = 4.0;  // tiles per UV unit
+    // "uv": the mesh's TEXCOORD_0 times `repeat`; "auto": engine-made coordinates (tiling.h).
+    // Unset: the loader decides, by the precedence in scene/scene_file.h (scene object `tiling`,
+    // then this, then the glTF model's extras.mesotile_tiling, then auto).
+    std::optional<tiling::TilingMode> mode;
+    double repeat = 4.0;  // tiles per UV unit (uv mode)
+    // Auto mode: tile_size (metres, the world width of one tile), symmetry (1, 2, 4) and align.
+    // `options.up` is not a material key: it stays the world's +Y (DESIGN 2).
+    tiling::TilingOptions options;
   } tiling;
 
   struct Bake {

@@ -4,7 +4,9 @@
 // fans converted; points and lines skipped with a warning), every index and attribute component
 // type the spec allows (normalized integers included, KHR_mesh_quantization), sparse accessors,
 // materials (name, base colour, normal texture with scale, KHR_texture_transform, and the VDM
-// binding `extras: {"mesotile_material": "bricks"}`), cameras and KHR_lights_punctual lights.
+// binding `extras: {"mesotile_material": "bricks"}`), the tiling hint `extras:
+// {"mesotile_tiling": "uv"}` of a mesh (else of the asset: every mesh), cameras and
+// KHR_lights_punctual lights.
 // Missing normals become flat normals (as the spec asks); missing tangents are generated; each
 // mesh then goes through geometry::prepare_surface (welded topology, curvature, tile scale).
 //
@@ -15,18 +17,21 @@
 //                    accessor index out of range, which tinygltf checks while parsing
 //   GltfInvalid      an element that breaks the spec: an accessor
 //                    reading past its buffer view or buffer, an index past the vertex count, a
-//                    primitive without POSITION... e.g. "meshes[2].primitives[0].indices: ..."
+//                    primitive without POSITION... e.g. "meshes[2].primitives[0].indices: ..."; an
+//                    extras.mesotile_tiling that is not "auto" or "uv" ("meshes[0].extras.mesotile_tiling: ...")
 //   GltfUnsupported  an extension in extensionsRequired that mesotile does not implement
 #pragma once
 
 #include <mesotile/geometry/mesh.h>
 #include <mesotile/geometry/surface.h>
 #include <mesotile/scene/camera.h>
+#include <mesotile/tiling/tiling.h>
 
 #include <glm/glm.hpp>
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,6 +81,10 @@ struct MeshInstance {
   bool flat_normals_generated = false;
   bool file_tangents = false;
   bool skinned = false;   // node has a skin: the bind pose is used, node transform ignored
+  // The model's own word on its UVs: extras.mesotile_tiling of the mesh, else of the asset.
+  // "uv": they were laid out for tiling (the generated meshes); none: an atlas as far as anyone
+  // knows. The third voice in the precedence of scene_file.h (after the scene and the material).
+  std::optional<tiling::TilingMode> tiling_hint;
 };
 
 struct SceneCamera {
@@ -118,8 +127,16 @@ struct GltfOptions {
 
 Scene load_gltf(const std::filesystem::path& path, const GltfOptions& options = {});
 
+struct GlbWriteOptions {
+  std::string generator = "mesotile";  // asset.generator
+  // Written as the mesh's extras.mesotile_tiling (what load_gltf reads into
+  // MeshInstance::tiling_hint); none: no extras, the loader's default (auto) applies.
+  std::optional<tiling::TilingMode> tiling_hint;
+};
+
 // Writes one mesh as a binary glTF (.glb) atomically: POSITION (with min/max), NORMAL, TANGENT,
 // TEXCOORD_0 where present, uint32 indices, one node, one scene; `generator` goes into asset.
+void write_glb(const std::filesystem::path& path, const geometry::TriangleMesh& mesh, const GlbWriteOptions& options);
 void write_glb(const std::filesystem::path& path, const geometry::TriangleMesh& mesh,
                const std::string& generator = "mesotile");
 

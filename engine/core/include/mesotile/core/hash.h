@@ -1,4 +1,5 @@
-// A small, fast, non-cryptographic 64-bit hash (used for cache keys and file checksums).
+// A small, fast, non-cryptographic 64-bit hash (cache keys and file checksums of the atlas and
+// tiling caches).
 #pragma once
 
 #include <cstddef>
@@ -6,7 +7,7 @@
 #include <span>
 #include <string_view>
 
-namespace mesotile::vdm {
+namespace mesotile {
 
 class Hasher {
  public:
@@ -26,4 +27,4 @@ inline std::uint64_t hash_bytes(std::span<const std::uint8_t> data) {
   return Hasher().bytes(data.data(), data.size()).digest();
 }
 
-}  // namespace mesotile::vdm
+}  // namespace mesotile

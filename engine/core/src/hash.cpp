@@ -1,8 +1,8 @@
-#include <mesotile/vdm/hash.h>
+#include <mesotile/core/hash.h>
 
 #include <cstring>
 
-namespace mesotile::vdm {
+namespace mesotile {
 namespace {
 // The 64-bit finalizer of MurmurHash3 / splitmix64: every input bit affects every output bit.
 std::uint64_t mix(std::uint64_t x) {
@@ -36,4 +36,4 @@ Hasher& Hasher::bytes(const void* data, std::size_t size) {
 
 std::uint64_t Hasher::digest() const { return mix(state_ ^ mix(length_)); }
 
-}  // namespace mesotile::vdm
+}  // namespace mesotile

@@ -1,0 +1,110 @@
+// Engine-made tile coordinates (DESIGN 6, docs/TILING.md): a seamless tile parametrization of a
+// triangle mesh built on its welded topology, using none of its UVs.
+//
+// A model's own UVs are an atlas for painted textures: charts of every size and direction. For a
+// tiling material the engine makes its own coordinates t (units of tiles), by the global route of
+// mixed-integer quadrangulation (Bommes, Zimmer, Kobbelt, "Mixed-Integer Quadrangulation",
+// SIGGRAPH 2009):
+//   1. an N-RoSy orientation field per face (N = the tile's rotational symmetry, 1, 2 or 4),
+//      smoothest, or aligned to principal curvature directions or to a world axis;
+//   2. its cones (vertices whose field index is not 0) and a cut graph through them that makes the
+//      surface a disk; the field is combed (period jumps 0) across every uncut edge;
+//   3. a Poisson solve for t whose gradient follows the field at 1 / tile_size tiles per metre,
+//      with each cut edge's transition t' = R(2 pi k / N) t + m;
+//   4. the translations m rounded to whole tiles (and re-solved), so the lattice, and the tile's
+//      pattern with it, continues across every edge: only the cones are irregular points.
+#pragma once
+
+#include <mesotile/core/file.h>
+#include <mesotile/geometry/mesh.h>
+
+#include <glm/glm.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mesotile::tiling {
+
+// How a tiled object gets its tile coordinates (material and scene key `tiling.mode`).
+enum class TilingMode { Auto, Uv };
+// What the orientation field follows (`tiling.align`).
+enum class Alignment { Smooth, Curvature, Up };
+
+const char* tiling_mode_name(TilingMode mode);
+const char* alignment_name(Alignment align);
+std::optional<TilingMode> parse_tiling_mode(std::string_view name);
+std::optional<Alignment> parse_alignment(std::string_view name);
+
+struct TilingOptions {
+  double tile_size = 0.25;  // metres: the world width of one tile
+  int symmetry = 4;         // N: the tile looks the same turned by 360/N degrees (1, 2 or 4)
+  Alignment align = Alignment::Smooth;
+  glm::vec3 up{0.0f, 1.0f, 0.0f};  // the world axis for Alignment::Up (tile y follows it where it can)
+};
+
+// A singular vertex of the field: the lattice turns by index * 360 degrees around it.
+struct Cone {
+  std::uint32_t vertex = 0;  // welded vertex (geometry::Topology numbering)
+  glm::vec3 position{0.0f};
+  int index_quarters = 0;    // index * 4 (so 1 = +1/4, -1 = -1/4, 2 = +1/2)
+  double index() const { return index_quarters / 4.0; }
+};
+
+// What the tiling measured on its own result (docs/TILING.md: what must hold).
+struct TilingStats {
+  std::size_t faces = 0, vertices = 0, edges = 0;
+  std::size_t cut_edges = 0;         // edges where the two faces' coordinates differ by a transition
+  std::size_t rotation_seams = 0;    // cut edges whose transition has a rotation
+  std::size_t defect_edges = 0;      // interior edges whose two sides do not agree up to a lattice symmetry (1e-4 tiles)
+  std::size_t flipped_faces = 0;     // faces whose map reverses orientation
+  std::size_t degenerate_faces = 0;  // faces whose map has (almost) zero area
+  double max_transition_error = 0;   // tiles: worst disagreement across a non-defect edge
+  double scale_within_20 = 0;        // area fraction whose tile width is within 20% of tile_size
+  double anisotropy_95 = 0;          // the 95th area percentile of sigma_max / sigma_min
+  double tile_width_median = 0;      // metres
+  int euler_characteristic = 0;
+  int cone_index_sum_quarters = 0;   // Poincare-Hopf: equals 4 * chi on closed meshes
+  double seconds = 0;                // wall time of parametrize()
+};
+
+struct TileParametrization {
+  TilingOptions options;
+  // Tile coordinates of every triangle corner, three per triangle in the mesh's index order.
+  std::vector<glm::vec2> corner_tiles;
+  std::vector<Cone> cones;
+  std::vector<std::uint32_t> defect_edges;  // as welded vertex pairs, two entries per edge
+  TilingStats stats;
+  std::vector<std::string> warnings;        // fallbacks taken (open boundary, components, ...)
+};
+
+// Builds tile coordinates for `mesh` (positions and indices; normals, UVs and tangents are not
+// read). `what` names the mesh in errors and warnings. Works on open meshes (the field and the
+// coordinates are free at the boundary) and on several components (each its own solve). Throws
+// Error(MeshInvalid) naming the element for non-manifold edges, an empty mesh, or non-finite
+// positions; degenerate triangles are skipped (their corners get their neighbours' coordinates)
+// with a warning.
+TileParametrization parametrize(const geometry::TriangleMesh& mesh, const TilingOptions& options,
+                                const std::string& what);
+
+// The same through the tiling cache: `cache_dir`/<hash>.tiling, keyed by a content hash of the
+// positions, the indices, the options and the tiling version; written atomically. A corrupt or
+// stale file is rebuilt, never half-read. Empty `cache_dir`: paths::atlas_dir().
+TileParametrization parametrize_cached(const geometry::TriangleMesh& mesh, const TilingOptions& options,
+                                       const std::string& what, const fs::path& cache_dir = {});
+
+// Measures continuity, scale, anisotropy and flips of given corner coordinates (what
+// parametrize() stores in stats; tests call it on any coordinates).
+TilingStats measure(const geometry::TriangleMesh& mesh, const std::vector<glm::vec2>& corner_tiles,
+                    const TilingOptions& options);
+
+// The mesh the renderer draws: vertices split wherever the corner coordinates differ, uvs set to
+// t / repeat (so that the material's `repeat` gives back t, with tile y along the image's down
+// direction as DESIGN 5 reads it), tangents, curvatures and tile scales recomputed from them
+// (geometry::prepare_surface). Every mode and the shadow pass then read the same vertex stream.
+geometry::TriangleMesh apply(const geometry::TriangleMesh& mesh, const TileParametrization& tiling, double repeat);
+
+}  // namespace mesotile::tiling

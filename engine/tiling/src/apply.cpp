@@ -1,0 +1,59 @@
+#include <mesotile/core/error.h>
+#include <mesotile/geometry/surface.h>
+#include <mesotile/geometry/tangents.h>
+#include <mesotile/tiling/tiling.h>
+
+#include <cstring>
+#include <unordered_map>
+
+namespace mesotile::tiling {
+
+geometry::TriangleMesh apply(const geometry::TriangleMesh& mesh, const TileParametrization& tiling, double repeat) {
+  MESOTILE_ASSERT(tiling.corner_tiles.size() == mesh.indices.size(), "tile coordinates of another mesh");
+  MESOTILE_ASSERT(repeat > 0, "repeat must be positive");
+  geometry::TriangleMesh out;
+  out.name = mesh.name;
+  const bool normals = mesh.normals.size() == mesh.vertex_count();
+  // A vertex per (mesh vertex, tile coordinates): corners on either side of a cut get their own,
+  // corners of one wedge share one, and the mesh's own splits (hard edges) are kept.
+  struct Key {
+    std::uint32_t vertex;
+    float x, y;
+    bool operator==(const Key& o) const {
+      return vertex == o.vertex && std::memcmp(&x, &o.x, sizeof x) == 0 && std::memcmp(&y, &o.y, sizeof y) == 0;
+    }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::uint32_t bx, by;
+      std::memcpy(&bx, &k.x, 4);
+      std::memcpy(&by, &k.y, 4);
+      return std::size_t((std::uint64_t(k.vertex) * 0x9e3779b97f4a7c15ull) ^ (std::uint64_t(bx) << 32 | by));
+    }
+  };
+  std::unordered_map<Key, std::uint32_t, KeyHash> index;
+  index.reserve(mesh.indices.size());
+  out.indices.reserve(mesh.indices.size());
+  for (std::size_t c = 0; c < mesh.indices.size(); ++c) {
+    const std::uint32_t v = mesh.indices[c];
+    const glm::vec2 t = tiling.corner_tiles[c];
+    const auto [it, inserted] = index.emplace(Key{v, t.x, t.y}, std::uint32_t(out.positions.size()));
+    if (inserted) {
+      out.positions.push_back(mesh.positions[v]);
+      if (normals) out.normals.push_back(mesh.normals[v]);
+      // DESIGN 5 reads tile coordinates as uv * repeat with tile y along -B, toward the image's
+      // bottom; t's frame is right-handed about the normal, so its y goes to -v: the tile then
+      // shows as its image does (tangent w = +1) rather than mirrored.
+      out.uvs.push_back(glm::vec2(t.x, -t.y) / float(repeat));
+    }
+    out.indices.push_back(it->second);
+  }
+  if (!normals) geometry::make_flat_normals(out);
+  geometry::SurfaceOptions options;
+  options.keep_mesh_tangents = false;
+  options.warn = false;
+  geometry::prepare_surface(out, out.name, options);
+  return out;
+}
+
+}  // namespace mesotile::tiling

@@ -1,0 +1,1049 @@
+// The seamless tile parametrization of tiling.h, after Bommes, Zimmer, Kobbelt, "Mixed-Integer
+// Quadrangulation" (SIGGRAPH 2009), written from the paper's description:
+//   field:  per face a unit complex number u = exp(i N theta) (theta: the tile's x axis in the
+//           face's frame); smoothness sum |u_g - r_fg u_f|^2 over interior edges, r_fg the
+//           discrete Levi-Civita transport across the edge (the angle of the shared edge in each
+//           face's frame), plus soft alignment c_f |u_f - q_f|^2 (curvature or up), or the
+//           smoothest field (inverse power iteration) when nothing aligns it (Ray et al.,
+//           "N-Symmetry Direction Field Design", 2008, for the complex representation).
+//   cones:  the field's index at vertex v is (K_v + sum of the field's turn across v's edges) / 2 pi,
+//           K_v the angle defect (Poincare-Hopf: the indices add up to the Euler characteristic).
+//   cut:    a dual spanning tree combs the field (period jump 0 across tree edges); the other edges
+//           form a graph that is pruned of dangling branches that end at no cone.
+//   solve:  per wedge (a vertex's corners between two cut edges) one tile position; across a cut
+//           edge t_right = R(2 pi k / N) t_left + m, one translation m per cut path; the Poisson
+//           energy sum_f A_f |grad t - F_f / tile_size|^2 is minimised with those constraints by
+//           eliminating them (a cone's rotation fixes its position as a function of the m's, a
+//           branch point of the cut ties its paths' m's), then every m is rounded to whole
+//           tiles and the positions solved again. Rounded m's make every transition a lattice
+//           symmetry, so the tile's pattern continues across every edge.
+#include <mesotile/core/error.h>
+#include <mesotile/core/log.h>
+#include <mesotile/geometry/curvature.h>
+#include <mesotile/tiling/tiling.h>
+
+#include "surface_graph.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <queue>
+#include <sstream>
+
+namespace mesotile::tiling {
+namespace {
+
+using detail::FaceFrame;
+using detail::SurfaceGraph;
+using detail::face_frames;
+using SparseMatrix = Eigen::SparseMatrix<double>;
+using Triplet = Eigen::Triplet<double>;
+using Mat2 = Eigen::Matrix2d;
+constexpr double kPi = 3.14159265358979323846;
+
+// Rotation by q quarter turns: the only rotations the lattice has (N = 1, 2, 4 use q = 0; 0, 2; 0..3).
+Mat2 quarter_turn(int q) {
+  static const double c[4] = {1, 0, -1, 0}, s[4] = {0, 1, 0, -1};
+  q = ((q % 4) + 4) % 4;
+  Mat2 m;
+  m << c[q], -s[q], s[q], c[q];
+  return m;
+}
+
+// x reduced to [-period/2, period/2].
+double wrap(double x, double period) { return x - period * std::round(x / period); }
+
+std::string at(const glm::dvec3& p) {
+  std::ostringstream out;
+  out << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+  return out.str();
+}
+
+
+// A linear form over the solve's unknowns.
+using Form = std::vector<std::pair<int, double>>;
+
+void add_scaled(Form& out, const Form& f, double s) {
+  if (s == 0.0) return;
+  for (const auto& [col, v] : f) out.emplace_back(col, v * s);
+}
+
+void compact(Form& f) {
+  std::sort(f.begin(), f.end());
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (w > 0 && f[w - 1].first == f[i].first) f[w - 1].second += f[i].second;
+    else f[w++] = f[i];
+  }
+  f.resize(w);
+  f.erase(std::remove_if(f.begin(), f.end(), [](const auto& e) { return std::abs(e.second) < 1e-12; }), f.end());
+}
+
+// A wedge's position: R(q) root(v) + sum sign R(q_i) m_{segment_i}.
+struct WedgeExpression {
+  bool set = false;
+  int q = 0;
+  struct Term {
+    int segment, q, sign;
+  };
+  std::vector<Term> terms;
+};
+
+// 2x2 blocks per segment, as the constraint of a closure around a vertex.
+using BlockMap = std::map<int, Mat2>;
+
+class ComponentSolver {
+ public:
+  ComponentSolver(const SurfaceGraph& g, const std::vector<FaceFrame>& frames, const std::vector<std::uint32_t>& faces,
+                  const TilingOptions& options, const std::vector<std::complex<double>>* targets,
+                  const std::vector<double>* confidence, TileParametrization& out, const std::string& what)
+      : g_(g), frames_(frames), faces_(faces), options_(options), targets_(targets), confidence_(confidence), out_(out),
+        what_(what) {}
+
+  void run() {
+    index_local();
+    solve_field();
+    comb();
+    find_cones();
+    cut();
+    trace_segments();
+    build_wedges();
+    solve_positions();
+  }
+
+ private:
+  const SurfaceGraph& g_;
+  const std::vector<FaceFrame>& frames_;
+  const std::vector<std::uint32_t>& faces_;  // mesh triangles of this component
+  const TilingOptions& options_;
+  const std::vector<std::complex<double>>* targets_;  // per mesh triangle, or null: smoothest field
+  const std::vector<double>* confidence_;
+  TileParametrization& out_;
+  const std::string& what_;
+
+  int n_ = 4;  // symmetry
+  std::vector<std::int32_t> local_;           // mesh triangle -> local face, -1 outside
+  std::vector<std::uint32_t> vertices_;       // welded vertices of the component
+  std::vector<std::int32_t> vertex_local_;    // welded -> local vertex
+  std::vector<std::uint32_t> edges_;          // graph edges of the component
+  std::vector<double> theta_;                 // per local face
+  std::vector<std::array<double, 2>> alpha_;  // per graph edge: the edge's angle in f0's and f1's frame
+  std::vector<int> jump_;                     // per graph edge: period jump f0 -> f1, in 0..N-1
+  std::vector<char> tree_, cut_;              // per graph edge
+  std::vector<char> boundary_;                // per local vertex
+  std::vector<int> cone_quarters_;            // per local vertex
+  std::vector<int> segment_of_;               // per graph edge on the cut
+  std::vector<char> segment_forward_;         // the segment runs a -> b along the edge
+  struct Segment {
+    int q = 0;  // quarter turns from its left side to its right side
+  };
+  std::vector<Segment> segments_;
+  std::vector<std::int32_t> corner_wedge_;  // per local face * 3
+  std::vector<std::uint32_t> wedge_vertex_;  // local vertex of each wedge
+  std::vector<WedgeExpression> wedges_;
+
+  double phi() const { return 2.0 * kPi / n_; }
+  int quarters(int jump) const { return jump * (4 / n_); }
+
+  void index_local() {
+    n_ = options_.symmetry;
+    local_.assign(g_.faces.size(), -1);
+    for (std::size_t i = 0; i < faces_.size(); ++i) local_[faces_[i]] = std::int32_t(i);
+    vertex_local_.assign(g_.positions.size(), -1);
+    std::vector<char> edge_seen(g_.edges.size(), 0);
+    for (std::uint32_t f : faces_)
+      for (int i = 0; i < 3; ++i) {
+        const std::uint32_t v = g_.faces[f][std::size_t(i)];
+        if (vertex_local_[v] < 0) {
+          vertex_local_[v] = std::int32_t(vertices_.size());
+          vertices_.push_back(v);
+        }
+        const std::int32_t e = g_.face_edges[f][std::size_t(i)];
+        if (e >= 0 && !edge_seen[std::size_t(e)]) {
+          edge_seen[std::size_t(e)] = 1;
+          edges_.push_back(std::uint32_t(e));
+        }
+      }
+    boundary_.assign(vertices_.size(), 0);
+    // A vertex on an edge with one face (the boundary, or a face's side of a refused edge).
+    for (std::uint32_t f : faces_)
+      for (int i = 0; i < 3; ++i) {
+        const std::int32_t e = g_.face_edges[f][std::size_t(i)];
+        if (e < 0 || !g_.edges[std::size_t(e)].interior()) {
+          boundary_[std::size_t(vertex_local_[g_.faces[f][std::size_t(i)]])] = 1;
+          boundary_[std::size_t(vertex_local_[g_.faces[f][std::size_t((i + 1) % 3)]])] = 1;
+        }
+      }
+    alpha_.assign(g_.edges.size(), {0.0, 0.0});
+    for (std::uint32_t e : edges_) {
+      const auto& edge = g_.edges[e];
+      const glm::dvec3 d = g_.positions[edge.b] - g_.positions[edge.a];
+      const FaceFrame& f0 = frames_[std::size_t(edge.f0)];
+      alpha_[e][0] = std::atan2(glm::dot(d, f0.e2), glm::dot(d, f0.e1));
+      if (edge.interior()) {
+        const FaceFrame& f1 = frames_[std::size_t(edge.f1)];
+        alpha_[e][1] = std::atan2(glm::dot(d, f1.e2), glm::dot(d, f1.e1));
+      }
+    }
+  }
+
+  // The smoothness weight of an edge: |e|^2 / (A_f + A_g), the dual-edge over primal-edge ratio of
+  // the face-based connection Laplacian, so that the energy measures the field's turn per area and
+  // not per triangle (uniform weights let fans of thin triangles hide singularities).
+  double edge_weight(std::uint32_t e) const {
+    const auto& ed = g_.edges[e];
+    const glm::dvec3 d = g_.positions[ed.b] - g_.positions[ed.a];
+    const double area = frames_[std::size_t(ed.f0)].area + frames_[std::size_t(ed.f1)].area;
+    return 3.0 * glm::dot(d, d) / std::max(area, 1e-300);
+  }
+
+  // Complex entries of the Hermitian smoothness form, in the real 2x2 embedding.
+  static void add_complex(std::vector<Triplet>& t, int row, int col, std::complex<double> h) {
+    t.emplace_back(2 * row, 2 * col, h.real());
+    t.emplace_back(2 * row, 2 * col + 1, -h.imag());
+    t.emplace_back(2 * row + 1, 2 * col, h.imag());
+    t.emplace_back(2 * row + 1, 2 * col + 1, h.real());
+  }
+
+  void solve_field() {
+    const int faces = int(faces_.size());
+    std::vector<Triplet> t;
+    t.reserve(std::size_t(12) * edges_.size() + 2 * std::size_t(faces));
+    for (std::uint32_t e : edges_) {
+      const auto& edge = g_.edges[e];
+      if (!edge.interior()) continue;
+      const int i = local_[std::size_t(edge.f0)], j = local_[std::size_t(edge.f1)];
+      const std::complex<double> r = std::polar(1.0, n_ * (alpha_[e][1] - alpha_[e][0]));
+      const double w = edge_weight(e);
+      add_complex(t, i, i, w);
+      add_complex(t, j, j, w);
+      add_complex(t, j, i, -w * r);
+      add_complex(t, i, j, -w * std::conj(r));
+    }
+    Eigen::VectorXd x(2 * faces);
+    double total_confidence = 0;
+    if (targets_) {
+      for (std::uint32_t f : faces_) total_confidence += (*confidence_)[f];
+    }
+    const bool aligned = targets_ && total_confidence > 1e-3 * faces;
+    if (targets_ && !aligned)
+      out_.warnings.push_back(what_ + ": nothing to align the tiling to (align = \"" + alignment_name(options_.align) +
+                              "\" finds no direction), so it takes the smoothest field");
+    if (aligned) {
+      // (H + lambda C) u = lambda C q: the smoothest field that follows the targets where they are confident.
+      const double lambda = options_.align == Alignment::Up ? 1.0 : 0.2;
+      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * faces);
+      for (int i = 0; i < faces; ++i) {
+        const std::uint32_t f = faces_[std::size_t(i)];
+        const double c = lambda * (*confidence_)[f] + 1e-9;
+        t.emplace_back(2 * i, 2 * i, c);
+        t.emplace_back(2 * i + 1, 2 * i + 1, c);
+        rhs[2 * i] = c * (*targets_)[f].real();
+        rhs[2 * i + 1] = c * (*targets_)[f].imag();
+      }
+      SparseMatrix h(2 * faces, 2 * faces);
+      h.setFromTriplets(t.begin(), t.end());
+      Eigen::SimplicialLDLT<SparseMatrix> solver(h);
+      if (solver.info() != Eigen::Success) throw Error(ErrorId::MeshInvalid, what_, "the orientation field's system is singular");
+      x = solver.solve(rhs);
+    } else {
+      // The smoothest field: the eigenvector of H with the smallest eigenvalue, by inverse power
+      // iteration from the world x axis projected on each face (deterministic, and already
+      // smooth where the surface is nearly flat).
+      for (int i = 0; i < faces; ++i) {
+        const FaceFrame& fr = frames_[faces_[std::size_t(i)]];
+        glm::dvec3 axis(1, 0, 0);
+        if (std::abs(glm::dot(axis, fr.n)) > 0.9) axis = glm::dvec3(0, 0, 1);
+        const double psi = std::atan2(glm::dot(axis, fr.e2), glm::dot(axis, fr.e1));
+        x[2 * i] = std::cos(n_ * psi);
+        x[2 * i + 1] = std::sin(n_ * psi);
+      }
+      for (int i = 0; i < 2 * faces; ++i) t.emplace_back(i, i, 1e-6);
+      SparseMatrix h(2 * faces, 2 * faces);
+      h.setFromTriplets(t.begin(), t.end());
+      Eigen::SimplicialLDLT<SparseMatrix> solver(h);
+      if (solver.info() != Eigen::Success) throw Error(ErrorId::MeshInvalid, what_, "the orientation field's system is singular");
+      for (int it = 0; it < 12; ++it) {
+        x = solver.solve(x);
+        x /= std::max(x.norm(), 1e-300);
+        x *= std::sqrt(double(faces));
+      }
+    }
+    build_vertex_edges();
+    split_merged_singularities(x);
+    theta_.resize(std::size_t(faces));
+    for (int i = 0; i < faces; ++i) theta_[std::size_t(i)] = std::atan2(x[2 * i + 1], x[2 * i]) / n_;
+  }
+
+  // Period jump across `e` from f0 to f1: the k for which f0's direction, carried into f1, is f1's
+  // turned by k * 2 pi / N.
+  int raw_jump(std::uint32_t e) const {
+    const auto& edge = g_.edges[e];
+    const double t0 = theta_[std::size_t(local_[std::size_t(edge.f0)])], t1 = theta_[std::size_t(local_[std::size_t(edge.f1)])];
+    return int(std::lround((t0 + alpha_[e][1] - alpha_[e][0] - t1) / phi()));
+  }
+
+  void comb() {
+    const std::size_t faces = faces_.size();
+    tree_.assign(g_.edges.size(), 0);
+    std::vector<char> seen(faces, 0);
+    std::queue<std::uint32_t> queue;
+    seen[0] = 1;
+    queue.push(faces_[0]);
+    while (!queue.empty()) {
+      const std::uint32_t f = queue.front();
+      queue.pop();
+      for (int i = 0; i < 3; ++i) {
+        const std::int32_t e = g_.face_edges[f][std::size_t(i)];
+        if (e < 0 || !g_.edges[std::size_t(e)].interior()) continue;
+        const auto& edge = g_.edges[std::size_t(e)];
+        const std::uint32_t other = std::uint32_t(edge.f0 == std::int32_t(f) ? edge.f1 : edge.f0);
+        const std::int32_t lo = local_[other];
+        if (seen[std::size_t(lo)]) continue;
+        seen[std::size_t(lo)] = 1;
+        tree_[std::size_t(e)] = 1;
+        // Turn the newly reached face's representative so that the jump from its parent is 0.
+        const int k = raw_jump(std::uint32_t(e));  // f0 -> f1
+        theta_[std::size_t(lo)] += (edge.f0 == std::int32_t(f) ? k : -k) * phi();
+        queue.push(other);
+      }
+    }
+    jump_.assign(g_.edges.size(), 0);
+    for (std::uint32_t e : edges_) {
+      if (!g_.edges[e].interior()) continue;
+      jump_[e] = ((raw_jump(e) % n_) + n_) % n_;
+      MESOTILE_ASSERT(!tree_[e] || jump_[e] == 0, "a combed tree edge keeps a period jump");
+    }
+  }
+
+  // The field's index at every interior vertex, in units of 1/N: (K_v + turn) / (2 pi / N), K_v
+  // the angle defect and turn the field's turn across each edge counter-clockwise around v
+  // (around an edge's start in f0 the walk crosses from f1 into f0, around its end from f0 into f1).
+  std::vector<int> vertex_indices(const std::vector<double>& theta) const {
+    std::vector<double> angle_sum(vertices_.size(), 0.0), turn(vertices_.size(), 0.0);
+    for (std::uint32_t f : faces_) {
+      const FaceFrame& fr = frames_[f];
+      for (int i = 0; i < 3; ++i) {
+        const glm::dvec2 p = fr.corners[std::size_t(i)], a = fr.corners[std::size_t((i + 1) % 3)] - p,
+                         b = fr.corners[std::size_t((i + 2) % 3)] - p;
+        angle_sum[std::size_t(vertex_local_[g_.faces[f][std::size_t(i)]])] +=
+            std::atan2(a.x * b.y - a.y * b.x, glm::dot(a, b));
+      }
+    }
+    for (std::uint32_t e : edges_) {
+      const auto& edge = g_.edges[e];
+      if (!edge.interior()) continue;
+      const double t0 = theta[std::size_t(local_[std::size_t(edge.f0)])] - alpha_[e][0];
+      const double t1 = theta[std::size_t(local_[std::size_t(edge.f1)])] - alpha_[e][1];
+      const double d = wrap(t1 - t0, phi());  // the field's turn from f0 into f1, relative to the edge
+      const std::uint32_t start = g_.faces[std::size_t(edge.f0)][std::size_t(edge.c0)];
+      const std::uint32_t end = start == edge.a ? edge.b : edge.a;
+      turn[std::size_t(vertex_local_[start])] -= d;
+      turn[std::size_t(vertex_local_[end])] += d;
+    }
+    std::vector<int> k(vertices_.size(), 0);
+    for (std::size_t v = 0; v < vertices_.size(); ++v)
+      if (!boundary_[v]) k[v] = int(std::lround((2.0 * kPi - angle_sum[v] + turn[v]) / phi()));
+    return k;
+  }
+
+  void find_cones() {
+    const std::vector<int> k = vertex_indices(theta_);
+    cone_quarters_.assign(vertices_.size(), 0);
+    for (std::size_t v = 0; v < vertices_.size(); ++v) {
+      cone_quarters_[v] = k[v] * (4 / n_);
+      if (k[v] != 0) {
+        Cone c;
+        c.vertex = vertices_[v];
+        c.position = glm::vec3(g_.positions[vertices_[v]]);
+        c.index_quarters = cone_quarters_[v];
+        out_.cones.push_back(c);
+      }
+      // Index >= 1: a cone angle of 0 or less, which no parametrization can have. Only N = 1 on a
+      // surface of positive Euler characteristic must keep one (its cones are whole turns).
+      if (k[v] >= n_ && n_ > 1) ++merged_left_;
+    }
+    if (merged_left_ > 0)
+      out_.warnings.push_back(what_ + ": " + std::to_string(merged_left_) +
+                              " field singularities of index 1 or more stayed merged; the tiles degenerate around them");
+    if (n_ == 1 && std::any_of(k.begin(), k.end(), [](int x) { return x > 0; }))
+      out_.warnings.push_back(what_ + ": symmetry 1 on this surface needs cones of index +1, around which tiles degenerate; "
+                              "a tile with symmetry 2 or 4 avoids them");
+  }
+  std::size_t merged_left_ = 0;
+
+  // The linear solve lets several singularities of index 1/N merge into one zero of u of order
+  // N * index (u ~ z^4 around the pole of a capsule or of an up-aligned sphere). Subtracting a
+  // small constant near such a vertex, u - eps, splits the zero into N * index simple zeros at
+  // |u| = eps (Ray et al. 2008 describe singularities as the zeros of u; this is the unfolding of
+  // z^k into z^k - eps). eps is |u| two rings out, tapered to 0 over six rings, so only the
+  // neighbourhood changes. The unit-norm sweeps afterwards settle the split cones.
+  void split_merged_singularities(Eigen::VectorXd& x) {
+    std::vector<double> theta(faces_.size());
+    for (std::size_t i = 0; i < faces_.size(); ++i) theta[i] = std::atan2(x[Eigen::Index(2 * i + 1)], x[Eigen::Index(2 * i)]) / n_;
+    const std::vector<int> k = vertex_indices(theta);
+    constexpr int kRings = 6;
+    for (std::size_t v = 0; v < vertices_.size(); ++v) {
+      if (k[v] < n_ || n_ == 1) continue;
+      // Faces by ring around v (ring 0: its fan).
+      std::vector<int> ring(faces_.size(), -1);
+      std::vector<std::uint32_t> frontier;
+      for (std::uint32_t i = vertex_edge_start_[v]; i < vertex_edge_start_[v + 1]; ++i) {
+        const auto& ed = g_.edges[vertex_edges_[i]];
+        for (std::int32_t f : {ed.f0, ed.f1})
+          if (f >= 0 && ring[std::size_t(local_[std::size_t(f)])] < 0) {
+            ring[std::size_t(local_[std::size_t(f)])] = 0;
+            frontier.push_back(std::uint32_t(f));
+          }
+      }
+      std::vector<std::uint32_t> all = frontier;
+      for (int r = 1; r <= kRings; ++r) {
+        std::vector<std::uint32_t> next;
+        for (std::uint32_t f : frontier)
+          for (int c = 0; c < 3; ++c) {
+            const std::int32_t e = g_.face_edges[f][std::size_t(c)];
+            if (e < 0 || !g_.edges[std::size_t(e)].interior()) continue;
+            const auto& ed = g_.edges[std::size_t(e)];
+            const std::int32_t o = ed.f0 == std::int32_t(f) ? ed.f1 : ed.f0;
+            if (ring[std::size_t(local_[std::size_t(o)])] < 0) {
+              ring[std::size_t(local_[std::size_t(o)])] = r;
+              next.push_back(std::uint32_t(o));
+            }
+          }
+        all.insert(all.end(), next.begin(), next.end());
+        frontier = std::move(next);
+      }
+      double eps = 0;
+      int count = 0;
+      for (std::uint32_t f : all)
+        if (ring[std::size_t(local_[f])] == 2) {
+          const std::size_t i = std::size_t(local_[f]);
+          eps += std::hypot(x[Eigen::Index(2 * i)], x[Eigen::Index(2 * i + 1)]);
+          ++count;
+        }
+      if (count == 0) continue;
+      eps /= count;
+      // One tangent direction at v, carried to each face by projection (the faces are near v).
+      const FaceFrame& base = frames_[all.front()];
+      for (std::uint32_t f : all) {
+        const std::size_t i = std::size_t(local_[f]);
+        const FaceFrame& fr = frames_[f];
+        const glm::dvec3 d = base.e1 - fr.n * glm::dot(base.e1, fr.n);
+        const double psi = std::atan2(glm::dot(d, fr.e2), glm::dot(d, fr.e1));
+        const double taper = 1.0 - double(ring[i]) / (kRings + 1);
+        x[Eigen::Index(2 * i)] -= taper * eps * std::cos(n_ * psi);
+        x[Eigen::Index(2 * i + 1)] -= taper * eps * std::sin(n_ * psi);
+      }
+    }
+  }
+
+  // Edges of each local vertex, for the cut graph.
+  std::vector<std::uint32_t> vertex_edge_start_, vertex_edges_;
+  void build_vertex_edges() {
+    vertex_edge_start_.assign(vertices_.size() + 1, 0);
+    for (std::uint32_t e : edges_) {
+      ++vertex_edge_start_[std::size_t(vertex_local_[g_.edges[e].a]) + 1];
+      ++vertex_edge_start_[std::size_t(vertex_local_[g_.edges[e].b]) + 1];
+    }
+    for (std::size_t v = 0; v < vertices_.size(); ++v) vertex_edge_start_[v + 1] += vertex_edge_start_[v];
+    vertex_edges_.resize(vertex_edge_start_.back());
+    std::vector<std::uint32_t> fill(vertex_edge_start_.begin(), vertex_edge_start_.end() - 1);
+    for (std::uint32_t e : edges_) {
+      vertex_edges_[fill[std::size_t(vertex_local_[g_.edges[e].a])]++] = e;
+      vertex_edges_[fill[std::size_t(vertex_local_[g_.edges[e].b])]++] = e;
+    }
+  }
+
+  std::vector<int> cut_degree_;
+  void cut() {
+    cut_.assign(g_.edges.size(), 0);
+    cut_degree_.assign(vertices_.size(), 0);
+    for (std::uint32_t e : edges_)
+      if (g_.edges[e].interior() && !tree_[e]) {
+        cut_[e] = 1;
+        ++cut_degree_[std::size_t(vertex_local_[g_.edges[e].a])];
+        ++cut_degree_[std::size_t(vertex_local_[g_.edges[e].b])];
+      }
+    // Prune branches that end at no cone. Around an interior vertex of index 0 whose other edges
+    // are combed the last edge's jump is 0 too (its rotation closes), so the cut is not needed
+    // there; at a boundary vertex only a jump-free edge may go.
+    std::queue<std::uint32_t> leaves;
+    for (std::size_t v = 0; v < vertices_.size(); ++v)
+      if (cut_degree_[v] == 1) leaves.push(std::uint32_t(v));
+    while (!leaves.empty()) {
+      const std::uint32_t v = leaves.front();
+      leaves.pop();
+      if (cut_degree_[v] != 1 || cone_quarters_[v] != 0) continue;
+      std::uint32_t edge = 0;
+      for (std::uint32_t i = vertex_edge_start_[v]; i < vertex_edge_start_[v + 1]; ++i)
+        if (cut_[vertex_edges_[i]]) edge = vertex_edges_[i];
+      if (boundary_[v] && jump_[edge] != 0) continue;
+      cut_[edge] = 0;
+      const auto& ed = g_.edges[edge];
+      const std::uint32_t other = std::uint32_t(vertex_local_[ed.a] == std::int32_t(v) ? vertex_local_[ed.b] : vertex_local_[ed.a]);
+      --cut_degree_[v];
+      if (--cut_degree_[other] == 1) leaves.push(other);
+    }
+  }
+
+  // The cut's paths between nodes (cones, branch points, ends, boundary vertices), each with one
+  // transition, oriented: its left side holds the half-edge that runs along the path.
+  void trace_segments() {
+    segment_of_.assign(g_.edges.size(), -1);
+    segment_forward_.assign(g_.edges.size(), 0);
+    auto is_node = [&](std::size_t v) { return cut_degree_[v] != 2 || cone_quarters_[v] != 0 || boundary_[v]; };
+    auto other_end = [&](std::uint32_t e, std::uint32_t v) {
+      const auto& ed = g_.edges[e];
+      return std::uint32_t(vertex_local_[ed.a] == std::int32_t(v) ? vertex_local_[ed.b] : vertex_local_[ed.a]);
+    };
+    auto trace = [&](std::uint32_t start, std::uint32_t first) {
+      const int s = int(segments_.size());
+      segments_.push_back({});
+      bool have_rotation = false;
+      std::uint32_t v = start, e = first;
+      while (true) {
+        const auto& ed = g_.edges[e];
+        segment_of_[e] = s;
+        const bool forward = vertex_local_[ed.a] == std::int32_t(v);  // the path runs a -> b
+        segment_forward_[e] = forward;
+        // f0 holds the half-edge from its corner c0's vertex; the left face runs the path's way.
+        const std::uint32_t from = vertices_[v];
+        const bool f0_left = g_.faces[std::size_t(ed.f0)][std::size_t(ed.c0)] == from;
+        const int jump_left_to_right = f0_left ? jump_[e] : (n_ - jump_[e]) % n_;
+        const int q = quarters(jump_left_to_right);
+        if (!have_rotation) {
+          segments_[std::size_t(s)].q = q;
+          have_rotation = true;
+        } else {
+          MESOTILE_ASSERT(segments_[std::size_t(s)].q == q, "a cut path changes its rotation between two of its edges");
+        }
+        v = other_end(e, v);
+        if (is_node(v) || v == start) break;
+        std::uint32_t next = e;
+        for (std::uint32_t i = vertex_edge_start_[v]; i < vertex_edge_start_[v + 1]; ++i)
+          if (cut_[vertex_edges_[i]] && vertex_edges_[i] != e) next = vertex_edges_[i];
+        if (next == e || segment_of_[next] >= 0) break;
+        e = next;
+      }
+    };
+    for (std::size_t v = 0; v < vertices_.size(); ++v) {
+      if (cut_degree_[v] == 0 || !is_node(v)) continue;
+      for (std::uint32_t i = vertex_edge_start_[v]; i < vertex_edge_start_[v + 1]; ++i) {
+        const std::uint32_t e = vertex_edges_[i];
+        if (cut_[e] && segment_of_[e] < 0) trace(std::uint32_t(v), e);
+      }
+    }
+    // Loops with no node on them.
+    for (std::uint32_t e : edges_)
+      if (cut_[e] && segment_of_[e] < 0) trace(std::uint32_t(vertex_local_[g_.edges[e].a]), e);
+  }
+
+  int corner_index(std::uint32_t f, std::uint32_t welded) const {
+    for (int i = 0; i < 3; ++i)
+      if (g_.faces[f][std::size_t(i)] == welded) return 3 * local_[f] + i;
+    MESOTILE_ASSERT(false, "vertex not in face");
+    return -1;
+  }
+
+  // Left and right face of a cut edge along its segment.
+  std::pair<std::uint32_t, std::uint32_t> sides(std::uint32_t e) const {
+    const auto& ed = g_.edges[e];
+    const std::uint32_t from = segment_forward_[e] ? ed.a : ed.b;
+    const bool f0_left = g_.faces[std::size_t(ed.f0)][std::size_t(ed.c0)] == from;
+    return f0_left ? std::pair{std::uint32_t(ed.f0), std::uint32_t(ed.f1)} : std::pair{std::uint32_t(ed.f1), std::uint32_t(ed.f0)};
+  }
+
+  void build_wedges() {
+    const std::size_t corners = 3 * faces_.size();
+    std::vector<std::int32_t> parent(corners);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](std::int32_t x) {
+      while (parent[std::size_t(x)] != x) x = parent[std::size_t(x)] = parent[std::size_t(parent[std::size_t(x)])];
+      return x;
+    };
+    for (std::uint32_t e : edges_) {
+      const auto& ed = g_.edges[e];
+      if (!ed.interior() || cut_[e]) continue;
+      for (std::uint32_t w : {ed.a, ed.b}) {
+        const std::int32_t x = find(corner_index(std::uint32_t(ed.f0), w)), y = find(corner_index(std::uint32_t(ed.f1), w));
+        if (x != y) parent[std::size_t(std::max(x, y))] = std::min(x, y);
+      }
+    }
+    corner_wedge_.assign(corners, -1);
+    std::vector<std::int32_t> wedge_of_root(corners, -1);
+    for (std::size_t c = 0; c < corners; ++c) {
+      const std::int32_t r = find(std::int32_t(c));
+      if (wedge_of_root[std::size_t(r)] < 0) {
+        wedge_of_root[std::size_t(r)] = std::int32_t(wedge_vertex_.size());
+        wedge_vertex_.push_back(std::uint32_t(vertex_local_[g_.faces[faces_[c / 3]][c % 3]]));
+      }
+      corner_wedge_[c] = wedge_of_root[std::size_t(r)];
+    }
+    wedges_.assign(wedge_vertex_.size(), {});
+  }
+
+  // The unknowns: a root position per vertex (its first wedge), two per segment translation.
+  void solve_positions() {
+    const std::size_t nv = vertices_.size(), ns = segments_.size(), nw = wedges_.size();
+    // Relations per vertex: wedge(right) = R(q) wedge(left) + m_s.
+    struct Relation {
+      std::int32_t left, right;
+      int segment;
+    };
+    std::vector<std::vector<Relation>> relations(nv);
+    for (std::uint32_t e : edges_) {
+      if (!cut_[e]) continue;
+      const auto [left, right] = sides(e);
+      const auto& ed = g_.edges[e];
+      for (std::uint32_t w : {ed.a, ed.b})
+        relations[std::size_t(vertex_local_[w])].push_back(
+            {corner_wedge_[std::size_t(corner_index(left, w))], corner_wedge_[std::size_t(corner_index(right, w))], segment_of_[e]});
+    }
+    std::vector<std::vector<std::int32_t>> vertex_wedges(nv);
+    for (std::size_t w = 0; w < nw; ++w) vertex_wedges[wedge_vertex_[w]].push_back(std::int32_t(w));
+
+    // Per vertex: express its wedges from its root; a closed cycle gives a constraint.
+    std::vector<char> root_fixed(nv, 0);          // a cone whose rotation fixes it
+    std::vector<BlockMap> root_expression(nv);    // for fixed roots: sum over segments of C_s m_s
+    std::vector<BlockMap> constraints;            // sum_s M_s m_s = 0 (two rows each)
+    for (std::size_t v = 0; v < nv; ++v) {
+      auto& ws = vertex_wedges[v];
+      wedges_[std::size_t(ws[0])].set = true;
+      bool progress = true;
+      std::vector<char> used(relations[v].size(), 0);
+      while (progress) {
+        progress = false;
+        for (std::size_t r = 0; r < relations[v].size(); ++r) {
+          if (used[r]) continue;
+          const Relation& rel = relations[v][r];
+          WedgeExpression& l = wedges_[std::size_t(rel.left)];
+          WedgeExpression& rt = wedges_[std::size_t(rel.right)];
+          const int q = segments_[std::size_t(rel.segment)].q;
+          if (l.set && !rt.set) {
+            rt.set = true;
+            rt.q = (l.q + q) % 4;
+            for (const auto& t : l.terms) rt.terms.push_back({t.segment, (t.q + q) % 4, t.sign});
+            rt.terms.push_back({rel.segment, 0, +1});
+          } else if (rt.set && !l.set) {
+            l.set = true;
+            l.q = ((rt.q - q) % 4 + 4) % 4;
+            for (const auto& t : rt.terms) l.terms.push_back({t.segment, ((t.q - q) % 4 + 4) % 4, t.sign});
+            l.terms.push_back({rel.segment, (4 - q) % 4, -1});
+          } else if (!l.set) {
+            continue;
+          } else {
+            // Closure: right - R(q) left - m_s = 0.
+            Mat2 root = quarter_turn(rt.q) - quarter_turn(l.q + q);
+            BlockMap m;
+            auto add = [&](int s, const Mat2& b) {
+              auto it = m.find(s);
+              if (it == m.end()) m.emplace(s, b);
+              else it->second += b;
+            };
+            for (const auto& t : rt.terms) add(t.segment, t.sign * quarter_turn(t.q));
+            for (const auto& t : l.terms) add(t.segment, -t.sign * quarter_turn(t.q + q));
+            add(rel.segment, -Mat2::Identity());
+            if (root_fixed[v]) {
+              // The root is already a function of the m's: substitute it.
+              for (const auto& [s, c] : root_expression[v]) add(s, root * c);
+              root.setZero();
+            }
+            if (root.norm() > 1e-9) {
+              const Mat2 inverse = root.inverse();
+              root_fixed[v] = 1;
+              for (const auto& [s, b] : m) root_expression[v][s] = -inverse * b;
+            } else {
+              BlockMap nonzero;
+              for (const auto& [s, b] : m)
+                if (b.norm() > 1e-9) nonzero.emplace(s, b);
+              if (!nonzero.empty()) constraints.push_back(std::move(nonzero));
+            }
+          }
+          used[r] = 1;
+          progress = true;
+        }
+      }
+      for (std::int32_t w : ws) MESOTILE_ASSERT(wedges_[std::size_t(w)].set, "a wedge no relation reaches");
+    }
+
+    // The translation gauge: one vertex sits at t = 0. Where every vertex is a cone (a cube), that
+    // is a constraint on the m's: t_root = sum C_s m_s = 0 (doubled, so that the halves of
+    // (I - R)^-1 become whole numbers and the pivots stay +-1).
+    std::size_t gauge = nv;
+    for (std::size_t v = 0; v < nv && gauge == nv; ++v)
+      if (!root_fixed[v]) gauge = v;
+    if (gauge == nv && nv > 0) {
+      BlockMap pin;
+      for (const auto& [s, b] : root_expression[0])
+        if (b.norm() > 1e-9) pin.emplace(s, 2.0 * b);
+      if (!pin.empty()) constraints.push_back(std::move(pin));
+    }
+
+    // The m's: eliminate the constraints (reduced row echelon form, pivoting on +-1 so that whole
+    // m's stay whole) and keep the rest free.
+    const int nm_raw = int(2 * ns);
+    Eigen::MatrixXd c(2 * constraints.size(), nm_raw);
+    c.setZero();
+    for (std::size_t i = 0; i < constraints.size(); ++i)
+      for (const auto& [s, b] : constraints[i]) c.block(2 * Eigen::Index(i), 2 * s, 2, 2) = b;
+    std::vector<int> pivot_of_column(std::size_t(nm_raw), -1);
+    int rank = 0;
+    bool integral = true;
+    for (int row = 0; row < c.rows() && rank < c.rows(); ++row) {
+      int best = -1;
+      double best_score = 0;
+      for (int col = 0; col < nm_raw; ++col) {
+        if (pivot_of_column[std::size_t(col)] >= 0) continue;
+        const double a = std::abs(c(row, col));
+        if (a < 1e-9) continue;
+        const double score = std::abs(a - 1.0) < 1e-9 ? 1e9 : a;
+        if (score > best_score) {
+          best_score = score;
+          best = col;
+        }
+      }
+      if (best < 0) continue;  // a redundant row
+      if (best_score < 1e9) integral = false;
+      c.row(row) /= c(row, best);
+      for (int other = 0; other < c.rows(); ++other)
+        if (other != row && std::abs(c(other, best)) > 1e-12) c.row(other) -= c(other, best) * c.row(row);
+      pivot_of_column[std::size_t(best)] = row;
+      ++rank;
+    }
+    if (!integral)
+      out_.warnings.push_back(what_ + ": a branch of the cut has a transition without a unit pivot; its edges may be defects");
+
+    // Columns of the solve: roots of free vertices (one gauge vertex fixed at 0), then free m's.
+    std::vector<int> root_col(nv, -1);
+    int cols = 0;
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (root_fixed[v] || v == gauge) continue;
+      root_col[v] = cols;
+      cols += 2;
+    }
+    const int root_cols = cols;
+    std::vector<int> m_col(std::size_t(nm_raw), -1);
+    for (int j = 0; j < nm_raw; ++j)
+      if (pivot_of_column[std::size_t(j)] < 0) m_col[std::size_t(j)] = cols++;
+    std::vector<Form> m_form(static_cast<std::size_t>(nm_raw), Form{});
+    for (int j = 0; j < nm_raw; ++j) {
+      if (m_col[std::size_t(j)] >= 0) {
+        m_form[std::size_t(j)] = {{m_col[std::size_t(j)], 1.0}};
+      } else {
+        const int row = pivot_of_column[std::size_t(j)];
+        for (int k = 0; k < nm_raw; ++k)
+          if (k != j && m_col[std::size_t(k)] >= 0 && std::abs(c(row, k)) > 1e-12)
+            m_form[std::size_t(j)].emplace_back(m_col[std::size_t(k)], -c(row, k));
+      }
+    }
+    auto root_form = [&](std::size_t v, int k) {
+      Form f;
+      if (root_fixed[v]) {
+        for (const auto& [s, b] : root_expression[v])
+          for (int l = 0; l < 2; ++l) add_scaled(f, m_form[std::size_t(2 * s + l)], b(k, l));
+      } else if (root_col[v] >= 0) {
+        f.emplace_back(root_col[v] + k, 1.0);
+      }
+      return f;
+    };
+
+    // Wedge coordinates as forms over the columns.
+    std::vector<Triplet> pt;
+    for (std::size_t w = 0; w < nw; ++w) {
+      const WedgeExpression& ex = wedges_[w];
+      const std::size_t v = wedge_vertex_[w];
+      const Mat2 r = quarter_turn(ex.q);
+      const Form root[2] = {root_form(v, 0), root_form(v, 1)};
+      for (int k = 0; k < 2; ++k) {
+        Form f;
+        for (int l = 0; l < 2; ++l) add_scaled(f, root[l], r(k, l));
+        for (const auto& t : ex.terms) {
+          const Mat2 b = t.sign * quarter_turn(t.q);
+          for (int l = 0; l < 2; ++l) add_scaled(f, m_form[std::size_t(2 * t.segment + l)], b(k, l));
+        }
+        compact(f);
+        for (const auto& [col, val] : f) pt.emplace_back(int(2 * w) + k, col, val);
+      }
+    }
+    SparseMatrix p(Eigen::Index(2 * nw), cols);
+    p.setFromTriplets(pt.begin(), pt.end());
+
+    // The gradient of each coordinate on each face, weighted by sqrt(area), against its target.
+    const double density = 1.0 / options_.tile_size;  // tiles per metre
+    std::vector<Triplet> dt;
+    Eigen::VectorXd target(Eigen::Index(4 * faces_.size()));
+    for (std::size_t i = 0; i < faces_.size(); ++i) {
+      const FaceFrame& fr = frames_[faces_[i]];
+      const double twice_area = 2.0 * fr.area, weight = std::sqrt(fr.area);
+      const double th = theta_[i];
+      const glm::dvec2 x_axis(std::cos(th), std::sin(th)), y_axis(-std::sin(th), std::cos(th));
+      for (int corner = 0; corner < 3; ++corner) {
+        const glm::dvec2 edge = fr.corners[std::size_t((corner + 2) % 3)] - fr.corners[std::size_t((corner + 1) % 3)];
+        const glm::dvec2 grad = glm::dvec2(-edge.y, edge.x) / twice_area;
+        const int w = corner_wedge_[3 * i + std::size_t(corner)];
+        for (int k = 0; k < 2; ++k)
+          for (int j = 0; j < 2; ++j) dt.emplace_back(int(4 * i) + 2 * k + j, 2 * w + k, weight * grad[j]);
+      }
+      target[Eigen::Index(4 * i + 0)] = weight * density * x_axis.x;
+      target[Eigen::Index(4 * i + 1)] = weight * density * x_axis.y;
+      target[Eigen::Index(4 * i + 2)] = weight * density * y_axis.x;
+      target[Eigen::Index(4 * i + 3)] = weight * density * y_axis.y;
+    }
+    SparseMatrix d(Eigen::Index(4 * faces_.size()), Eigen::Index(2 * nw));
+    d.setFromTriplets(dt.begin(), dt.end());
+    const SparseMatrix gm = d * p;
+
+    // Normal equations of the columns [first, first + count), factored once per column set.
+    struct Factored {
+      SparseMatrix sub, sub_t;
+      Eigen::SimplicialLDLT<SparseMatrix> solver;
+    };
+    auto factor = [&](int first_col, int count) {
+      auto f = std::make_unique<Factored>();
+      f->sub = gm.middleCols(first_col, count);
+      f->sub_t = f->sub.transpose();
+      SparseMatrix normal = f->sub_t * f->sub;
+      // A whisper of regularisation for columns the energy does not see (an m no face uses).
+      for (int j = 0; j < count; ++j) normal.coeffRef(j, j) += 1e-10;
+      f->solver.compute(normal);
+      if (f->solver.info() != Eigen::Success)
+        throw Error(ErrorId::MeshInvalid, what_, "the tile coordinates' system could not be factored");
+      return f;
+    };
+    // Local step of a local/global iteration (Liu et al., "A Local/Global Approach to Mesh
+    // Parameterization", SGP 2008): each face's target Jacobian becomes the rotation closest to its
+    // current one (blended half-way with the field's where the field was aligned to something)
+    // times 1 / tile_size. The field's target alone is not integrable wherever the field turns,
+    // and fitting it leaves shear; letting the frame turn trades that shear for a small turn of
+    // the tiles. Letting the scale vary too (measured with a band of +-8% and +-15%) lowers the
+    // anisotropy further but moves more area out of the 20% scale bound (docs/TILING.md).
+    const double turn_share = options_.align == Alignment::Smooth ? 1.0 : 0.5;
+    auto local_step = [&](const Eigen::VectorXd& z_now) {
+      const Eigen::VectorXd j = d * (p * z_now);
+      Eigen::VectorXd next(target.size());
+      for (std::size_t i = 0; i < faces_.size(); ++i) {
+        const double weight = std::sqrt(frames_[faces_[i]].area);
+        const Eigen::Index r = Eigen::Index(4 * i);
+        // Rows: grad t_x = (a, b), grad t_y = (c, d) in the face's frame.
+        const double a = j[r] / weight, b = j[r + 1] / weight, c = j[r + 2] / weight, dd = j[r + 3] / weight;
+        const double closest = std::atan2(c - b, a + dd);
+        const double field = -theta_[i];
+        const double angle = field + turn_share * wrap(closest - field, 2.0 * kPi);
+        const double scale = density;
+        const double co = std::cos(angle) * scale, si = std::sin(angle) * scale;
+        next[r] = weight * co;
+        next[r + 1] = weight * -si;
+        next[r + 2] = weight * si;
+        next[r + 3] = weight * co;
+      }
+      return next;
+    };
+    constexpr int kIterations = 8;
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(cols);
+    Eigen::VectorXd goal = target;
+    {
+      const auto full = factor(0, cols);
+      z = full->solver.solve(full->sub_t * goal);
+      for (int it = 0; it < kIterations; ++it) {
+        goal = local_step(z);
+        z = full->solver.solve(full->sub_t * goal);
+      }
+    }
+    // Whole tiles for every translation, then the positions again with them fixed.
+    const int m_cols = cols - root_cols;
+    if (m_cols > 0) {
+      for (int j = root_cols; j < cols; ++j) z[j] = std::round(z[j]);
+      if (root_cols > 0) {
+        const auto roots = factor(0, root_cols);
+        const SparseMatrix m_part = gm.middleCols(root_cols, m_cols);
+        const Eigen::VectorXd fixed = m_part * z.tail(m_cols);
+        for (int it = 0; it <= kIterations / 2; ++it) {
+          z.head(root_cols) = roots->solver.solve(roots->sub_t * (goal - fixed));
+          goal = local_step(z);
+        }
+      }
+    }
+    const Eigen::VectorXd wedge_values = p * z;
+    for (std::size_t i = 0; i < faces_.size(); ++i)
+      for (int corner = 0; corner < 3; ++corner) {
+        const int w = corner_wedge_[3 * i + std::size_t(corner)];
+        out_.corner_tiles[3 * std::size_t(faces_[i]) + std::size_t(corner)] =
+            glm::vec2(float(wedge_values[2 * w]), float(wedge_values[2 * w + 1]));
+      }
+  }
+};
+
+
+// Targets exp(i N psi) and confidences per face for the aligned fields.
+void alignment_targets(const geometry::TriangleMesh& mesh, const SurfaceGraph& g, const std::vector<FaceFrame>& frames,
+                       const TilingOptions& options, std::vector<std::complex<double>>& targets,
+                       std::vector<double>& confidence) {
+  const std::size_t faces = g.faces.size();
+  targets.assign(faces, 0.0);
+  confidence.assign(faces, 0.0);
+  const double n = options.symmetry;
+  if (options.align == Alignment::Up) {
+    const glm::dvec3 up = glm::normalize(glm::dvec3(options.up));
+    for (std::size_t f = 0; f < faces; ++f) {
+      if (g.degenerate[f]) continue;
+      const FaceFrame& fr = frames[f];
+      // Tile x horizontal (courses level), tile y toward up: x = up x n.
+      const glm::dvec3 x = glm::cross(up, fr.n);
+      const double psi = std::atan2(glm::dot(x, fr.e2), glm::dot(x, fr.e1));
+      targets[f] = std::polar(1.0, n * psi);
+      confidence[f] = glm::dot(x, x);  // 0 on floors and ceilings, 1 on walls
+    }
+    return;
+  }
+  // Principal curvature directions (Rusinkiewicz's tensors, from the welded positions alone).
+  geometry::CurvatureOptions co;
+  co.normals = geometry::CurvatureOptions::Normals::Geometric;
+  const std::vector<glm::mat3> tensors = geometry::estimate_curvature_tensors(mesh, g.topology, co);
+  std::vector<double> magnitude(faces, 0.0);
+  std::vector<double> two_phi(faces, 0.0);
+  for (std::size_t f = 0; f < faces; ++f) {
+    if (g.degenerate[f]) continue;
+    const glm::dmat3 s = (glm::dmat3(tensors[mesh.indices[3 * f]]) + glm::dmat3(tensors[mesh.indices[3 * f + 1]]) +
+                          glm::dmat3(tensors[mesh.indices[3 * f + 2]])) / 3.0;
+    const FaceFrame& fr = frames[f];
+    const double a = glm::dot(fr.e1, s * fr.e1), b = glm::dot(fr.e1, s * fr.e2), c = glm::dot(fr.e2, s * fr.e2);
+    two_phi[f] = std::atan2(2.0 * b, a - c);  // the direction of the larger principal curvature, doubled
+    magnitude[f] = std::sqrt((a - c) * (a - c) + 4.0 * b * b);  // |k1 - k2|
+  }
+  // Confidence relative to the mean anisotropy |k1 - k2|: flat and umbilic regions (where the
+  // directions are noise) follow their neighbours instead.
+  double reference = 0;
+  std::size_t counted = 0;
+  for (std::size_t f = 0; f < faces; ++f)
+    if (!g.degenerate[f]) {
+      reference += magnitude[f];
+      ++counted;
+    }
+  reference /= double(std::max<std::size_t>(counted, 1));
+  if (!(reference > 0)) return;  // umbilic everywhere (a sphere): no direction to follow
+  for (std::size_t f = 0; f < faces; ++f) {
+    if (g.degenerate[f]) continue;
+    targets[f] = std::polar(1.0, n * 0.5 * two_phi[f]);
+    const double r = magnitude[f] / reference;
+    confidence[f] = std::min(1.0, r * r);
+  }
+}
+
+}  // namespace
+
+TileParametrization parametrize(const geometry::TriangleMesh& mesh, const TilingOptions& options, const std::string& what) {
+  const auto start = std::chrono::steady_clock::now();
+  if (options.symmetry != 1 && options.symmetry != 2 && options.symmetry != 4)
+    throw Error(ErrorId::InvalidValue, what, "tiling symmetry " + std::to_string(options.symmetry) + " is not supported", "1, 2 or 4");
+  if (!(options.tile_size > 0) || !std::isfinite(options.tile_size))
+    throw Error(ErrorId::InvalidValue, what, "tile size " + std::to_string(options.tile_size) + " m", "a positive tile size in metres");
+  if (mesh.triangle_count() == 0) throw Error(ErrorId::MeshInvalid, what, "has no triangles to tile", "a triangle mesh");
+  for (std::size_t i = 0; i < mesh.indices.size(); ++i)
+    if (mesh.indices[i] >= mesh.vertex_count())
+      throw Error(ErrorId::MeshInvalid, what, "index " + std::to_string(i) + " is past the vertex count", "indices below the vertex count");
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+    if (!std::isfinite(mesh.positions[v].x) || !std::isfinite(mesh.positions[v].y) || !std::isfinite(mesh.positions[v].z))
+      throw Error(ErrorId::MeshInvalid, what, "vertex " + std::to_string(v) + " has a non-finite position", "finite positions");
+
+  const SurfaceGraph g = detail::build_surface_graph(mesh);
+  if (g.non_manifold_edges > 0) {
+    const auto& e = g.edges[std::size_t(g.first_non_manifold)];
+    throw Error(ErrorId::MeshInvalid, what,
+                std::to_string(g.non_manifold_edges) + " non-manifold edges, the first between welded vertices " +
+                    std::to_string(e.a) + " " + at(g.positions[e.a]) + " and " + std::to_string(e.b) + " " +
+                    at(g.positions[e.b]) + ", which has three or more triangles",
+                "a manifold surface (every edge in at most two triangles) for tiling.mode = \"auto\"; "
+                "or tiling.mode = \"uv\" to use the model's own UVs");
+  }
+  if (g.inconsistent_edges > 0) {
+    const auto& e = g.edges[std::size_t(g.first_inconsistent)];
+    throw Error(ErrorId::MeshInvalid, what,
+                std::to_string(g.inconsistent_edges) + " edges whose two triangles run the same way, the first between " +
+                    at(g.positions[e.a]) + " and " + at(g.positions[e.b]),
+                "consistently wound triangles (counter-clockwise seen from outside)");
+  }
+
+  TileParametrization result;
+  result.options = options;
+  result.corner_tiles.assign(mesh.indices.size(), glm::vec2(0.0f));
+  const std::size_t degenerate = std::size_t(std::count(g.degenerate.begin(), g.degenerate.end(), 1));
+  if (degenerate == g.faces.size()) throw Error(ErrorId::MeshInvalid, what, "every triangle is degenerate", "triangles with area");
+  if (degenerate > 0)
+    result.warnings.push_back(what + ": " + std::to_string(degenerate) +
+                              " degenerate triangles (no area) are left out of the tiling; their corners take their neighbours' coordinates");
+  if (g.topology.boundary_edges > 0)
+    result.warnings.push_back(what + ": open surface (" + std::to_string(g.topology.boundary_edges) +
+                              " boundary edges): the tiling is free at the boundary");
+
+  const std::vector<FaceFrame> frames = face_frames(g);
+  std::vector<std::complex<double>> targets;
+  std::vector<double> confidence;
+  const bool aligned = options.align != Alignment::Smooth;
+  if (aligned) alignment_targets(mesh, g, frames, options, targets, confidence);
+
+  // Edge-connected components, each solved on its own.
+  std::vector<std::int32_t> component(g.faces.size(), -1);
+  std::vector<std::vector<std::uint32_t>> components;
+  for (std::size_t f0 = 0; f0 < g.faces.size(); ++f0) {
+    if (g.degenerate[f0] || component[f0] >= 0) continue;
+    const std::int32_t c = std::int32_t(components.size());
+    components.emplace_back();
+    std::vector<std::uint32_t> stack{std::uint32_t(f0)};
+    component[f0] = c;
+    while (!stack.empty()) {
+      const std::uint32_t f = stack.back();
+      stack.pop_back();
+      components.back().push_back(f);
+      for (int i = 0; i < 3; ++i) {
+        const std::int32_t e = g.face_edges[f][std::size_t(i)];
+        if (e < 0 || !g.edges[std::size_t(e)].interior()) continue;
+        const auto& ed = g.edges[std::size_t(e)];
+        const std::int32_t other = ed.f0 == std::int32_t(f) ? ed.f1 : ed.f0;
+        if (component[std::size_t(other)] < 0) {
+          component[std::size_t(other)] = c;
+          stack.push_back(std::uint32_t(other));
+        }
+      }
+    }
+    std::sort(components.back().begin(), components.back().end());
+  }
+  if (components.size() > 1)
+    result.warnings.push_back(what + ": " + std::to_string(components.size()) +
+                              " separate components, each tiled on its own (the pattern does not continue from one to another)");
+  for (const auto& faces : components) {
+    ComponentSolver solver(g, frames, faces, options, aligned ? &targets : nullptr, aligned ? &confidence : nullptr, result, what);
+    solver.run();
+  }
+  // Degenerate triangles: each corner takes the coordinates a neighbouring corner of its vertex has.
+  if (degenerate > 0) {
+    std::vector<std::int64_t> any_corner(g.positions.size(), -1);
+    for (std::size_t f = 0; f < g.faces.size(); ++f)
+      if (!g.degenerate[f])
+        for (int i = 0; i < 3; ++i) any_corner[g.faces[f][std::size_t(i)]] = std::int64_t(3 * f) + i;
+    for (std::size_t f = 0; f < g.faces.size(); ++f)
+      if (g.degenerate[f])
+        for (int i = 0; i < 3; ++i) {
+          const std::int64_t c = any_corner[g.faces[f][std::size_t(i)]];
+          if (c >= 0) result.corner_tiles[3 * f + std::size_t(i)] = result.corner_tiles[std::size_t(c)];
+        }
+  }
+  std::sort(result.cones.begin(), result.cones.end(), [](const Cone& a, const Cone& b) { return a.vertex < b.vertex; });
+  for (const auto& w : result.warnings) log::warn(w);
+  result.stats = detail::measure_graph(g, frames, result.corner_tiles, options, &result.defect_edges);
+  result.stats.euler_characteristic = int(g.topology.euler_characteristic);
+  for (const Cone& c : result.cones) result.stats.cone_index_sum_quarters += c.index_quarters;
+  result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace mesotile::tiling

@@ -1,0 +1,3 @@
+mesotile_add_test(mesotile-unit-tiling LABEL unit
+  SOURCES tiling_test.cpp
+  DEPS mesotile::tiling mesotile::scene)

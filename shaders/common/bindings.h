@@ -15,6 +15,10 @@
 #define MT_UBO_OBJECT 1
 #define MT_UBO_SURFACE 2
 #define MT_UBO_VDM 3
+#define MT_UBO_CONES 4  // block Cones of surface/tile_view.glsl: the cones the tile view marks
+
+// Cones (singular points of the tile parametrization) one draw of the tile view marks at most.
+#define MT_MAX_CONES 64
 
 // Texture units.
 #define MT_TEX_ALBEDO 0

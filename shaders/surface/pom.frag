@@ -4,6 +4,7 @@
 // layers along the tangent-space view ray through the height map, the hit refined by
 // intersecting the last two samples linearly, then a shadow march toward the light.
 #include "surface_common.glsl"
+#include "tile_view.glsl"
 
 layout(depth_greater) out float gl_FragDepth;
 
@@ -59,6 +60,10 @@ void main() {
   lit *= shadow_visibility(world_hit);
 
   vec3 v = -eye_to_fragment;
+  if (MT_DEBUG_TILE_VIEW) {
+    o_color = vec4(tile_view(hit, dx, dy, world_hit, tile_length, f.n), 1.0);
+    return;
+  }
   if (u_surface_debug.x > 0.5) {
     o_color = vec4(hit, z_hit, 1.0);
     return;

@@ -9,7 +9,7 @@ layout(std140, binding = MT_UBO_SURFACE) uniform Surface {
   vec4 u_surface_shading;   // x: ambient, y: specular, z: shininess, w: model (0 Blinn-Phong, 1 metallic-roughness)
   vec4 u_surface_pbr;       // x: metallic, y: roughness, z: normal-map scale, w: self-shadows (0 off, 1 hard, 2 soft)
   vec4 u_surface_albedo;    // rgb: factor on the albedo map
-  vec4 u_surface_debug;     // x: debug view (0: shaded, 1: hit tile coordinates and depth), y: shadow bias (tile units)
+  vec4 u_surface_debug;     // x: debug view (render::DebugView: 0 shaded, 1 raw hit tile coordinates and depth, 6 the tile view), y: shadow bias (tile units)
 };
 
 layout(binding = MT_TEX_ALBEDO) uniform sampler2D u_albedo_map;  // sRGB texture: sampled linear
@@ -45,6 +45,8 @@ float shadow_visibility(vec3 p) {
 #define DEPTH (u_surface_geometry.x)
 #define REPEAT (u_surface_geometry.y)
 #define TILE_ASPECT (u_surface_geometry.z)
+// render::DebugView::Tile: the readable tile view of tile_view.glsl, in every surface mode.
+#define MT_DEBUG_TILE_VIEW (u_surface_debug.x > 5.5)
 
 // The tangent frame (glTF: B = cross(N, T) * w) and tile space. Tile coordinates are
 // (u, v) * repeat, so tile x runs along T. glTF's v grows toward the bottom of the image while B

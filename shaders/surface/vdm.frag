@@ -3,6 +3,7 @@
 // fixed-cost lookup per pixel plus one for the self-shadow.
 #include "surface_common.glsl"
 #include "vdm_lookup.glsl"
+#include "tile_view.glsl"
 
 layout(depth_greater) out float gl_FragDepth;
 
@@ -83,6 +84,13 @@ void main() {
     float bias = u_surface_debug.y + MT_SHADOW_RELATIVE_BIAS * path;
     float blocked = path - d_l - bias;
     lit = u_surface_pbr.w > 1.5 ? 1.0 - smoothstep(0.0, bias + 0.02 * DEPTH, blocked) : (blocked > 0.0 ? 0.0 : 1.0);
+  }
+
+  // The tile view at the point the shading below uses (the hit, slid toward the reference point
+  // in the fade band), faded pixels included: it must read at every distance.
+  if (MT_DEBUG_TILE_VIEW) {
+    o_color = vec4(tile_view(mix(tile_hit, tile0, fade), dx, dy, world_hit, tile_length, f.n), alpha);
+    return;
   }
 
   float visibility = shadow_visibility(world_hit);

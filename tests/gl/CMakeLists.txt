@@ -1,5 +1,6 @@
 mesotile_add_test(mesotile-gl-tests LABEL gl
   SOURCES context_test.cpp shader_program_test.cpp builtin_scene_test.cpp surface_modes_test.cpp vdm_render_test.cpp vdm_compressed_test.cpp
+          tile_view_test.cpp
   DEPS mesotile::render PkgConfig::EPOXY)
 # The fidelity cases need the baked atlases of materials/ (the build step bakes them).
 mesotile_add_test(mesotile-gl-fidelity LABEL gl

@@ -122,12 +122,16 @@ SurfaceReport prepare_surface(TriangleMesh& mesh, const std::string& what, const
   }
   if (options.warn) {
     warn_if_not_closed_manifold(report.topology, what);
-    if (report.anisotropic_vertices > 0)
-      log::warn(what, ": UV density differs by more than 1.5x between u and v at ", report.anisotropic_vertices, " of ",
-                mesh.vertex_count(), " vertices (max ", report.anisotropy.max,
-                "); VDM assumes an isotropic tile, so tiles look stretched there");
+    warn_if_anisotropic_uvs(report, mesh.vertex_count(), what);
   }
   return report;
+}
+
+void warn_if_anisotropic_uvs(const SurfaceReport& report, std::size_t vertices, const std::string& what) {
+  if (report.anisotropic_vertices > 0)
+    log::warn(what, ": UV density differs by more than 1.5x between u and v at ", report.anisotropic_vertices, " of ",
+              vertices, " vertices (max ", report.anisotropy.max,
+              "); VDM assumes an isotropic tile, so tiles look stretched there (tiling.mode = \"auto\" makes its own coordinates)");
 }
 
 void require_vdm_attributes(const TriangleMesh& mesh, const std::string& what) {

@@ -1,17 +1,22 @@
 #include <mesotile/core/error.h>
+#include <mesotile/core/log.h>
 #include <mesotile/core/paths.h>
 #include <mesotile/geometry/surface.h>
 #include <mesotile/material/material.h>
 #include <mesotile/render/scene_loader.h>
 #include <mesotile/scene/gltf.h>
+#include <mesotile/tiling/tiling.h>
 
 namespace mesotile::render {
 namespace {
 
 const GpuMaterial* material_for(LoadedScene& loaded, const fs::path& file, const fs::path& atlas_dir) {
   auto it = loaded.materials.find(file);
-  if (it == loaded.materials.end())
-    it = loaded.materials.emplace(file, GpuMaterial::load(material::load_material(file), atlas_dir)).first;
+  if (it == loaded.materials.end()) {
+    material::Material config = material::load_material(file);
+    it = loaded.materials.emplace(file, GpuMaterial::load(config, atlas_dir)).first;
+    loaded.material_files.emplace(file, std::move(config));
+  }
   return it->second.get();
 }
 
@@ -70,7 +75,10 @@ LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& mate
   loaded.renderer->set_clear_color(loaded.description.clear_color);
   std::vector<std::pair<std::string, scene::Camera>> file_cameras;
   for (const auto& object : loaded.description.objects) {
-    scene::Scene gltf = scene::load_gltf(object.gltf);
+    // Surface warnings after the tiling mode is known: the UVs' anisotropy matters in uv mode only.
+    scene::GltfOptions gltf_options;
+    gltf_options.surface.warn = false;
+    scene::Scene gltf = scene::load_gltf(object.gltf, gltf_options);
     for (const auto& c : gltf.cameras) {
       scene::Camera camera = c.camera;
       camera.eye = glm::vec3(object.transform * glm::vec4(camera.eye, 1.0f));
@@ -80,12 +88,38 @@ LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& mate
     for (auto& instance : gltf.meshes) {
       const auto file = binding(object, gltf, instance, loaded.description.source);
       const GpuMaterial* gpu = nullptr;
-      if (file) {
-        geometry::require_vdm_attributes(instance.mesh, object.gltf.string() + ": " + instance.element);
-        gpu = material_for(loaded, *file, atlas_dir);
-      }
+      const std::string name = object.name + "/" + instance.name;
+      // World space first: tile_size is in world metres and `up` is the world's.
       instance.mesh.transform(object.transform);
-      loaded.renderer->add({object.name + "/" + instance.name, std::move(instance.mesh), gpu, glm::mat4(1.0f)});
+      std::vector<glm::vec3> cones;
+      geometry::warn_if_not_closed_manifold(instance.surface.topology, object.gltf.string() + ": " + instance.element);
+      if (file) {
+        gpu = material_for(loaded, *file, atlas_dir);
+        const material::Material& config = loaded.material_files.at(*file);
+        const std::string what = object.gltf.string() + ": " + instance.element;
+        ObjectTiling record{name, scene::effective_tiling_mode(object.tiling, config.tiling.mode, instance.tiling_hint),
+                            config.tiling.options, config.tiling.repeat, {}, {}};
+        if (record.mode == tiling::TilingMode::Auto) {
+          try {
+            const tiling::TileParametrization t = tiling::parametrize_cached(instance.mesh, config.tiling.options, what, atlas_dir);
+            instance.mesh = tiling::apply(instance.mesh, t, config.tiling.repeat);
+            for (const tiling::Cone& c : t.cones) cones.push_back(c.position);
+            record.stats = t.stats;
+            record.cones = t.cones.size();
+          } catch (const Error& e) {
+            // A surface the tiling refuses (non-manifold): the model's own UVs where it has them.
+            if (instance.mesh.uvs.size() != instance.mesh.vertex_count()) throw;
+            log::warn(e.what(), "; using the model's own UVs instead (tiling.mode = \"uv\")");
+            record.mode = tiling::TilingMode::Uv;
+          }
+        }
+        if (record.mode == tiling::TilingMode::Uv) {
+          geometry::require_vdm_attributes(instance.mesh, what);
+          geometry::warn_if_anisotropic_uvs(instance.surface, instance.mesh.vertex_count(), what);
+        }
+        loaded.tilings.push_back(std::move(record));
+      }
+      loaded.renderer->add({name, std::move(instance.mesh), gpu, glm::mat4(1.0f), std::move(cones)});
     }
   }
   if (loaded.renderer->object_count() == 0)

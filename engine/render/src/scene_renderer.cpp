@@ -16,15 +16,28 @@ struct SceneRenderer::Entry {
 };
 
 std::string RenderMode::name() const {
+  const std::string surface_name = surface == SurfaceMode::Pom ? "pom-" + std::to_string(pom_steps) : surface_mode_name(surface);
+  // The tile view exists in every surface mode; plain "tile" is vdm's, as it always was.
+  if (debug == DebugView::Tile && surface != SurfaceMode::Vdm) return "tile-" + surface_name;
   if (debug != DebugView::None) return debug_view_name(debug);
-  if (surface == SurfaceMode::Pom) return "pom-" + std::to_string(pom_steps);
-  return surface_mode_name(surface);
+  return surface_name;
 }
 
-const char* render_mode_names() { return "vdm, vdm-compressed, normal, pom, pom-N (N steps), reference, coverage, distance, curvature, theta, tile"; }
+const char* render_mode_names() {
+  return "vdm, vdm-compressed, normal, pom, pom-N (N steps), reference, coverage, distance, curvature, theta, "
+         "tile-coordinates, tile (the tile view in vdm), tile-MODE (in another mode: tile-pom, tile-normal, ...)";
+}
 
 std::optional<RenderMode> parse_render_mode(std::string_view name) {
   RenderMode mode;
+  // "tile-MODE": the tile view drawn by that surface mode (checked before the debug views' names
+  // only where the rest names a mode, so "tile-coordinates" stays a debug view).
+  if (name.rfind("tile-", 0) == 0) {
+    if (auto surface = parse_render_mode(name.substr(5)); surface && surface->debug == DebugView::None) {
+      surface->debug = DebugView::Tile;
+      return surface;
+    }
+  }
   if (auto surface = parse_surface_mode(name)) {
     mode.surface = *surface;
     return mode;
@@ -63,6 +76,8 @@ void SceneRenderer::add(SceneObject object) {
   }
   bounds_.extend(b);
   shadow_valid_ = false;
+  if (object.cones.size() > MT_MAX_CONES)
+    log::warn(object.name, ": ", object.cones.size(), " tiling cones; the tile view marks the first ", MT_MAX_CONES);
   entry->object = std::move(object);
   objects_.push_back(std::move(entry));
 }
@@ -135,7 +150,7 @@ void SceneRenderer::render(const scene::Camera& camera, const scene::Directional
   for (auto& e : objects_) {
     const SurfaceMaps maps = e->object.material ? e->object.material->maps() : SurfaceMaps{};
     surfaces_.draw(mesh_for(*e, surface_mode(*e)), e->object.model, maps, params_for(*e, mode), surface_mode(*e),
-                   mode.debug);
+                   mode.debug, SurfaceRenderer::Pass::Color, e->object.cones);
   }
 }
 

@@ -4,6 +4,8 @@
 #include <common/bindings.h>
 #include <epoxy/gl.h>
 
+#include <algorithm>
+
 namespace mesotile::render {
 namespace {
 
@@ -39,18 +41,19 @@ const char* surface_mode_name(SurfaceMode mode) {
 const char* debug_view_name(DebugView view) {
   switch (view) {
     case DebugView::None: return "none";
-    case DebugView::TileCoordinates: return "tile";
+    case DebugView::TileCoordinates: return "tile-coordinates";
     case DebugView::Coverage: return "coverage";
     case DebugView::Distance: return "distance";
     case DebugView::Curvature: return "curvature";
     case DebugView::Theta: return "theta";
+    case DebugView::Tile: return "tile";
   }
   return "?";
 }
 
 std::optional<DebugView> parse_debug_view(std::string_view name) {
   for (auto view : {DebugView::None, DebugView::TileCoordinates, DebugView::Coverage, DebugView::Distance,
-                    DebugView::Curvature, DebugView::Theta})
+                    DebugView::Curvature, DebugView::Theta, DebugView::Tile})
     if (name == debug_view_name(view)) return view;
   return std::nullopt;
 }
@@ -78,9 +81,14 @@ SurfaceRenderer::SurfaceRenderer()
       object_ubo_(sizeof(ObjectUniforms), MT_UBO_OBJECT),
       surface_ubo_(sizeof(SurfaceUniforms), MT_UBO_SURFACE),
       vdm_ubo_(sizeof(VdmUniforms), MT_UBO_VDM),
+      cone_ubo_(sizeof(ConeUniforms), MT_UBO_CONES),
       white_(constant_texture(TextureFormat::RGBA8, glm::vec4(1.0f))),
       flat_normal_(constant_texture(TextureFormat::RGBA8, glm::vec4(0.5f, 0.5f, 1.0f, 1.0f))),
-      top_height_(constant_texture(TextureFormat::R8, glm::vec4(1.0f))) {}
+      top_height_(constant_texture(TextureFormat::R8, glm::vec4(1.0f))) {
+  // The Cones block is active in every colour program (the tile view's branch reads it): an empty
+  // list bound from the start means no draw ever runs with that binding point unbound.
+  cone_ubo_.update(ConeUniforms{});
+}
 
 ShaderProgram& SurfaceRenderer::program(SurfaceMode mode, Pass pass) {
   const bool caster = pass == Pass::Shadow;
@@ -108,7 +116,7 @@ void SurfaceRenderer::begin_frame(const scene::Camera& camera, const scene::Dire
 void SurfaceRenderer::begin_frame(const FrameUniforms& frame) { frame_ubo_.update(frame); }
 
 void SurfaceRenderer::draw(const GpuMesh& mesh, const glm::mat4& model, const SurfaceMaps& maps, const SurfaceParams& p,
-                           SurfaceMode mode, DebugView debug, Pass pass) {
+                           SurfaceMode mode, DebugView debug, Pass pass, std::span<const glm::vec3> cones) {
   ObjectUniforms object{};
   object.model = model;
   object.normal_matrix = glm::mat4(glm::transpose(glm::inverse(glm::mat3(model))));
@@ -121,6 +129,14 @@ void SurfaceRenderer::draw(const GpuMesh& mesh, const glm::mat4& model, const Su
   surface.albedo = glm::vec4(p.albedo_factor, 1.0f);
   surface.debug = {float(int(debug)), p.shadow_bias, 0.0f, 0.0f};
   surface_ubo_.update(surface);
+  if (debug == DebugView::Tile && pass == Pass::Color) {
+    // World positions, as the shader compares them with world-space surface points.
+    ConeUniforms marks{};
+    const std::size_t count = std::min<std::size_t>(cones.size(), MT_MAX_CONES);
+    for (std::size_t i = 0; i < count; ++i) marks.positions[i] = model * glm::vec4(cones[i], 1.0f);
+    marks.count.x = float(count);
+    cone_ubo_.update(marks);
+  }
   (maps.albedo ? *maps.albedo : white_).bind(MT_TEX_ALBEDO);
   (maps.normal ? *maps.normal : flat_normal_).bind(MT_TEX_NORMAL);
   (maps.height ? *maps.height : top_height_).bind(MT_TEX_HEIGHT);

@@ -42,6 +42,10 @@ struct SurfaceReport {
 // Throws Error(MeshInvalid) naming `what` for an index past the vertex count or missing normals.
 SurfaceReport prepare_surface(TriangleMesh& mesh, const std::string& what, const SurfaceOptions& options = {});
 
+// Logs the UV-anisotropy warning of prepare_surface (for callers that prepared without warnings
+// and learn only later that the UVs are used: uv-mode tiling).
+void warn_if_anisotropic_uvs(const SurfaceReport& report, std::size_t vertices, const std::string& what);
+
 // Throws Error(MeshInvalid) naming `what` unless the mesh can carry a VDM material: it needs UVs
 // (TEXCOORD_0), normals and tangents. Box.glb, which has no UVs, is the case this exists for.
 void require_vdm_attributes(const TriangleMesh& mesh, const std::string& what);

@@ -3,6 +3,7 @@
 // through the bake cache) and cameras.
 #pragma once
 
+#include <mesotile/material/material.h>
 #include <mesotile/render/gpu_material.h>
 #include <mesotile/render/scene_renderer.h>
 #include <mesotile/scene/scene_file.h>
@@ -12,10 +13,22 @@
 
 namespace mesotile::render {
 
+// How one bound primitive got its tile coordinates (the game's panel and mesotile-capture show it).
+struct ObjectTiling {
+  std::string object;               // the renderer's object name
+  tiling::TilingMode mode = tiling::TilingMode::Uv;
+  tiling::TilingOptions options;    // the material's (auto mode)
+  double repeat = 1.0;              // the material's (uv mode)
+  tiling::TilingStats stats;        // auto mode: what the tiling measured
+  std::size_t cones = 0;
+};
+
 struct LoadedScene {
   scene::SceneFile description;  // for a glTF: one object, the glTF's cameras, the default light
   std::unique_ptr<SceneRenderer> renderer;
   std::map<fs::path, std::unique_ptr<GpuMaterial>> materials;  // by material file
+  std::map<fs::path, material::Material> material_files;       // the parsed files, by material file
+  std::vector<ObjectTiling> tilings;                            // per primitive with a material
   std::vector<std::pair<std::string, scene::Camera>> cameras;   // named, resolved against the bounds
 
   // The named camera, or the first, or an orbit view that fits the scene.
@@ -23,8 +36,12 @@ struct LoadedScene {
 };
 
 // `path`: a scene file (.toml) or a glTF file (.gltf / .glb; then `material` binds every primitive
-// and is required). Needs a current GL context. Throws Error naming the file at fault; a primitive
-// bound to a VDM material without UVs is Error(MeshInvalid) naming the glTF element.
+// and is required). Needs a current GL context. Throws Error naming the file at fault.
+// Tile coordinates per primitive (docs/TILING.md): the scene object's `tiling`, else the
+// material's `tiling.mode`, else the model's extras.mesotile_tiling, else "auto": engine-made
+// coordinates (tiling::parametrize_cached, cached beside the atlases). A surface the tiling
+// refuses falls back to the model's UVs with a warning; a uv-mode primitive without UVs is
+// Error(MeshInvalid) naming the glTF element.
 LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& material = std::nullopt,
                        const fs::path& atlas_dir = {});
 

@@ -22,8 +22,10 @@ struct RenderMode {
   DebugView debug = DebugView::None;
   std::string name() const;
 };
-// "vdm", "normal", "pom" (32 steps), "pom-16" / "pom-32" / "pom-64" / "pom-N", "reference", and the
-// vdm debug views "coverage", "distance", "curvature", "theta", "tile".
+// "vdm", "normal", "pom" (32 steps), "pom-16" / "pom-32" / "pom-64" / "pom-N", "reference", the
+// vdm debug views "coverage", "distance", "curvature", "theta", "tile-coordinates", and the tile
+// view "tile" (in vdm) or "tile-MODE" in any other surface mode: "tile-pom", "tile-pom-N",
+// "tile-normal", "tile-reference", "tile-vdm-compressed".
 std::optional<RenderMode> parse_render_mode(std::string_view name);
 const char* render_mode_names();  // for help texts
 
@@ -32,6 +34,10 @@ struct SceneObject {
   geometry::TriangleMesh mesh;  // world space, prepared (tangents, curvature, tile scale)
   const GpuMaterial* material = nullptr;
   glm::mat4 model{1.0f};
+  // "World" as `mesh` is: the space of its positions, so `model` moves the cones with the mesh.
+  // The tile view marks the first 64 (MT_MAX_CONES); add() warns about the rest. `{}` keeps
+  // aggregate initialisers that stop at `model` free of -Wmissing-field-initializers.
+  std::vector<glm::vec3> cones{};  // world positions of tiling cones, shown by the tile view
 };
 
 class SceneRenderer {

@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string_view>
 
 namespace mesotile::render {
@@ -21,9 +22,13 @@ enum class SurfaceMode { Normal, Pom, Vdm, Reference, VdmCompressed };
 const char* surface_mode_name(SurfaceMode mode);
 std::optional<SurfaceMode> parse_surface_mode(std::string_view name);
 
-// Debug views (rgb): TileCoordinates = hit tile x, y and depth (tile units); Coverage, Distance
-// (d / 4 depth), Curvature (red convex, green concave, c x 4), Theta (theta / 90 degrees): vdm only.
-enum class DebugView { None = 0, TileCoordinates = 1, Coverage = 2, Distance = 3, Curvature = 4, Theta = 5 };
+// Debug views. Tile ("tile"): the readable tile view of shaders/surface/tile_view.glsl, in every
+// surface mode: a checkerboard of tile cells with thin borders, a ramp and an arrow along tile +x,
+// n.l shading, and the draw's cones as red discs (docs/RENDERING.md). The others write raw values
+// (rgb), for tests and EXR captures: TileCoordinates ("tile-coordinates") = hit tile x, y and
+// depth (tile units), in every mode; Coverage, Distance (d / 4 depth), Curvature (red convex,
+// green concave, c x 4), Theta (theta / 90 degrees): vdm only.
+enum class DebugView { None = 0, TileCoordinates = 1, Coverage = 2, Distance = 3, Curvature = 4, Theta = 5, Tile = 6 };
 const char* debug_view_name(DebugView view);
 std::optional<DebugView> parse_debug_view(std::string_view name);
 
@@ -58,10 +63,13 @@ class SurfaceRenderer {
   void begin_frame(const scene::Camera& camera, const scene::DirectionalLight& light, int width, int height);
   void begin_frame(const FrameUniforms& frame);
   // Draws with shading (Pass::Color) or as a shadow caster (Pass::Shadow: depth only, displaced
-  // for vdm and pom) into whatever framebuffer is bound.
+  // for vdm and pom) into whatever framebuffer is bound. `cones`: the tiling's cones in the mesh's
+  // own space (that of its positions; `model` moves them with it), marked by DebugView::Tile and
+  // read by nothing else; beyond MT_MAX_CONES (64, shaders/common/bindings.h) the rest are not marked.
   enum class Pass { Color, Shadow };
   void draw(const GpuMesh& mesh, const glm::mat4& model, const SurfaceMaps& maps, const SurfaceParams& params,
-            SurfaceMode mode, DebugView debug = DebugView::None, Pass pass = Pass::Color);
+            SurfaceMode mode, DebugView debug = DebugView::None, Pass pass = Pass::Color,
+            std::span<const glm::vec3> cones = {});
   // Rebuilds every program from disk; failed ones keep their last good version.
   bool reload_shaders();
   ShaderProgram& program(SurfaceMode mode, Pass pass = Pass::Color);
@@ -69,7 +77,7 @@ class SurfaceRenderer {
  private:
   std::unique_ptr<ShaderProgram> normal_, pom_, vdm_, reference_, vdm_compressed_;
   std::unique_ptr<ShaderProgram> depth_caster_, pom_caster_, vdm_caster_, vdm_compressed_caster_;
-  UniformBuffer frame_ubo_, object_ubo_, surface_ubo_, vdm_ubo_;
+  UniformBuffer frame_ubo_, object_ubo_, surface_ubo_, vdm_ubo_, cone_ubo_;
   Texture white_, flat_normal_, top_height_;
 };
 

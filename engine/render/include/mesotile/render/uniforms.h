@@ -1,8 +1,10 @@
-// C++ mirrors of the uniform blocks in shaders/common/frame.glsl. std140: every member is a
-// vec4 or mat4, so the C++ layout equals the GLSL one; the static_asserts keep them from
-// drifting, and a GL test compares the sizes with GL_UNIFORM_BLOCK_DATA_SIZE.
+// C++ mirrors of the uniform blocks in shaders/ (frame.glsl, surface_common.glsl, tile_view.glsl).
+// std140: every member is a vec4, a mat4 or an array of vec4, so the C++ layout equals the GLSL
+// one; the static_asserts keep them from drifting, and GL tests compare the sizes with
+// GL_UNIFORM_BLOCK_DATA_SIZE.
 #pragma once
 
+#include <common/bindings.h>
 #include <glm/glm.hpp>
 
 #include <cstddef>
@@ -36,9 +38,17 @@ struct SurfaceUniforms {  // std140, block "Surface", binding MT_UBO_SURFACE (sh
   glm::vec4 shading;   // ambient, specular, shininess, model (0 Blinn-Phong, 1 metallic-roughness)
   glm::vec4 pbr;       // metallic, roughness, normal-map scale, self-shadows (0 off, 1 hard, 2 soft)
   glm::vec4 albedo;    // rgb factor
-  glm::vec4 debug;     // debug view (0 shaded, 1 hit tile coordinates and depth), shadow bias (tile units)
+  glm::vec4 debug;     // debug view (DebugView: 0 shaded, 1 raw hit tile coordinates and depth, 6 tile view), shadow bias (tile units)
 };
 static_assert(sizeof(SurfaceUniforms) == 80, "SurfaceUniforms must match the std140 block Surface");
+
+// The cones the tile view marks (shaders/surface/tile_view.glsl): an array of vec4 has a stride
+// of 16 bytes in std140, so a glm::vec4 array matches it member for member.
+struct ConeUniforms {  // std140, block "Cones", binding MT_UBO_CONES
+  glm::vec4 count;                    // x: cones in use, at most MT_MAX_CONES
+  glm::vec4 positions[MT_MAX_CONES];  // xyz: world position
+};
+static_assert(sizeof(ConeUniforms) == 16 + 16 * MT_MAX_CONES, "ConeUniforms must match the std140 block Cones");
 
 }  // namespace mesotile::render
 

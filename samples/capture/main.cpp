@@ -71,6 +71,11 @@ int main(int argc, char** argv) {
   app.add_option("--scene", scene_file, "a scene file (assets/scenes/*.toml)");
   app.add_option("--gltf", gltf, "a glTF file (.gltf or .glb); every primitive gets --material");
   app.add_option("--material", material_file, "a material file (materials/*.toml) bound to every primitive of --gltf");
+  std::string tiling_mode;
+  app.add_option("--tiling", tiling_mode,
+                 "tile coordinates of --gltf: auto (engine-made, the default unless the model or material says uv) "
+                 "or uv (the model's TEXCOORD_0 times the material's repeat)")
+      ->check(CLI::IsMember({"auto", "uv"}));
   app.add_option("--mode", mode_name, std::string("render mode (default: the scene's, else vdm): ") + render::render_mode_names());
   app.add_option("--camera", camera_name, "a camera of the scene or glTF file, by name");
   app.add_option("--orbit", orbit, "camera AZ,EL,DIST (degrees, degrees, scene units) around the scene centre");
@@ -118,8 +123,9 @@ int main(int argc, char** argv) {
       const scene::DirectionalLight light = light_override.value_or(scene::DirectionalLight{});
       frame = render::capture_offscreen({width, height, msaa}, [&] { builtin.draw(camera, light, width, height); });
     } else {
-      render::LoadedScene loaded = scene_file.empty() ? render::load_scene(gltf, fs::path(material_file))
-                                                      : render::load_scene(scene_file);
+      render::LoadedScene loaded = scene_file.empty()
+                                       ? render::load_scene(gltf, fs::path(material_file), {}, tiling::parse_tiling_mode(tiling_mode))
+                                       : render::load_scene(scene_file);
       camera = orbit_or(loaded.renderer->bounds(), loaded.camera(camera_name));
       const scene::DirectionalLight light = light_override.value_or(loaded.description.light);
       const auto mode = render::parse_render_mode(mode_name.empty() ? loaded.description.mode : mode_name);

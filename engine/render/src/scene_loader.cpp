@@ -48,7 +48,8 @@ scene::Camera LoadedScene::camera(const std::string& name) const {
   return scene::orbit_camera(renderer->bounds(), 30.0f, 20.0f, 2.6f * renderer->bounds().radius());
 }
 
-LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& material, const fs::path& atlas_dir_in) {
+LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& material, const fs::path& atlas_dir_in,
+                       std::optional<tiling::TilingMode> tiling) {
   const fs::path atlas_dir = atlas_dir_in.empty() ? paths::atlas_dir() : atlas_dir_in;
   LoadedScene loaded;
   const std::string ext = path.extension().string();
@@ -62,6 +63,7 @@ LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& mate
     object.name = path.stem().string();
     object.gltf = path;
     object.material = *material;
+    object.tiling = tiling;
     loaded.description.objects.push_back(object);
   } else if (ext == ".toml") {
     loaded.description = scene::load_scene_file(path);
@@ -97,8 +99,13 @@ LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& mate
         gpu = material_for(loaded, *file, atlas_dir);
         const material::Material& config = loaded.material_files.at(*file);
         const std::string what = object.gltf.string() + ": " + instance.element;
-        ObjectTiling record{name, scene::effective_tiling_mode(object.tiling, config.tiling.mode, instance.tiling_hint),
-                            config.tiling.options, config.tiling.repeat, {}, {}};
+        ObjectTiling record;
+        record.object = name;
+        record.object_index = loaded.renderer->object_count();
+        record.source = instance.mesh;
+        record.mode = scene::effective_tiling_mode(object.tiling, config.tiling.mode, instance.tiling_hint);
+        record.options = config.tiling.options;
+        record.repeat = config.tiling.repeat;
         if (record.mode == tiling::TilingMode::Auto) {
           try {
             const tiling::TileParametrization t = tiling::parametrize_cached(instance.mesh, config.tiling.options, what, atlas_dir);

@@ -32,8 +32,6 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -808,9 +806,11 @@ class ComponentSolver {
       SparseMatrix sub, sub_t;
       Eigen::SimplicialLDLT<SparseMatrix> solver;
     };
-    auto factor = [&](int first_col, int count) {
+    // `row_scale`: per-row factors (the stiffening below); empty: all 1.
+    auto factor = [&](int first_col, int count, const Eigen::VectorXd& row_scale) {
       auto f = std::make_unique<Factored>();
       f->sub = gm.middleCols(first_col, count);
+      if (row_scale.size() > 0) f->sub = row_scale.asDiagonal() * f->sub;
       f->sub_t = f->sub.transpose();
       SparseMatrix normal = f->sub_t * f->sub;
       // A whisper of regularisation for columns the energy does not see (an m no face uses).
@@ -820,6 +820,7 @@ class ComponentSolver {
         throw Error(ErrorId::MeshInvalid, what_, "the tile coordinates' system could not be factored");
       return f;
     };
+    const Eigen::VectorXd unscaled;
     // Local step of a local/global iteration (Liu et al., "A Local/Global Approach to Mesh
     // Parameterization", SGP 2008): each face's target Jacobian becomes the rotation closest to its
     // current one (blended half-way with the field's where the field was aligned to something)
@@ -852,25 +853,59 @@ class ComponentSolver {
     Eigen::VectorXd z = Eigen::VectorXd::Zero(cols);
     Eigen::VectorXd goal = target;
     {
-      const auto full = factor(0, cols);
+      const auto full = factor(0, cols, unscaled);
       z = full->solver.solve(full->sub_t * goal);
       for (int it = 0; it < kIterations; ++it) {
         goal = local_step(z);
         z = full->solver.solve(full->sub_t * goal);
       }
     }
-    // Whole tiles for every translation, then the positions again with them fixed.
+    // Whole tiles for every translation, rounded progressively as in Bommes et al. 2009 (section
+    // 4.2, greedy rounding, here in four batches): the m's nearest to whole numbers first, then
+    // the rest solved again (with two local steps) so that they absorb what the rounding moved.
+    // Rounding all at once folded 18 of Spot's 5856 triangles at 0.1 m tiles, in batches 8.
     const int m_cols = cols - root_cols;
-    if (m_cols > 0) {
-      for (int j = root_cols; j < cols; ++j) z[j] = std::round(z[j]);
-      if (root_cols > 0) {
-        const auto roots = factor(0, root_cols);
-        const SparseMatrix m_part = gm.middleCols(root_cols, m_cols);
-        const Eigen::VectorXd fixed = m_part * z.tail(m_cols);
-        for (int it = 0; it <= kIterations / 2; ++it) {
-          z.head(root_cols) = roots->solver.solve(roots->sub_t * (goal - fixed));
-          goal = local_step(z);
-        }
+    std::vector<int> open_m(static_cast<std::size_t>(m_cols));
+    std::iota(open_m.begin(), open_m.end(), root_cols);
+    constexpr int kBatches = 4;
+    for (int batch = 0; batch < kBatches && !open_m.empty(); ++batch) {
+      std::sort(open_m.begin(), open_m.end(), [&](int x, int y) {
+        const double fx = std::abs(z[x] - std::round(z[x])), fy = std::abs(z[y] - std::round(z[y]));
+        return fx != fy ? fx < fy : x < y;
+      });
+      const std::size_t take = batch + 1 == kBatches ? open_m.size() : (open_m.size() + std::size_t(kBatches - batch) - 1) / std::size_t(kBatches - batch);
+      for (std::size_t i = 0; i < take; ++i) z[open_m[i]] = std::round(z[open_m[i]]);
+      open_m.erase(open_m.begin(), open_m.begin() + std::ptrdiff_t(take));
+      std::sort(open_m.begin(), open_m.end());
+      // Free columns: the roots and the m's still open; the rest moves to the right-hand side.
+      std::vector<int> free_cols(static_cast<std::size_t>(root_cols));
+      std::iota(free_cols.begin(), free_cols.end(), 0);
+      free_cols.insert(free_cols.end(), open_m.begin(), open_m.end());
+      if (free_cols.empty()) break;
+      std::vector<Triplet> sel;
+      std::vector<char> is_free(static_cast<std::size_t>(cols), 0);
+      for (std::size_t i = 0; i < free_cols.size(); ++i) {
+        sel.emplace_back(free_cols[i], int(i), 1.0);
+        is_free[std::size_t(free_cols[i])] = 1;
+      }
+      SparseMatrix pick(cols, Eigen::Index(free_cols.size()));
+      pick.setFromTriplets(sel.begin(), sel.end());
+      Eigen::VectorXd z_fixed = z;
+      for (int j = 0; j < cols; ++j)
+        if (is_free[std::size_t(j)]) z_fixed[j] = 0;
+      const Eigen::VectorXd fixed = gm * z_fixed;
+      Factored f;
+      f.sub = gm * pick;
+      f.sub_t = f.sub.transpose();
+      SparseMatrix normal = f.sub_t * f.sub;
+      for (Eigen::Index j = 0; j < normal.cols(); ++j) normal.coeffRef(j, j) += 1e-10;
+      f.solver.compute(normal);
+      if (f.solver.info() != Eigen::Success)
+        throw Error(ErrorId::MeshInvalid, what_, "the tile coordinates' system could not be factored");
+      for (int it = 0; it < 3; ++it) {
+        const Eigen::VectorXd x = f.solver.solve(f.sub_t * (goal - fixed));
+        for (std::size_t i = 0; i < free_cols.size(); ++i) z[free_cols[i]] = x[Eigen::Index(i)];
+        if (it < 2) goal = local_step(z);
       }
     }
     const Eigen::VectorXd wedge_values = p * z;

@@ -16,6 +16,10 @@ namespace mesotile::render {
 // How one bound primitive got its tile coordinates (the game's panel and mesotile-capture show it).
 struct ObjectTiling {
   std::string object;               // the renderer's object name
+  std::size_t object_index = 0;     // SceneRenderer::object(i)
+  // The primitive as loaded (world space, prepared, with the model's own UVs), so that the
+  // coordinates can be rebuilt with other options (tiling::parametrize + tiling::apply).
+  geometry::TriangleMesh source;
   tiling::TilingMode mode = tiling::TilingMode::Uv;
   tiling::TilingOptions options;    // the material's (auto mode)
   double repeat = 1.0;              // the material's (uv mode)
@@ -42,7 +46,8 @@ struct LoadedScene {
 // coordinates (tiling::parametrize_cached, cached beside the atlases). A surface the tiling
 // refuses falls back to the model's UVs with a warning; a uv-mode primitive without UVs is
 // Error(MeshInvalid) naming the glTF element.
+// `tiling`: for a glTF file, the tiling mode of its object (as a scene file's `tiling` key).
 LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& material = std::nullopt,
-                       const fs::path& atlas_dir = {});
+                       const fs::path& atlas_dir = {}, std::optional<tiling::TilingMode> tiling = std::nullopt);
 
 }  // namespace mesotile::render

@@ -1,0 +1,107 @@
+// The tiling on every model a user might bring (../shared/assets/models, skipped with a message
+// when absent) and on every generated mesh, measured as docs/TILING.md states it:
+//   continuity: no defect edge (every interior edge agrees up to a lattice symmetry within 1e-4
+//   tiles); cones: Poincare-Hopf (indices add up to the Euler characteristic); scale, anisotropy
+//   and folds: at least the values measured when this test was written (2026-12-15), which are
+//   what docs/TILING.md reports against the targets (scale within 20% of tile_size on 95%
+//   of the area, anisotropy <= 1.3 on 95%, no fold). A change that makes a model worse fails here.
+#include <mesotile/core/paths.h>
+#include <mesotile/geometry/procedural.h>
+#include <mesotile/scene/gltf.h>
+#include <mesotile/tiling/tiling.h>
+
+#include <gtest/gtest.h>
+
+using namespace mesotile;
+using namespace mesotile::tiling;
+
+namespace {
+
+struct Expectation {
+  const char* name;
+  double tile_size;
+  double min_scale_within_20;  // area fraction
+  double max_anisotropy_95;
+  std::size_t max_folds;
+};
+
+void check(const geometry::TriangleMesh& mesh, const Expectation& e, bool closed) {
+  TilingOptions o;
+  o.tile_size = e.tile_size;
+  const TileParametrization t = parametrize(mesh, o, e.name);
+  const TilingStats& s = t.stats;
+  std::printf("%-16s %6zu faces %3zu cones  cut %4zu (%4zu turning)  within20 %.3f  aniso95 %.3f  folds %zu  %.2f s\n", e.name,
+              s.faces, t.cones.size(), s.cut_edges, s.rotation_seams, s.scale_within_20, s.anisotropy_95, s.flipped_faces,
+              s.seconds);
+  EXPECT_EQ(s.defect_edges, 0u) << e.name;
+  EXPECT_LT(s.max_transition_error, 1e-4) << e.name;
+  if (closed) {
+    EXPECT_EQ(s.cone_index_sum_quarters, 4 * s.euler_characteristic) << e.name;
+  }
+  for (const Cone& c : t.cones) EXPECT_LT(c.index_quarters, 4) << e.name << ": an unsplit cone of index >= 1";
+  EXPECT_GE(s.scale_within_20, e.min_scale_within_20) << e.name;
+  EXPECT_LE(s.anisotropy_95, e.max_anisotropy_95) << e.name;
+  EXPECT_LE(s.flipped_faces, e.max_folds) << e.name;
+}
+
+}  // namespace
+
+TEST(TilingSharedModels, EveryModelTilesSeamlessly) {
+  const auto dir = paths::shared_asset_dir();
+  if (!dir) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
+  // Tile sizes about 1/15 of each model's size, so that every model carries a comparable number
+  // of tiles; thresholds: the measured values with a small margin (see the file comment).
+  const struct {
+    const char* file;
+    Expectation e;
+  } cases[] = {
+      {"models/spot/spot_triangulated.gltf", {"spot", 0.1, 0.98, 1.50, 10}},
+      {"models/geosphere.gltf", {"geosphere", 2.5, 0.98, 1.36, 0}},
+      {"models/torusknot.gltf", {"torusknot", 3.0, 0.98, 1.40, 3}},
+      {"models/ClearcoatWicker.glb", {"wicker", 0.06, 0.98, 1.30, 0}},
+      {"models/Fox.glb", {"fox", 10.0, 0.90, 3.0, 8}  /* 576 triangles for 55 cones: see docs/TILING.md */},
+      {"models/Box.glb", {"box", 0.1, 1.0, 1.001, 0}},
+  };
+  scene::GltfOptions go;
+  go.load_images = false;
+  go.surface.warn = false;
+  for (const auto& c : cases) {
+    const scene::Scene s = scene::load_gltf(*dir / c.file, go);
+    ASSERT_FALSE(s.meshes.empty()) << c.file;
+    // Every primitive of the model (ClearcoatWicker has several): each must tile.
+    for (const auto& m : s.meshes) check(m.mesh, c.e, m.surface.topology.closed());
+  }
+}
+
+TEST(TilingSharedModels, TorusKnotAlignedToCurvatureHasNoCones) {
+  const auto dir = paths::shared_asset_dir();
+  if (!dir) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
+  scene::GltfOptions go;
+  go.load_images = false;
+  go.surface.warn = false;
+  const scene::Scene s = scene::load_gltf(*dir / "models/torusknot.gltf", go);
+  TilingOptions o;
+  o.tile_size = 3.0;
+  o.align = Alignment::Curvature;
+  const TileParametrization t = parametrize(s.meshes.at(0).mesh, o, "torusknot");
+  EXPECT_TRUE(t.cones.empty());
+  EXPECT_EQ(t.stats.defect_edges, 0u);
+  EXPECT_EQ(t.stats.flipped_faces, 0u);
+}
+
+TEST(TilingGeneratedMeshes, EveryGeneratedMeshTilesSeamlessly) {
+  const Expectation expectations[] = {
+      {"uv_sphere.glb", 0.1, 0.98, 1.55, 0},      {"torus.glb", 0.1, 0.99, 1.30, 0},
+      {"torus_knot.glb", 0.1, 0.99, 1.25, 0},     {"genus2.glb", 0.1, 0.97, 1.28, 8},
+      {"rounded_box.glb", 0.1, 0.99, 1.12, 0},    {"capsule.glb", 0.1, 0.14, 1.86, 0},
+      {"gallery_floor.glb", 0.1, 0.99, 1.01, 0},  {"gallery_wall.glb", 0.1, 0.99, 1.03, 0},
+      {"pedestal.glb", 0.1, 0.99, 1.10, 0},
+  };
+  for (const auto& asset : geometry::procedural_assets()) {
+    const Expectation* e = nullptr;
+    for (const auto& x : expectations)
+      if (asset.file_name == x.name) e = &x;
+    ASSERT_NE(e, nullptr) << asset.file_name << ": a generated mesh without an expectation here";
+    check(asset.mesh, *e, true);
+  }
+}

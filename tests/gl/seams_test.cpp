@@ -1,5 +1,7 @@
-// Seams (DESIGN 6): no line where the torus's UVs wrap (the two sides differ by whole tiles), and
-// no line at tile borders on a plane, seen at a grazing angle at full resolution and minified.
+// Seams (DESIGN 6): no line where the torus's UVs wrap (the two sides differ by whole tiles), no
+// line at tile borders on a plane, seen at a grazing angle at full resolution and minified, and
+// no line at the engine-made tiling's seams (whole tiles and quarter turns of the lattice) on
+// convex generated meshes in every mode, with shadows, near and minified.
 //
 // Lines are found with the tile-coordinate debug view (exact floats, RGBA32F) of the same camera;
 // the colour step across a line is the mean absolute sRGB difference (levels) of horizontally
@@ -14,6 +16,7 @@
 #include <mesotile/render/capture.h>
 #include <mesotile/material/material.h>
 #include <mesotile/render/scene_loader.h>
+#include <mesotile/tiling/tiling.h>
 
 #include <cmath>
 
@@ -34,7 +37,9 @@ LineSteps measure_lines(const Image& color, const Image& tile) {
       const double a = tile.at(x, y, 0), b = tile.at(x + 1, y, 0);
       double step = 0;
       for (int c = 0; c < 3; ++c) step += std::abs(color.at(x, y, c) - color.at(x + 1, y, c)) * 255.0 / 3.0;
-      if (std::abs(b - a) > 0.5) {
+      // A seam: the coordinates jump between neighbouring pixels (a wrap, or an engine-made
+      // transition that also turns the lattice, where y may jump while x does not).
+      if (std::abs(b - a) > 0.5 || std::abs(tile.at(x + 1, y, 1) - tile.at(x, y, 1)) > 0.5) {
         s.seam += step;
         ++s.seam_pairs;
       } else if (std::floor(a) != std::floor(b)) {
@@ -115,5 +120,36 @@ TEST_F(SeamsTest, NoLineAtTileBordersOnAGrazingPlaneAtFullResolutionAndMinified)
                 s.middle, s.middle_pairs);
     ASSERT_GT(s.border_pairs, 200) << "eye height " << height;
     EXPECT_LE(s.border, 1.5 * s.middle + 2.0) << "eye height " << height << ": borders " << s.border << " levels, middle " << s.middle;
+  }
+}
+
+TEST_F(SeamsTest, EngineMadeTilingSeamsAreInvisibleInEveryMode) {
+  // Rivets (symmetry 2: the panel maps to itself under a half turn) on a convex mesh, so that a
+  // jump of the coordinates between neighbouring pixels is a seam and never an occlusion edge;
+  // the rounded box's tiling has 8 cones and about 250 turning seam edges.
+  for (const char* mesh : {"rounded_box.glb"}) {
+    auto loaded = render::load_scene(paths::asset_dir() / "meshes" / mesh, paths::material_dir() / "rivets.toml", {},
+                                     tiling::TilingMode::Auto);
+    ASSERT_EQ(loaded.tilings.size(), 1u);
+    ASSERT_EQ(loaded.tilings[0].mode, tiling::TilingMode::Auto);
+    ASSERT_GT(loaded.tilings[0].stats.rotation_seams, 0u) << mesh << ": the case needs turning seams";
+    scene::DirectionalLight light;
+    light.direction = scene::direction_from_angles(50.0f, 40.0f);  // shadows across the seams
+    for (const glm::vec2 view : {glm::vec2(35.0f, 1.6f), glm::vec2(215.0f, 1.6f), glm::vec2(35.0f, 5.0f)}) {
+      // Two sides near, one minified (mip levels at the seams).
+      const float distance = view.y;
+      const auto camera = scene::orbit_camera(loaded.renderer->bounds(), view.x, 30.0f, distance * loaded.renderer->bounds().radius());
+      for (auto mode : {render::SurfaceMode::Vdm, render::SurfaceMode::Pom, render::SurfaceMode::Normal,
+                        render::SurfaceMode::Reference}) {
+        const Views v = render_views(*loaded.renderer, camera, light, 320, 240, mode);
+        const LineSteps s = measure_lines(v.color, v.tile);
+        std::printf("%s at %.1f radii, %s: seam %.2f levels (%d pairs), middle %.2f (%d)\n", mesh, distance,
+                    surface_mode_name(mode), s.seam, s.seam_pairs, s.middle, s.middle_pairs);
+        ASSERT_GT(s.seam_pairs, 20) << mesh << ": the seams must be in view";
+        ASSERT_GT(s.middle_pairs, 100);
+        EXPECT_LE(s.seam, 1.5 * s.middle + 2.0)
+            << mesh << " at " << distance << " radii, " << surface_mode_name(mode) << ": seam " << s.seam << " levels, middle " << s.middle;
+      }
+    }
   }
 }

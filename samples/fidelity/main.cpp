@@ -33,7 +33,9 @@ int main(int argc, char** argv) {
     table << "| case | IoU vdm | IoU pom-32 | IoU normal | colour error vdm | pom-32 | normal | silhouette p99 vdm | pom-32 | normal |"
           << (convergence ? " reference change |" : "") << "\n";
     table << "|---|---|---|---|---|---|---|---|---|---|" << (convergence ? "---|" : "") << "\n";
-    for (auto c : render::default_fidelity_cases()) {
+    auto all_cases = render::default_fidelity_cases();
+    for (auto& c : render::shared_fidelity_cases()) all_cases.push_back(c);
+    for (auto c : all_cases) {
       if (!only.empty() && c.name.find(only) == std::string::npos) continue;
       c.width = width;
       c.height = height;

@@ -4,6 +4,7 @@
 #include <mesotile/material/material.h>
 #include <mesotile/render/capture.h>
 #include <mesotile/render/fidelity.h>
+#include <mesotile/render/scene_loader.h>
 #include <mesotile/scene/gltf.h>
 
 namespace mesotile::render {
@@ -49,19 +50,58 @@ std::vector<FidelityCase> default_fidelity_cases() {
   return cases;
 }
 
+std::vector<FidelityCase> shared_fidelity_cases() {
+  std::vector<FidelityCase> cases;
+  const auto dir = paths::shared_asset_dir();
+  if (!dir) return cases;
+  const struct {
+    const char* name;
+    const char* file;
+    const char* material;
+    double tile_size;  // metres: Spot 1.7 m long, the knot 50 m across
+  } models[] = {{"spot", "models/spot/spot_triangulated.gltf", "bricks", 0.15},
+                {"torusknot", "models/torusknot.gltf", "bricks", 4.0}};
+  for (const auto& m : models)
+    for (const bool grazing : {false, true}) {
+      FidelityCase c;
+      c.name = std::string(m.material) + "-" + m.name + "-auto" + (grazing ? "-grazing" : "-front");
+      c.gltf = *dir / m.file;
+      c.material = paths::material_dir() / (std::string(m.material) + ".toml");
+      c.tiling = tiling::TilingMode::Auto;
+      c.tile_size = m.tile_size;
+      c.azimuth = grazing ? 75.0f : 60.0f;
+      c.elevation = grazing ? 3.0f : 15.0f;
+      c.distance = grazing ? 2.2f : 2.4f;
+      cases.push_back(c);
+    }
+  return cases;
+}
+
 FidelityResult run_fidelity_case(const FidelityCase& c, const fs::path& atlas_dir, bool measure_convergence) {
-  scene::Scene loaded = scene::load_gltf(c.gltf);
-  const material::Material material = material::load_material(c.material);
+  scene::GltfOptions gltf_options;
+  gltf_options.surface.warn = false;  // apply_tiling warns about what the chosen mode uses
+  scene::Scene loaded = scene::load_gltf(c.gltf, gltf_options);
+  material::Material material = material::load_material(c.material);
+  if (c.tile_size) material.tiling.options.tile_size = *c.tile_size;
   const auto gpu_material = GpuMaterial::load(material, atlas_dir);
+  // Tile coordinates as the scene loader gives them: the reference displaces with the same ones.
+  struct Tiled {
+    std::string name;
+    geometry::TriangleMesh mesh;
+  };
+  std::vector<Tiled> tiled;
+  for (auto& instance : loaded.meshes) {
+    std::vector<glm::vec3> cones;
+    apply_tiling(instance.mesh, material, c.tiling, instance.tiling_hint, instance.surface,
+                 c.gltf.string() + ": " + instance.element, atlas_dir, cones);
+    tiled.push_back({instance.name, std::move(instance.mesh)});
+  }
   auto make_renderer = [&](int level_offset) {
     auto renderer = std::make_unique<SceneRenderer>();
-    for (const auto& instance : loaded.meshes) {
-      geometry::require_vdm_attributes(instance.mesh, c.gltf.string() + ": " + instance.element);
-      renderer->add({instance.name, instance.mesh, gpu_material.get(), glm::mat4(1.0f)});
-    }
+    for (const auto& instance : tiled) renderer->add({instance.name, instance.mesh, gpu_material.get(), glm::mat4(1.0f)});
     if (level_offset != 0) {
       ReferenceParams params;
-      params.level = reference_level(loaded.meshes.front().mesh, gpu_material->height_field(),
+      params.level = reference_level(tiled.front().mesh, gpu_material->height_field(),
                                      {gpu_material->params().depth, gpu_material->params().repeat}) +
                      level_offset;
       renderer->set_reference_params(params);

@@ -41,6 +41,37 @@ std::optional<fs::path> binding(const scene::SceneObjectDesc& object, const scen
 
 }  // namespace
 
+ObjectTiling apply_tiling(geometry::TriangleMesh& mesh, const material::Material& material,
+                          std::optional<tiling::TilingMode> object_mode, std::optional<tiling::TilingMode> model_hint,
+                          const geometry::SurfaceReport& surface, const std::string& what, const fs::path& cache_dir,
+                          std::vector<glm::vec3>& cones) {
+  ObjectTiling record;
+  record.source = mesh;
+  record.mode = scene::effective_tiling_mode(object_mode, material.tiling.mode, model_hint);
+  record.options = material.tiling.options;
+  record.repeat = material.tiling.repeat;
+  cones.clear();
+  if (record.mode == tiling::TilingMode::Auto) {
+    try {
+      const tiling::TileParametrization t = tiling::parametrize_cached(mesh, material.tiling.options, what, cache_dir);
+      mesh = tiling::apply(mesh, t, material.tiling.repeat);
+      for (const tiling::Cone& c : t.cones) cones.push_back(c.position);
+      record.stats = t.stats;
+      record.cones = t.cones.size();
+    } catch (const Error& e) {
+      // A surface the tiling refuses (non-manifold): the model's own UVs where it has them.
+      if (mesh.uvs.size() != mesh.vertex_count()) throw;
+      log::warn(e.what(), "; using the model's own UVs instead (tiling.mode = \"uv\")");
+      record.mode = tiling::TilingMode::Uv;
+    }
+  }
+  if (record.mode == tiling::TilingMode::Uv) {
+    geometry::require_vdm_attributes(mesh, what);
+    geometry::warn_if_anisotropic_uvs(surface, mesh.vertex_count(), what);
+  }
+  return record;
+}
+
 scene::Camera LoadedScene::camera(const std::string& name) const {
   for (const auto& [n, c] : cameras)
     if (name.empty() || n == name) return c;
@@ -97,33 +128,10 @@ LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& mate
       geometry::warn_if_not_closed_manifold(instance.surface.topology, object.gltf.string() + ": " + instance.element);
       if (file) {
         gpu = material_for(loaded, *file, atlas_dir);
-        const material::Material& config = loaded.material_files.at(*file);
-        const std::string what = object.gltf.string() + ": " + instance.element;
-        ObjectTiling record;
+        ObjectTiling record = apply_tiling(instance.mesh, loaded.material_files.at(*file), object.tiling, instance.tiling_hint,
+                                           instance.surface, object.gltf.string() + ": " + instance.element, atlas_dir, cones);
         record.object = name;
         record.object_index = loaded.renderer->object_count();
-        record.source = instance.mesh;
-        record.mode = scene::effective_tiling_mode(object.tiling, config.tiling.mode, instance.tiling_hint);
-        record.options = config.tiling.options;
-        record.repeat = config.tiling.repeat;
-        if (record.mode == tiling::TilingMode::Auto) {
-          try {
-            const tiling::TileParametrization t = tiling::parametrize_cached(instance.mesh, config.tiling.options, what, atlas_dir);
-            instance.mesh = tiling::apply(instance.mesh, t, config.tiling.repeat);
-            for (const tiling::Cone& c : t.cones) cones.push_back(c.position);
-            record.stats = t.stats;
-            record.cones = t.cones.size();
-          } catch (const Error& e) {
-            // A surface the tiling refuses (non-manifold): the model's own UVs where it has them.
-            if (instance.mesh.uvs.size() != instance.mesh.vertex_count()) throw;
-            log::warn(e.what(), "; using the model's own UVs instead (tiling.mode = \"uv\")");
-            record.mode = tiling::TilingMode::Uv;
-          }
-        }
-        if (record.mode == tiling::TilingMode::Uv) {
-          geometry::require_vdm_attributes(instance.mesh, what);
-          geometry::warn_if_anisotropic_uvs(instance.surface, instance.mesh.vertex_count(), what);
-        }
         loaded.tilings.push_back(std::move(record));
       }
       loaded.renderer->add({name, std::move(instance.mesh), gpu, glm::mat4(1.0f), std::move(cones)});

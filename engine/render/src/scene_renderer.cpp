@@ -62,24 +62,50 @@ std::optional<RenderMode> parse_render_mode(std::string_view name) {
 SceneRenderer::SceneRenderer() = default;
 SceneRenderer::~SceneRenderer() = default;
 
+namespace {
+
+// The object's bounds in the scene: its mesh's box moved by `model`.
+geometry::Bounds world_bounds(const SceneObject& object) {
+  geometry::Bounds b = object.mesh.bounds();
+  if (object.model == glm::mat4(1.0f)) return b;
+  geometry::Bounds moved;
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::vec3 p((corner & 1) ? b.max.x : b.min.x, (corner & 2) ? b.max.y : b.min.y, (corner & 4) ? b.max.z : b.min.z);
+    moved.extend(glm::vec3(object.model * glm::vec4(p, 1.0f)));
+  }
+  return moved;
+}
+
+void warn_about_cones(const SceneObject& object) {
+  if (object.cones.size() > MT_MAX_CONES)
+    log::warn(object.name, ": ", object.cones.size(), " tiling cones; the tile view marks the first ", MT_MAX_CONES);
+}
+
+}  // namespace
+
 void SceneRenderer::add(SceneObject object) {
   auto entry = std::make_unique<Entry>();
   entry->base = std::make_unique<GpuMesh>(object.mesh);
-  geometry::Bounds b = object.mesh.bounds();
-  if (object.model != glm::mat4(1.0f)) {
-    geometry::Bounds moved;
-    for (int corner = 0; corner < 8; ++corner) {
-      const glm::vec3 p((corner & 1) ? b.max.x : b.min.x, (corner & 2) ? b.max.y : b.min.y, (corner & 4) ? b.max.z : b.min.z);
-      moved.extend(glm::vec3(object.model * glm::vec4(p, 1.0f)));
-    }
-    b = moved;
-  }
-  bounds_.extend(b);
+  bounds_.extend(world_bounds(object));
   shadow_valid_ = false;
-  if (object.cones.size() > MT_MAX_CONES)
-    log::warn(object.name, ": ", object.cones.size(), " tiling cones; the tile view marks the first ", MT_MAX_CONES);
+  warn_about_cones(object);
   entry->object = std::move(object);
   objects_.push_back(std::move(entry));
+}
+
+void SceneRenderer::set_mesh(std::size_t index, geometry::TriangleMesh mesh, std::vector<glm::vec3> cones) {
+  MESOTILE_ASSERT(index < objects_.size(), "object index");
+  Entry& entry = *objects_[index];
+  // Upload first: should it throw, the object keeps drawing its old mesh.
+  entry.base = std::make_unique<GpuMesh>(mesh);
+  entry.object.mesh = std::move(mesh);
+  entry.object.cones = std::move(cones);
+  entry.reference.reset();  // displaced from the old coordinates
+  shadow_valid_ = false;    // the casters' vertex streams changed
+  warn_about_cones(entry.object);
+  // A new mesh may have other positions; the bounds (shadow map frustum, orbit) follow.
+  bounds_ = {};
+  for (const auto& e : objects_) bounds_.extend(world_bounds(e->object));
 }
 
 const SceneObject& SceneRenderer::object(std::size_t index) const {

@@ -5,6 +5,9 @@
 
 #include <mesotile/image/fidelity.h>
 #include <mesotile/render/scene_renderer.h>
+#include <mesotile/tiling/tiling.h>
+
+#include <optional>
 
 #include <string>
 #include <vector>
@@ -20,6 +23,10 @@ struct FidelityCase {
   float light_azimuth = 45.0f, light_elevation = 45.0f;
   int width = 320, height = 240;
   int samples = 4;      // MSAA: silhouettes are compared anti-aliased
+  // Tile coordinates: unset, as the scene loader decides (the generated meshes keep their UVs,
+  // other models get engine-made coordinates); `tile_size` overrides the material's (metres).
+  std::optional<tiling::TilingMode> tiling;
+  std::optional<double> tile_size;
 };
 
 struct FidelityResult {
@@ -32,6 +39,10 @@ struct FidelityResult {
 // The shipped cases: each material on a generated closed mesh, at a front view and at a grazing
 // view where silhouettes matter (the project's own assets only, so a fresh clone runs them).
 std::vector<FidelityCase> default_fidelity_cases();
+
+// Cases on third-party models with engine-made tile coordinates (Spot, the torus knot of
+// ../shared/assets/models); empty when the shared assets are absent.
+std::vector<FidelityCase> shared_fidelity_cases();
 
 // Renders and measures one case (needs a current GL context). `atlas_dir` is the bake cache.
 FidelityResult run_fidelity_case(const FidelityCase& fidelity_case, const fs::path& atlas_dir,

@@ -3,6 +3,7 @@
 // through the bake cache) and cameras.
 #pragma once
 
+#include <mesotile/geometry/surface.h>
 #include <mesotile/material/material.h>
 #include <mesotile/render/gpu_material.h>
 #include <mesotile/render/scene_renderer.h>
@@ -26,6 +27,17 @@ struct ObjectTiling {
   tiling::TilingStats stats;        // auto mode: what the tiling measured
   std::size_t cones = 0;
 };
+
+// Gives `mesh` (world space, prepared) the tile coordinates `material` asks for, by the
+// precedence object > material > model hint > auto (scene::effective_tiling_mode). Auto mode:
+// tiling::parametrize_cached in `cache_dir` and tiling::apply, with the cones' positions in
+// `cones`; a surface the tiling refuses falls back to the mesh's own UVs with a warning. Uv mode
+// (and that fallback): Error(MeshInvalid) naming `what` when the mesh has no UVs, and the UV
+// anisotropy warning. The one place the loader, the fidelity cases and the game tile a primitive.
+ObjectTiling apply_tiling(geometry::TriangleMesh& mesh, const material::Material& material,
+                          std::optional<tiling::TilingMode> object_mode, std::optional<tiling::TilingMode> model_hint,
+                          const geometry::SurfaceReport& surface, const std::string& what, const fs::path& cache_dir,
+                          std::vector<glm::vec3>& cones);
 
 struct LoadedScene {
   scene::SceneFile description;  // for a glTF: one object, the glTF's cameras, the default light

@@ -50,6 +50,10 @@ class SceneRenderer {
   const SceneObject& object(std::size_t index) const;
   // Rebinds an object's material (null: plain geometry); its reference mesh is rebuilt on demand.
   void set_material(std::size_t index, const GpuMaterial* material);
+  // Replaces an object's mesh (same space as add()'s) and its tiling cones, e.g. after its tile
+  // coordinates were rebuilt: uploads the new vertex stream, drops its reference mesh (rebuilt on
+  // demand from the new mesh) and the cached shadow map, and recomputes the scene bounds.
+  void set_mesh(std::size_t index, geometry::TriangleMesh mesh, std::vector<glm::vec3> cones);
   // Drops every cached reference mesh (after a material's depth or repeat changed).
   void invalidate_references();
   const geometry::Bounds& bounds() const { return bounds_; }

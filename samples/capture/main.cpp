@@ -76,6 +76,9 @@ int main(int argc, char** argv) {
                  "tile coordinates of --gltf: auto (engine-made, the default unless the model or material says uv) "
                  "or uv (the model's TEXCOORD_0 times the material's repeat)")
       ->check(CLI::IsMember({"auto", "uv"}));
+  std::optional<double> tile_size;
+  app.add_option("--tile-size", tile_size, "auto tiling of --gltf: the world width of one tile in metres, over the material's")
+      ->check(CLI::PositiveNumber);
   app.add_option("--mode", mode_name, std::string("render mode (default: the scene's, else vdm): ") + render::render_mode_names());
   app.add_option("--camera", camera_name, "a camera of the scene or glTF file, by name");
   app.add_option("--orbit", orbit, "camera AZ,EL,DIST (degrees, degrees, scene units) around the scene centre");
@@ -124,7 +127,7 @@ int main(int argc, char** argv) {
       frame = render::capture_offscreen({width, height, msaa}, [&] { builtin.draw(camera, light, width, height); });
     } else {
       render::LoadedScene loaded = scene_file.empty()
-                                       ? render::load_scene(gltf, fs::path(material_file), {}, tiling::parse_tiling_mode(tiling_mode))
+                                       ? render::load_scene(gltf, fs::path(material_file), {}, tiling::parse_tiling_mode(tiling_mode), tile_size)
                                        : render::load_scene(scene_file);
       camera = orbit_or(loaded.renderer->bounds(), loaded.camera(camera_name));
       const scene::DirectionalLight light = light_override.value_or(loaded.description.light);

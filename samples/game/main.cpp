@@ -25,6 +25,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <mutex>
 #include <regex>
 #include <thread>
 
@@ -215,12 +216,23 @@ int run(const Options& o) {
   if (headless && !unattended)
     throw Error(ErrorId::CommandLine, "", "--headless without --frames", "--frames N (and --screenshot FILE, --sheet FILE ...)");
 
-  // The panel's log: every message also goes to stderr.
-  log::set_sink([&state](log::Level level, std::string_view message) {
+  // The panel's log: every message also goes to stderr. Worker threads log too (the tiling
+  // cache, the bake), while the panel reads state.log on the GL thread: messages wait in
+  // `incoming` (the sink runs under log's own lock, this mutex guards the hand-over) and the
+  // frame loop moves them into state.log.
+  std::mutex incoming_mutex;
+  std::vector<GameState::LogLine> incoming;
+  log::set_sink([&incoming, &incoming_mutex](log::Level level, std::string_view message) {
     std::fprintf(stderr, "mesotile-game: %s: %.*s\n", log::level_name(level), int(message.size()), message.data());
-    state.log.push_back({int(level), std::string(message)});
-    while (state.log.size() > 200) state.log.pop_front();
+    const std::lock_guard lock(incoming_mutex);
+    incoming.push_back({int(level), std::string(message)});
   });
+  auto take_log = [&] {
+    const std::lock_guard lock(incoming_mutex);
+    for (auto& line : incoming) state.log.push_back(std::move(line));
+    incoming.clear();
+    while (state.log.size() > 200) state.log.pop_front();
+  };
 
   auto context = render::GLContext::create({.kind = headless ? render::ContextKind::Headless : render::ContextKind::Window,
                                             .width = width,
@@ -272,6 +284,7 @@ int run(const Options& o) {
   int status = 0;
 
   while (true) {
+    take_log();
     const float dt = float(std::min(seconds_since(last_frame), 0.1));
     last_frame = Clock::now();
     if (window) {

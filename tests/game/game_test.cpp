@@ -1,8 +1,11 @@
 // mesotile-game as a program: the scripted tour of the default scene under Xvfb matches its
 // golden; hot reload of a material (new depth: the next screenshot changes; broken: the look is
 // kept and the error names file and line) and of a shader; every shared model loads from the
-// command line, and Box.glb (no UVs) fails with the documented error; the walker stands on the
-// floor and stops at walls and pedestals.
+// command line, Box.glb (no UVs) with engine-made tile coordinates, and fails with the documented
+// error only where the scene asks for its UVs; the walker stands on the floor and stops at walls
+// and pedestals; the panel's tiling controls (World::set_object_tiling) and a material reload
+// with new tiling keys rebuild an object's tile coordinates in the background, and a rebuild that
+// fails keeps the last good mesh.
 #include "cameras.h"
 #include "world.h"
 
@@ -11,6 +14,7 @@
 #include <mesotile/image/compare.h>
 #include <mesotile/image/image.h>
 #include <mesotile/render/context.h>
+#include <mesotile/scene/gltf.h>
 
 #include <gtest/gtest.h>
 
@@ -129,6 +133,55 @@ fs::path torus_scene(const fs::path& dir, const fs::path& material) {
   return scene;
 }
 
+// A model as a user brings it: the generated torus without its extras.mesotile_tiling = "uv"
+// (which says its UVs were laid out for tiling), so the loader gives it auto tiling. `fin`: one
+// more triangle on an existing edge, which makes that edge non-manifold (three triangles): the
+// tiling refuses it, the loader falls back to the model's UVs.
+fs::path user_torus(const fs::path& dir, bool fin = false) {
+  scene::GltfOptions options;
+  options.load_images = false;
+  options.surface.warn = false;  // its UVs' anisotropy: not what these tests are about
+  geometry::TriangleMesh mesh = scene::load_gltf(paths::asset_dir() / "meshes" / "torus.glb", options).meshes.at(0).mesh;
+  if (fin) {
+    const std::uint32_t a = mesh.indices[0], b = mesh.indices[1];
+    const glm::vec3 tip = 0.5f * (mesh.positions[a] + mesh.positions[b]) + 0.2f * mesh.normals[a];
+    mesh.positions.push_back(tip);
+    mesh.normals.push_back(mesh.normals[a]);
+    if (!mesh.uvs.empty()) mesh.uvs.push_back(mesh.uvs[a]);
+    if (!mesh.tangents.empty()) mesh.tangents.push_back(mesh.tangents[a]);
+    const std::uint32_t c = std::uint32_t(mesh.positions.size() - 1);
+    mesh.indices.insert(mesh.indices.end(), {b, a, c});
+  }
+  const fs::path file = dir / (fin ? "torus_fin.glb" : "torus_model.glb");
+  scene::write_glb(file, mesh, scene::GlbWriteOptions{});
+  return file;
+}
+
+// The tile width of the mesh the renderer draws, in metres: tile_scales are metres per UV unit,
+// and the shader multiplies UVs by the material's repeat.
+double median_tile_width(const geometry::TriangleMesh& mesh, double repeat) {
+  std::vector<float> s;
+  for (float v : mesh.tile_scales)
+    if (v > 0) s.push_back(v);
+  if (s.empty()) return 0.0;
+  std::nth_element(s.begin(), s.begin() + std::ptrdiff_t(s.size() / 2), s.end());
+  return double(s[s.size() / 2]) / repeat;
+}
+
+// Polls the world the way the frame loop does until nothing runs in the background.
+bool settle(game::World& world, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    world.poll();
+    if (!world.busy()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+// The index of the first object with a tiling record.
+std::size_t tiled_object(const game::World& world) { return world.scene().tilings.at(0).object_index; }
+
 }  // namespace
 
 TEST(Game, ScriptedTourOfTheDefaultSceneUnderXvfbMatchesItsGolden) {
@@ -211,7 +264,7 @@ TEST(Game, ShaderHotReloadKeepsTheLastGoodProgramAndNamesFileAndLine) {
   EXPECT_TRUE(kept.passed) << kept.summary();
 }
 
-TEST(Game, EverySharedModelLoadsFromTheCommandLineAndBoxFailsForLackOfUvs) {
+TEST(Game, EverySharedModelLoadsFromTheCommandLineAndBoxGetsAutoTiling) {
   const auto shared = paths::shared_asset_dir();
   if (!shared) GTEST_SKIP() << "../shared/assets is absent (a fresh clone): nothing to load";
   const fs::path dir = scratch("shared_models");
@@ -235,13 +288,23 @@ TEST(Game, EverySharedModelLoadsFromTheCommandLineAndBoxFailsForLackOfUvs) {
     EXPECT_EQ(runs[i].status, 0) << runs[i].log;
     EXPECT_TRUE(fs::exists(dir / (fs::path(models[i]).stem().string() + ".png"))) << runs[i].log;
   }
-  // Box.glb has no TEXCOORD_0: the documented error (geometry/surface.h, require_vdm_attributes).
-  const GameRun box = run_game(quoted((*shared / "models/Box.glb").string()) + " --material bricks --frames 1 --size 128x96",
-                           dir / "box.txt", false);
-  EXPECT_EQ(box.status, 1) << box.log;
-  EXPECT_NE(box.log.find("error[mesh-invalid]"), std::string::npos) << box.log;
-  EXPECT_NE(box.log.find("has no texture coordinates"), std::string::npos) << box.log;
-  EXPECT_NE(box.log.find("Box.glb"), std::string::npos) << box.log;
+  // Box.glb has no TEXCOORD_0. From the command line (and dropped on the window, which loads the
+  // same way: World::load with the --material) it gets engine-made coordinates and renders.
+  const fs::path box_model = *shared / "models/Box.glb";
+  const GameRun box = run_game(quoted(box_model.string()) + " --material bricks --frames 1 --size 128x96 --no-shadows --screenshot " +
+                                   quoted((dir / "Box.png").string()),
+                               dir / "box.txt", false);
+  EXPECT_EQ(box.status, 0) << box.log;
+  EXPECT_TRUE(fs::exists(dir / "Box.png")) << box.log;
+  // Where a scene asks for its UVs, the documented error (geometry/surface.h, require_vdm_attributes).
+  const fs::path box_scene = dir / "box_uv.toml";
+  std::ofstream(box_scene) << "name = \"box-uv\"\n[[objects]]\ngltf = \"" << box_model.string() << "\"\n"
+                           << "material = \"bricks\"\ntiling = \"uv\"\n";
+  const GameRun box_uv = run_game(quoted(box_scene.string()) + " --frames 1 --size 128x96", dir / "box_uv.txt", false);
+  EXPECT_EQ(box_uv.status, 1) << box_uv.log;
+  EXPECT_NE(box_uv.log.find("error[mesh-invalid]"), std::string::npos) << box_uv.log;
+  EXPECT_NE(box_uv.log.find("has no texture coordinates"), std::string::npos) << box_uv.log;
+  EXPECT_NE(box_uv.log.find("Box.glb"), std::string::npos) << box_uv.log;
 }
 
 TEST(Game, WalkingStandsOnTheFloorAndStopsAtWalls) {
@@ -275,4 +338,152 @@ TEST(Game, WalkingStandsOnTheFloorAndStopsAtWalls) {
   const auto hit = query.cast(eye, glm::normalize(glm::vec3(1.2f, 1.62f + 0.45f, -2.6f) - eye));
   ASSERT_TRUE(hit.has_value());
   EXPECT_EQ(world.renderer().object(hit->object).name.rfind("torus/", 0), 0u) << world.renderer().object(hit->object).name;
+}
+
+// The panel's tile size control calls World::set_object_tiling; the frame loop's poll() starts the
+// rebuild on a worker and swaps the new mesh in once it is ready.
+TEST(Game, PanelTileSizeRebuildsAnAutoTiledModelInTheBackground) {
+  auto context = render::GLContext::create({.kind = render::ContextKind::Headless, .width = 64, .height = 64, .debug = false});
+  const fs::path dir = scratch("tiling_panel");
+  const fs::path model = user_torus(dir);
+  log::Capture log;
+  game::World world;
+  world.load(model, paths::material_dir() / "bricks.toml");
+  ASSERT_FALSE(world.scene().tilings.empty());
+  const std::size_t object = tiled_object(world);
+  const render::ObjectTiling* record = world.tiling_of(object);
+  ASSERT_NE(record, nullptr);
+  ASSERT_EQ(record->mode, tiling::TilingMode::Auto) << "a glTF model without a tiling hint gets auto tiling";
+  ASSERT_NE(world.tiling_slot(object), nullptr);
+  EXPECT_TRUE(world.tiling_slot(object)->has_uvs) << "the panel offers the uv/auto switch";
+  const game::TilingRequest before = world.tiling_request(object);
+  EXPECT_NEAR(median_tile_width(world.renderer().object(object).mesh, before.repeat), before.options.tile_size,
+              0.15 * before.options.tile_size);
+  const scene::Camera camera = world.scene().camera();
+  world.render(camera, world.scene().description.light, render::RenderMode{}, 160, 120);
+  const Image frame_before = world.read_frame();
+
+  game::TilingRequest smaller = before;
+  smaller.options.tile_size = 0.5 * before.options.tile_size;
+  ASSERT_TRUE(world.set_object_tiling(object, smaller));
+  world.poll();
+  EXPECT_TRUE(world.busy()) << "the rebuild runs in the background";
+  EXPECT_EQ(world.tiling_request(object).options.tile_size, before.options.tile_size) << "the old mesh stays until it is done";
+  EXPECT_EQ(world.tiling_target(object).options.tile_size, smaller.options.tile_size) << "the panel shows what was asked for";
+  ASSERT_TRUE(settle(world, 90)) << log.text();
+
+  EXPECT_EQ(world.tiling_events(), 1);
+  EXPECT_TRUE(world.tiling_slot(object)->error.empty()) << world.tiling_slot(object)->error;
+  record = world.tiling_of(object);
+  EXPECT_EQ(record->options.tile_size, smaller.options.tile_size);
+  EXPECT_EQ(world.tiling_slot(object)->version, 1);
+  const double width = median_tile_width(world.renderer().object(object).mesh, record->repeat);
+  EXPECT_NEAR(width, smaller.options.tile_size, 0.15 * smaller.options.tile_size) << "the tile width follows the new tile size";
+  EXPECT_NEAR(record->stats.tile_width_median, smaller.options.tile_size, 0.15 * smaller.options.tile_size);
+  EXPECT_GE(record->stats.scale_within_20, 0.9) << "the quality numbers are the new tiling's";
+  world.render(camera, world.scene().description.light, render::RenderMode{}, 160, 120);
+  const ImageComparison changed = compare_images(frame_before, world.read_frame());
+  EXPECT_GT(changed.failing_fraction, 0.02) << "bricks half the size look different: " << changed.summary();
+
+  // Symmetry and alignment go the same way; and back to the model's own UVs.
+  game::TilingRequest other = world.tiling_request(object);
+  other.options.symmetry = 4;
+  other.options.align = tiling::Alignment::Smooth;
+  world.set_object_tiling(object, other);
+  ASSERT_TRUE(settle(world, 90)) << log.text();
+  EXPECT_EQ(world.tiling_of(object)->options.symmetry, 4);
+  EXPECT_EQ(world.tiling_of(object)->options.align, tiling::Alignment::Smooth);
+  game::TilingRequest uv = world.tiling_request(object);
+  uv.mode = tiling::TilingMode::Uv;
+  world.set_object_tiling(object, uv);
+  ASSERT_TRUE(settle(world, 30)) << log.text();
+  EXPECT_EQ(world.tiling_of(object)->mode, tiling::TilingMode::Uv);
+  EXPECT_EQ(world.renderer().object(object).mesh.uvs, world.tiling_of(object)->source.uvs) << "the model's own UVs";
+  EXPECT_EQ(world.tiling_events(), 3);
+}
+
+// The loader could not tile the model (a non-manifold edge) and fell back to its UVs; asking for
+// auto tiling fails in the background, and the object keeps the mesh it had, with the error named.
+TEST(Game, AFailingTilingRebuildKeepsTheLastGoodMeshAndNamesTheError) {
+  auto context = render::GLContext::create({.kind = render::ContextKind::Headless, .width = 64, .height = 64, .debug = false});
+  const fs::path dir = scratch("tiling_failure");
+  const fs::path model = user_torus(dir, true);
+  log::Capture log;
+  game::World world;
+  world.load(model, paths::material_dir() / "bricks.toml");
+  const std::size_t object = tiled_object(world);
+  ASSERT_EQ(world.tiling_of(object)->mode, tiling::TilingMode::Uv) << "the loader's fallback: " << log.text();
+  const geometry::TriangleMesh kept = world.renderer().object(object).mesh;
+
+  game::TilingRequest automatic = world.tiling_request(object);
+  automatic.mode = tiling::TilingMode::Auto;
+  ASSERT_TRUE(world.set_object_tiling(object, automatic));
+  ASSERT_TRUE(settle(world, 90)) << log.text();
+  EXPECT_EQ(world.tiling_events(), 1);
+  const game::TilingSlot* slot = world.tiling_slot(object);
+  EXPECT_NE(slot->error.find("error[mesh-invalid]"), std::string::npos) << slot->error;
+  EXPECT_NE(slot->error.find("non-manifold"), std::string::npos) << slot->error;
+  EXPECT_NE(slot->error.find("torus_fin.glb"), std::string::npos) << "the error names the model: " << slot->error;
+  EXPECT_TRUE(log.contains("keeping the last good coordinates")) << log.text();
+  EXPECT_EQ(slot->version, 0);
+  EXPECT_EQ(world.tiling_of(object)->mode, tiling::TilingMode::Uv);
+  const geometry::TriangleMesh& now = world.renderer().object(object).mesh;
+  EXPECT_EQ(now.positions, kept.positions);
+  EXPECT_EQ(now.uvs, kept.uvs);
+  EXPECT_EQ(now.indices, kept.indices);
+  // The renderer still draws it: alpha is the coverage mask (SceneRenderer::render clears it to 0).
+  world.render(world.scene().camera(), world.scene().description.light, render::RenderMode{}, 64, 48);
+  const Image frame = world.read_frame();
+  int covered = 0;
+  for (int y = 0; y < frame.height; ++y)
+    for (int x = 0; x < frame.width; ++x) covered += frame.at(x, y, 3) > 0.5f;
+  EXPECT_GT(covered, 64 * 48 / 10);
+}
+
+// A material file whose tiling keys change re-tiles the objects using it, in the background.
+TEST(Game, MaterialReloadWithANewTileSizeRetilesItsObjects) {
+  auto context = render::GLContext::create({.kind = render::ContextKind::Headless, .width = 64, .height = 64, .debug = false});
+  const fs::path dir = scratch("tiling_reload");
+  const fs::path model = user_torus(dir);
+  const fs::path material = dir / "bricks.toml";
+  const std::string text = bricks_with_depth("depth = 0.06");
+  ASSERT_NE(text.find("tile_size = 0.30"), std::string::npos);
+  write_atomic(material, text);
+  log::Capture log;
+  game::World world;
+  world.load(model, material);
+  const std::size_t object = tiled_object(world);
+  ASSERT_EQ(world.tiling_of(object)->mode, tiling::TilingMode::Auto);
+  ASSERT_DOUBLE_EQ(world.tiling_of(object)->options.tile_size, 0.30);
+
+  // Later than the load's stamp, and a different size: FileStamps sees it whatever the clock.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  write_atomic(material, std::regex_replace(text, std::regex(R"(tile_size = 0\.30)"), "tile_size = 0.45  # bigger"));
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while ((world.reload_events() == 0 || world.busy()) && std::chrono::steady_clock::now() < until) {
+    world.poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(world.reload_events(), 1) << log.text();
+  ASSERT_FALSE(world.busy()) << log.text();
+  EXPECT_EQ(world.tiling_events(), 1) << log.text();
+  EXPECT_DOUBLE_EQ(world.tiling_of(object)->options.tile_size, 0.45);
+  EXPECT_NEAR(median_tile_width(world.renderer().object(object).mesh, world.tiling_of(object)->repeat), 0.45, 0.15 * 0.45);
+  EXPECT_TRUE(log.contains("the tiling keys changed")) << log.text();
+
+  // An edit that leaves the tiling keys alone re-tiles nothing (and keeps the panel's edits).
+  game::TilingRequest edited = world.tiling_request(object);
+  edited.options.tile_size = 0.2;
+  world.set_object_tiling(object, edited);
+  ASSERT_TRUE(settle(world, 90));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  write_atomic(material, std::regex_replace(text, std::regex(R"(tile_size = 0\.30)"), "tile_size = 0.45  # bigger, again"));
+  const auto until2 = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while ((world.reload_events() == 1 || world.busy()) && std::chrono::steady_clock::now() < until2) {
+    world.poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(world.reload_events(), 2);
+  EXPECT_EQ(world.tiling_events(), 2) << "only the panel's rebuild";
+  EXPECT_DOUBLE_EQ(world.tiling_of(object)->options.tile_size, 0.2);
 }

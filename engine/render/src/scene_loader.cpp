@@ -80,7 +80,7 @@ scene::Camera LoadedScene::camera(const std::string& name) const {
 }
 
 LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& material, const fs::path& atlas_dir_in,
-                       std::optional<tiling::TilingMode> tiling) {
+                       std::optional<tiling::TilingMode> tiling, std::optional<double> tile_size) {
   const fs::path atlas_dir = atlas_dir_in.empty() ? paths::atlas_dir() : atlas_dir_in;
   LoadedScene loaded;
   const std::string ext = path.extension().string();
@@ -128,7 +128,9 @@ LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& mate
       geometry::warn_if_not_closed_manifold(instance.surface.topology, object.gltf.string() + ": " + instance.element);
       if (file) {
         gpu = material_for(loaded, *file, atlas_dir);
-        ObjectTiling record = apply_tiling(instance.mesh, loaded.material_files.at(*file), object.tiling, instance.tiling_hint,
+        material::Material config = loaded.material_files.at(*file);
+        if (tile_size) config.tiling.options.tile_size = *tile_size;
+        ObjectTiling record = apply_tiling(instance.mesh, config, object.tiling, instance.tiling_hint,
                                            instance.surface, object.gltf.string() + ": " + instance.element, atlas_dir, cones);
         record.object = name;
         record.object_index = loaded.renderer->object_count();

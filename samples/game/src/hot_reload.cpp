@@ -1,6 +1,7 @@
 #include "hot_reload.h"
 
 #include <mesotile/core/error.h>
+#include <mesotile/geometry/surface.h>
 #include <mesotile/material/bake_material.h>
 
 #include <algorithm>
@@ -67,6 +68,49 @@ MaterialRebake::MaterialRebake(fs::path file, fs::path atlas_dir) : file_(std::m
 MaterialRebake::~MaterialRebake() {
   cancel_ = true;
   if (thread_.joinable()) thread_.join();
+}
+
+bool same_tiling(const TilingRequest& a, const TilingRequest& b) {
+  if (a.mode != b.mode) return false;
+  if (a.mode == tiling::TilingMode::Uv) return true;  // the source as loaded, whatever the options
+  return a.repeat == b.repeat && a.options.tile_size == b.options.tile_size && a.options.symmetry == b.options.symmetry &&
+         a.options.align == b.options.align && a.options.up == b.options.up;
+}
+
+TilingRebuild::TilingRebuild(geometry::TriangleMesh source, TilingRequest request, std::string what, fs::path cache_dir)
+    : source_(std::move(source)),
+      request_(std::move(request)),
+      what_(std::move(what)),
+      cache_dir_(std::move(cache_dir)),
+      start_(std::chrono::steady_clock::now()) {
+  // The thread owns copies of everything it reads, so the GL thread may replace the scene's
+  // records (or the scene) while it runs; only the destructor waits for it.
+  thread_ = std::thread([this] {
+    try {
+      if (request_.mode == tiling::TilingMode::Auto) {
+        const tiling::TileParametrization t = tiling::parametrize_cached(source_, request_.options, what_, cache_dir_);
+        mesh_ = tiling::apply(source_, t, request_.repeat);
+        for (const tiling::Cone& c : t.cones) cones_.push_back(c.position);
+        stats_ = t.stats;
+      } else {
+        // The loader's check for uv mode (Box.glb has no UVs): refused here, the old mesh stays.
+        geometry::require_vdm_attributes(source_, what_);
+        mesh_ = source_;
+      }
+    } catch (const std::exception& e) {
+      error_ = e.what();
+      if (error_.empty()) error_ = what_ + ": the tiling failed";  // failed() keys on a non-empty text
+    }
+    done_ = true;
+  });
+}
+
+TilingRebuild::~TilingRebuild() {
+  if (thread_.joinable()) thread_.join();
+}
+
+double TilingRebuild::seconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
 }  // namespace mesotile::game

@@ -5,13 +5,18 @@
 // game polls a few times a second, which costs microseconds). MaterialRebake runs
 // load_material + bake_material on a worker thread: both are CPU-only and thread-safe, so the GL
 // thread keeps drawing the last good version and only uploads (GpuMaterial::load, a cache hit)
-// once the bake is done.
+// once the bake is done. TilingRebuild does the same for an object's tile coordinates
+// (tiling::parametrize_cached + tiling::apply, CPU only); the GL thread swaps the finished mesh in
+// (SceneRenderer::set_mesh).
 #pragma once
 
 #include <mesotile/core/file.h>
+#include <mesotile/geometry/mesh.h>
 #include <mesotile/material/material.h>
+#include <mesotile/tiling/tiling.h>
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -69,6 +74,54 @@ class MaterialRebake {
   std::optional<material::Material> material_;
   std::string error_;
   bool cache_hit_ = false;
+  std::thread thread_;
+};
+
+// What an object's tile coordinates are built with: the mode, the auto mode's options (the
+// material's tiling keys or the panel's edits) and the material's `repeat` (uv = t / repeat, so
+// that the shader's repeat gives back t).
+struct TilingRequest {
+  tiling::TilingMode mode = tiling::TilingMode::Auto;
+  tiling::TilingOptions options;
+  double repeat = 1.0;
+};
+// Equal requests build equal meshes (`repeat` matters in auto mode only; `options` too).
+bool same_tiling(const TilingRequest& a, const TilingRequest& b);
+
+// One background rebuild of an object's mesh from its source (the world-space mesh as loaded,
+// with the model's own UVs): auto mode parametrizes it (through the tiling cache) and applies the
+// coordinates; uv mode takes the source as it is, after checking it has the UVs a VDM material
+// needs. The result is read on the GL thread once done() is true.
+class TilingRebuild {
+ public:
+  TilingRebuild(geometry::TriangleMesh source, TilingRequest request, std::string what, fs::path cache_dir);
+  // Joins: parametrize() has no cancel, and it is bounded (about 2 s for 100k triangles).
+  ~TilingRebuild();
+  TilingRebuild(const TilingRebuild&) = delete;
+  TilingRebuild& operator=(const TilingRebuild&) = delete;
+
+  const TilingRequest& request() const { return request_; }
+  bool done() const { return done_.load(); }
+  double seconds() const;  // since the start, for the panel's indicator
+  // After done(): the new mesh and its cones (world positions) and stats, or the error text
+  // ("FILE: error[id]: ..."). take_mesh() moves the mesh out.
+  bool failed() const { return !error_.empty(); }
+  const std::string& error() const { return error_; }
+  geometry::TriangleMesh take_mesh() { return std::move(mesh_); }
+  const std::vector<glm::vec3>& cones() const { return cones_; }
+  const tiling::TilingStats& stats() const { return stats_; }
+
+ private:
+  geometry::TriangleMesh source_;
+  TilingRequest request_;
+  std::string what_;
+  fs::path cache_dir_;
+  std::chrono::steady_clock::time_point start_;
+  std::atomic<bool> done_{false};
+  geometry::TriangleMesh mesh_;
+  std::vector<glm::vec3> cones_;
+  tiling::TilingStats stats_;
+  std::string error_;
   std::thread thread_;
 };
 

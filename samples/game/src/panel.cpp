@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <numeric>
 
@@ -89,6 +90,78 @@ void params_editor(World& world, MaterialSlot& slot) {
   if (casters_changed) world.renderer().invalidate_shadows();
 }
 
+// The selected object's tile coordinates: how they were made and what they measure, and the
+// controls that rebuild them in the background (World::set_object_tiling). The controls show the
+// tiling asked for; the numbers are those of the mesh on screen until the new one is swapped in.
+void tiling_editor(World& world, std::size_t object) {
+  const render::ObjectTiling* record = world.tiling_of(object);
+  const TilingSlot* slot = world.tiling_slot(object);
+  if (!record || !slot) {
+    ImGui::TextDisabled("tiling: none (no material)");
+    return;
+  }
+  const TilingRequest target = world.tiling_target(object);
+  TilingRequest edit = target;
+  bool changed = false;
+  ImGui::Separator();
+  ImGui::Text("tiling: %s%s", tiling::tiling_mode_name(record->mode),
+              record->mode == tiling::TilingMode::Auto ? " (engine-made coordinates)" : " (the model's UVs x repeat)");
+  if (slot->has_uvs) {
+    int mode = edit.mode == tiling::TilingMode::Auto ? 0 : 1;
+    changed |= ImGui::RadioButton("auto##tiling", &mode, 0);
+    ImGui::SameLine();
+    changed |= ImGui::RadioButton("uv##tiling", &mode, 1);
+    edit.mode = mode == 0 ? tiling::TilingMode::Auto : tiling::TilingMode::Uv;
+  } else {
+    ImGui::TextDisabled("the model has no UVs: auto only");
+  }
+  if (edit.mode == tiling::TilingMode::Auto) {
+    // The slider edits a copy while it is held and asks for one rebuild when it is let go: a
+    // rebuild per frame of a drag would queue dozens of parametrizations.
+    static float tile_size = 0.0f;
+    static std::size_t tile_size_object = SIZE_MAX;
+    static bool dragging = false;
+    if (!dragging || tile_size_object != object) tile_size = float(edit.options.tile_size);
+    tile_size_object = object;
+    ImGui::SliderFloat("tile size", &tile_size, 0.01f, 2.0f, "%.3f m", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+    dragging = ImGui::IsItemActive();
+    if (ImGui::IsItemDeactivatedAfterEdit()) {
+      edit.options.tile_size = tile_size;
+      changed = true;
+    }
+    int symmetry = edit.options.symmetry == 1 ? 0 : edit.options.symmetry == 2 ? 1 : 2;
+    if (ImGui::Combo("symmetry", &symmetry, "1 (none)\0" "2 (half turn)\0" "4 (quarter turn)\0")) {
+      edit.options.symmetry = symmetry == 0 ? 1 : symmetry == 1 ? 2 : 4;
+      changed = true;
+    }
+    int align = int(edit.options.align);
+    if (ImGui::Combo("alignment", &align, "smooth\0curvature\0up\0")) {
+      edit.options.align = tiling::Alignment(align);
+      changed = true;
+    }
+  }
+  if (changed) world.set_object_tiling(object, edit);
+
+  if (slot->rebuild) {
+    // parametrize() reports no progress: the time so far says it is alive.
+    static const char spinner[] = "|/-\\";
+    ImGui::Text("%c rebuilding in the background (%.1f s); the old coordinates stay until it is done",
+                spinner[int(ImGui::GetTime() * 8.0) % 4], slot->rebuild->seconds());
+  } else if (slot->pending) {
+    ImGui::TextDisabled("rebuild queued");
+  }
+  if (record->mode == tiling::TilingMode::Auto) {
+    const tiling::TilingStats& st = record->stats;
+    ImGui::TextWrapped("on screen: %.3f m tiles, symmetry %d, %s alignment: %zu cones, %zu defect edges, %zu flipped triangles",
+                       record->options.tile_size, record->options.symmetry, tiling::alignment_name(record->options.align),
+                       record->cones, st.defect_edges, st.flipped_faces);
+    ImGui::TextWrapped("tile width within 20%% of the tile size on %.1f%% of the area (median %.3f m), anisotropy p95 %.2f; "
+                       "%zu triangles tiled in %.2f s",
+                       100.0 * st.scale_within_20, st.tile_width_median, st.anisotropy_95, st.faces, st.seconds);
+  }
+  if (!slot->error.empty()) error_text(slot->error);
+}
+
 void objects_section(GameState& state, World& world) {
   auto& renderer = world.renderer();
   static int selected = 0;
@@ -120,6 +193,7 @@ void objects_section(GameState& state, World& world) {
       params_editor(world, it->second);
     }
   }
+  tiling_editor(world, std::size_t(selected));
 }
 
 void reload_section(World& world) {
@@ -132,6 +206,18 @@ void reload_section(World& world) {
     if (!slot.error.empty()) {
       any = true;
       error_text(slot.error);
+    }
+  }
+  for (std::size_t i = 0; i < world.renderer().object_count(); ++i) {
+    const TilingSlot* t = world.tiling_slot(i);
+    if (!t) continue;
+    if (t->rebuild || t->pending) {
+      any = true;
+      ImGui::TextWrapped("re-tiling %s%s", world.renderer().object(i).name.c_str(), t->rebuild ? "" : " (queued)");
+    }
+    if (!t->error.empty()) {
+      any = true;
+      error_text(t->error);
     }
   }
   for (const auto& e : world.shader_errors()) {

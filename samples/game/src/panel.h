@@ -1,5 +1,7 @@
-// The Dear ImGui panel: render mode, per-object material and live parameters, light, camera,
-// loading scenes, frame times, the GL renderer, hot-reload progress and errors (FILE:LINE).
+// The Dear ImGui panel: render mode, per-object material and live parameters, the object's tiling
+// (mode, tile size, symmetry, alignment, its measurements; edits rebuild it in the background),
+// light, camera, loading scenes, frame times, the GL renderer, hot-reload and re-tiling progress
+// and errors (FILE:LINE).
 #pragma once
 
 #include "game_state.h"

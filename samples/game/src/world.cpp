@@ -4,8 +4,12 @@
 #include <mesotile/core/log.h>
 #include <mesotile/core/paths.h>
 #include <mesotile/material/material.h>
+#include <mesotile/scene/gltf.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <thread>
 
 namespace mesotile::game {
 namespace {
@@ -24,6 +28,41 @@ fs::path canonical_or_same(const fs::path& p) {
   const fs::path c = fs::weakly_canonical(p, ec);
   return ec ? p : c;
 }
+
+// The scene object a renderer object came from: the loader names them "OBJECT/MESH".
+const scene::SceneObjectDesc* description_of(const scene::SceneFile& description, const std::string& object) {
+  const scene::SceneObjectDesc* best = nullptr;
+  for (const auto& o : description.objects)
+    if (object.rfind(o.name + "/", 0) == 0 && (!best || o.name.size() > best->name.size())) best = &o;
+  return best;
+}
+
+// The models' own tiling hints (extras.mesotile_tiling) by renderer object name. The loader uses
+// them and does not keep them; a material reload that unsets `tiling.mode` needs them again. Only
+// the glTF's JSON and buffers are read (no surfaces, no images): milliseconds next to the load.
+std::map<std::string, std::optional<tiling::TilingMode>> model_hints(const std::vector<scene::SceneObjectDesc>& objects) {
+  std::map<std::string, std::optional<tiling::TilingMode>> hints;
+  std::map<fs::path, scene::Scene> models;
+  scene::GltfOptions options;
+  options.prepare_surfaces = false;
+  options.load_images = false;
+  for (const auto& object : objects) {
+    auto it = models.find(object.gltf);
+    if (it == models.end()) {
+      try {
+        it = models.emplace(object.gltf, scene::load_gltf(object.gltf, options)).first;
+      } catch (const std::exception& e) {
+        log::warn(e.what(), "; its tiling hints are unknown");  // it loaded a moment ago: changed since
+        continue;
+      }
+    }
+    for (const auto& instance : it->second.meshes) hints[object.name + "/" + instance.name] = instance.tiling_hint;
+  }
+  return hints;
+}
+
+// How many re-tilings run at once: parametrize() is single-threaded, and the GL thread needs a core.
+std::size_t max_tiling_jobs() { return std::max(1u, std::thread::hardware_concurrency() / 2); }
 
 }  // namespace
 
@@ -50,18 +89,34 @@ bool World::load(const fs::path& path, const std::optional<fs::path>& material) 
       slot.file_params = gpu->params();
       slot.gpu = std::move(gpu);
       slot.version = 1;
-      try {
-        slot.inputs.watch(material_inputs(material::load_material(file)));
-      } catch (const std::exception&) {
+      if (auto parsed = next->material_files.find(file); parsed != next->material_files.end()) {
+        slot.config = parsed->second;
+        slot.inputs.watch(material_inputs(parsed->second));
+      } else {
         slot.inputs.watch({file});
       }
       slots.emplace(slot.file, std::move(slot));
     }
     next->materials.clear();
-    // The old renderer goes before the materials it points at.
+    std::vector<TilingSlot> tilings;
+    const auto hints = model_hints(next->description.objects);
+    for (const auto& record : next->tilings) {
+      TilingSlot t;
+      const scene::SceneObjectDesc* desc = description_of(next->description, record.object);
+      if (desc) t.scene_mode = desc->tiling;
+      if (auto h = hints.find(record.object); h != hints.end()) t.model_hint = h->second;
+      t.has_uvs = !record.source.uvs.empty() && record.source.uvs.size() == record.source.vertex_count();
+      t.what = (desc ? desc->gltf.string() : path.string()) + ": " + record.object;
+      tilings.push_back(std::move(t));
+    }
+    // Running re-tilings of the old scene end first (their destructors wait); then the old
+    // renderer goes, before the materials it points at.
+    tiling_slots_.clear();
     scene_.reset();
     materials_ = std::move(slots);
     scene_ = std::move(next);
+    tiling_slots_ = std::move(tilings);
+    tiling_events_ = 0;
     scene_path_ = path;
     last_error_.clear();
     watch_shaders();
@@ -98,8 +153,11 @@ MaterialSlot& World::slot_for(const fs::path& file) {
 
 void World::set_object_material(std::size_t object, const fs::path& file) {
   MaterialSlot& slot = slot_for(file);
+  // Choosing the material it has already would otherwise replace the panel's tiling edits.
+  if (slot.gpu && scene_->renderer->object(object).material == slot.gpu.get()) return;
   if (slot.gpu) {
     scene_->renderer->set_material(object, slot.gpu.get());
+    retile_for_material(object, slot);
     return;
   }
   slot.pending_objects.push_back(object);
@@ -111,7 +169,138 @@ std::vector<fs::path> World::scene_files() const { return toml_files_in(paths::a
 bool World::busy() const {
   for (const auto& [file, slot] : materials_)
     if (slot.rebake) return true;
+  for (const auto& t : tiling_slots_)
+    if (t.rebuild || t.pending) return true;
   return false;
+}
+
+int World::tiling_index(std::size_t object) const {
+  for (std::size_t i = 0; i < scene_->tilings.size(); ++i)
+    if (scene_->tilings[i].object_index == object) return int(i);
+  return -1;
+}
+
+const render::ObjectTiling* World::tiling_of(std::size_t object) const {
+  const int i = tiling_index(object);
+  return i < 0 ? nullptr : &scene_->tilings[std::size_t(i)];
+}
+
+const TilingSlot* World::tiling_slot(std::size_t object) const {
+  const int i = tiling_index(object);
+  return i < 0 ? nullptr : &tiling_slots_[std::size_t(i)];
+}
+
+TilingRequest World::tiling_request(std::size_t object) const {
+  const render::ObjectTiling* record = tiling_of(object);
+  MESOTILE_ASSERT(record != nullptr, "an object with a tiling record");
+  return {record->mode, record->options, record->repeat};
+}
+
+TilingRequest World::tiling_target(std::size_t object) const {
+  const TilingSlot* t = tiling_slot(object);
+  MESOTILE_ASSERT(t != nullptr, "an object with a tiling record");
+  if (t->pending) return *t->pending;
+  if (t->rebuild) return t->rebuild->request();
+  return tiling_request(object);
+}
+
+bool World::set_object_tiling(std::size_t object, const TilingRequest& request) {
+  const int i = tiling_index(object);
+  if (i < 0) return false;
+  TilingSlot& t = tiling_slots_[std::size_t(i)];
+  // Asking for what is on screen, or for what the running rebuild makes, costs nothing more;
+  // anything else waits for poll(), which starts at most max_tiling_jobs() rebuilds at once.
+  if (t.rebuild ? same_tiling(request, t.rebuild->request()) : same_tiling(request, tiling_request(object))) {
+    t.pending.reset();
+    return true;
+  }
+  t.pending = request;
+  return true;
+}
+
+TilingRequest World::tiling_from_material(std::size_t index, const material::Material& config) const {
+  const TilingSlot& t = tiling_slots_[index];
+  return {scene::effective_tiling_mode(t.scene_mode, config.tiling.mode, t.model_hint), config.tiling.options,
+          config.tiling.repeat};
+}
+
+void World::retile_for_material(std::size_t object, const MaterialSlot& slot) {
+  if (!slot.config) return;
+  int i = tiling_index(object);
+  if (i < 0) {
+    // An object loaded without a material drew its mesh as loaded (world space, its own UVs, if
+    // any): that mesh is the source a tiling starts from.
+    const auto& o = scene_->renderer->object(object);
+    render::ObjectTiling record;
+    record.object = o.name;
+    record.object_index = object;
+    record.source = o.mesh;
+    record.mode = tiling::TilingMode::Uv;  // what it shows now: no engine-made coordinates
+    record.repeat = slot.config->tiling.repeat;
+    TilingSlot t;
+    const scene::SceneObjectDesc* desc = description_of(scene_->description, o.name);
+    if (desc) {
+      t.scene_mode = desc->tiling;
+      const auto hints = model_hints({*desc});
+      if (auto h = hints.find(o.name); h != hints.end()) t.model_hint = h->second;
+    }
+    t.has_uvs = !record.source.uvs.empty() && record.source.uvs.size() == record.source.vertex_count();
+    t.what = (desc ? desc->gltf.string() : scene_path_.string()) + ": " + o.name;
+    scene_->tilings.push_back(std::move(record));
+    tiling_slots_.push_back(std::move(t));
+    i = int(scene_->tilings.size()) - 1;
+  }
+  set_object_tiling(object, tiling_from_material(std::size_t(i), *slot.config));
+}
+
+void World::poll_tilings() {
+  std::size_t running = 0;
+  for (std::size_t i = 0; i < tiling_slots_.size(); ++i) {
+    if (tiling_slots_[i].rebuild && tiling_slots_[i].rebuild->done()) finish_tiling(i);
+    if (tiling_slots_[i].rebuild) ++running;
+  }
+  for (std::size_t i = 0; i < tiling_slots_.size() && running < max_tiling_jobs(); ++i) {
+    TilingSlot& t = tiling_slots_[i];
+    if (t.rebuild || !t.pending) continue;
+    const render::ObjectTiling& record = scene_->tilings[i];
+    log::info("tiling: ", record.object, ": rebuilding the tile coordinates in the background (",
+              tiling::tiling_mode_name(t.pending->mode), ", tile size ", t.pending->options.tile_size, " m, symmetry ",
+              t.pending->options.symmetry, ", ", tiling::alignment_name(t.pending->options.align), ")");
+    t.rebuild = std::make_unique<TilingRebuild>(record.source, *t.pending, t.what, paths::atlas_dir());
+    t.pending.reset();
+    ++running;
+  }
+}
+
+void World::finish_tiling(std::size_t index) {
+  TilingSlot& t = tiling_slots_[index];
+  render::ObjectTiling& record = scene_->tilings[index];
+  TilingRebuild& job = *t.rebuild;
+  ++tiling_events_;
+  if (job.failed()) {
+    t.error = job.error();
+    log::error("tiling: ", job.error(), " (keeping the last good coordinates)");
+  } else {
+    const TilingRequest& request = job.request();
+    char took[32];
+    std::snprintf(took, sizeof took, "%.2f s", job.seconds());
+    scene_->renderer->set_mesh(record.object_index, job.take_mesh(), job.cones());
+    record.mode = request.mode;
+    record.options = request.options;
+    record.repeat = request.repeat;
+    record.stats = request.mode == tiling::TilingMode::Auto ? job.stats() : tiling::TilingStats{};
+    record.cones = request.mode == tiling::TilingMode::Auto ? job.cones().size() : 0;
+    t.error.clear();
+    ++t.version;
+    if (request.mode == tiling::TilingMode::Auto)
+      log::info("tiling: ", record.object, ": tile size ", request.options.tile_size, " m, symmetry ", request.options.symmetry,
+                ", ", tiling::alignment_name(request.options.align), ": ", record.cones, " cones, ",
+                record.stats.defect_edges, " defect edges, ", int(std::lround(100.0 * record.stats.scale_within_20)),
+                "% of the area within 20% of the tile size, swapped in after ", took);
+    else
+      log::info("tiling: ", record.object, ": the model's own UVs, swapped in after ", took);
+  }
+  t.rebuild.reset();
 }
 
 void World::finish_rebake(MaterialSlot& slot) {
@@ -124,13 +313,31 @@ void World::finish_rebake(MaterialSlot& slot) {
     try {
       auto gpu = render::GpuMaterial::load(*job.material(), paths::atlas_dir());
       const render::GpuMaterial* old = slot.gpu.get();
+      // Tiling keys (they never change the bake): when the file's differ from what it said
+      // before, every object using it is re-tiled with the new ones (as a file reload replaces
+      // the panel's live parameter edits, it replaces the panel's tiling edits).
+      const auto& now = job.material()->tiling;
+      const bool tiling_changed = slot.config && (slot.config->tiling.mode != now.mode || slot.config->tiling.repeat != now.repeat ||
+                                                  !same_tiling({tiling::TilingMode::Auto, slot.config->tiling.options, 0.0},
+                                                               {tiling::TilingMode::Auto, now.options, 0.0}));
+      std::vector<std::size_t> retile;
       for (std::size_t i = 0; i < scene_->renderer->object_count(); ++i)
-        if (old && scene_->renderer->object(i).material == old) scene_->renderer->set_material(i, gpu.get());
+        if (old && scene_->renderer->object(i).material == old) {
+          scene_->renderer->set_material(i, gpu.get());
+          if (tiling_changed) retile.push_back(i);
+        }
       for (std::size_t i : slot.pending_objects)
-        if (i < scene_->renderer->object_count()) scene_->renderer->set_material(i, gpu.get());
+        if (i < scene_->renderer->object_count()) {
+          scene_->renderer->set_material(i, gpu.get());
+          retile.push_back(i);  // newly bound: its tiling follows this material's keys
+        }
       slot.pending_objects.clear();
       slot.file_params = gpu->params();
       slot.gpu = std::move(gpu);
+      slot.config = *job.material();
+      for (std::size_t i : retile) retile_for_material(i, slot);
+      if (tiling_changed && !retile.empty())
+        log::info("hot reload: ", slot.file.string(), ": the tiling keys changed, re-tiling ", retile.size(), " object(s)");
       slot.inputs.watch(material_inputs(*job.material()));
       slot.error.clear();
       ++slot.version;
@@ -155,6 +362,7 @@ void World::poll() {
       slot.rebake = std::make_unique<MaterialRebake>(file, paths::atlas_dir());
     }
   }
+  poll_tilings();  // after the rebakes, so that a reload's re-tilings start in the same poll
   if (shader_files_.changed()) {
     shader_errors_.clear();
     auto& surfaces = scene_->renderer->surfaces();

@@ -33,7 +33,8 @@ struct ObjectTiling {
 // tiling::parametrize_cached in `cache_dir` and tiling::apply, with the cones' positions in
 // `cones`; a surface the tiling refuses falls back to the mesh's own UVs with a warning. Uv mode
 // (and that fallback): Error(MeshInvalid) naming `what` when the mesh has no UVs, and the UV
-// anisotropy warning. The one place the loader, the fidelity cases and the game tile a primitive.
+// anisotropy warning. The loader and the fidelity cases tile through it; the game rebuilds with
+// tiling::parametrize_cached and tiling::apply on ObjectTiling::source (samples/game/src/hot_reload.h).
 ObjectTiling apply_tiling(geometry::TriangleMesh& mesh, const material::Material& material,
                           std::optional<tiling::TilingMode> object_mode, std::optional<tiling::TilingMode> model_hint,
                           const geometry::SurfaceReport& surface, const std::string& what, const fs::path& cache_dir,
@@ -58,8 +59,10 @@ struct LoadedScene {
 // coordinates (tiling::parametrize_cached, cached beside the atlases). A surface the tiling
 // refuses falls back to the model's UVs with a warning; a uv-mode primitive without UVs is
 // Error(MeshInvalid) naming the glTF element.
-// `tiling`: for a glTF file, the tiling mode of its object (as a scene file's `tiling` key).
+// For a glTF file: `tiling`, the tiling mode of its object (as a scene file's `tiling` key), and
+// `tile_size`, metres, over the material's tiling.tile_size (mesotile-capture --tile-size).
 LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& material = std::nullopt,
-                       const fs::path& atlas_dir = {}, std::optional<tiling::TilingMode> tiling = std::nullopt);
+                       const fs::path& atlas_dir = {}, std::optional<tiling::TilingMode> tiling = std::nullopt,
+                       std::optional<double> tile_size = std::nullopt);
 
 }  // namespace mesotile::render

@@ -55,7 +55,9 @@ std::string explain_material(const Material& m) {
     << "tile_size = " << number(tl.options.tile_size) << "  # metres, the world width of one tile (auto mode), [0.001, 100]\n"
     << "symmetry = " << tl.options.symmetry << "  # 1 | 2 | 4: the tile looks the same turned by 360/symmetry degrees\n"
     << "align = " << quoted(tiling::alignment_name(tl.options.align))
-    << "  # smooth | curvature | up: the smoothest field, principal curvature directions, or tile y along world +Y (level courses)\n\n"
+    << "  # smooth | curvature | up: the smoothest field, principal curvature directions, or tile y along world +Y (level courses)\n"
+    << "cone_smoothing = " << number(tl.options.cone_smoothing)
+    << "  # tiles, [0, 8]: curvature spread before the field is solved; more: fewer cones, more stretch (docs/TILING.md)\n\n"
     << "[bake]\n"
     << "texels = " << b.texels << "  # table texels along x, [4, 2048]\n"
     << "polar_angles = " << b.polar_angles << "  # [2, 64]\n"

@@ -98,6 +98,8 @@ Material parse_material(std::string_view text, const fs::path& path) {
   for (tiling::Alignment a : {tiling::Alignment::Smooth, tiling::Alignment::Curvature, tiling::Alignment::Up})
     aligns.push_back(tiling::alignment_name(a));
   tl.options.align = *tiling::parse_alignment(r.choice("tiling.align", tiling::alignment_name(defaults.align), aligns));
+  // Tiles over which curvature is spread before the field is solved (fewer cones, more stretch).
+  tl.options.cone_smoothing = r.number("tiling.cone_smoothing", defaults.cone_smoothing, 0.0, 8.0);
 
   // [bake]
   vdm::BakeParameters& b = m.bake.parameters;

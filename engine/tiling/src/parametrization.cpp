@@ -213,7 +213,83 @@ class ComponentSolver {
     t.emplace_back(2 * row + 1, 2 * col + 1, h.real());
   }
 
+  // Curvature smoothing at the scale of a tile. On a coarse model the angle defect sits on single
+  // vertices (a fox's ear tips, a cow's hooves), and the smoothest field puts a cone on each:
+  // dozens of cones a few tiles apart, each pinned to the lattice by the rounding, which shears
+  // everything between them. The field is solved instead for a connection whose curvature is the
+  // defect diffused over about a tile, (M + l^2 L) k' = M k (cotangent Laplacian L, lumped mass
+  // M, density k = K / A), with the least rotation per edge that gives each vertex its smoothed
+  // holonomy: phi = d psi with L_graph psi = K' - K (the adjustment of Crane, Desbrun, Schroeder,
+  // "Trivial Connections on Discrete Surfaces", 2010, section 4, for a prescribed curvature).
+  // Cones then gather where curvature does over a tile; the parametrization still follows the
+  // true geometry, so what the smoothing removes shows as stretch (docs/TILING.md).
+  std::vector<double> adjust_;  // per graph edge: added to the transport from f0 into f1
+  void smooth_curvature() {
+    adjust_.assign(g_.edges.size(), 0.0);
+    const double length = options_.cone_smoothing * options_.tile_size;
+    if (length <= 0) return;
+    const int nv = int(vertices_.size());
+    std::vector<double> defect(vertices_.size(), 2.0 * kPi), area(vertices_.size(), 0.0);
+    std::vector<Triplet> lt, gt;
+    for (std::uint32_t f : faces_) {
+      const FaceFrame& fr = frames_[f];
+      for (int i = 0; i < 3; ++i) {
+        const glm::dvec2 p = fr.corners[std::size_t(i)], a = fr.corners[std::size_t((i + 1) % 3)] - p,
+                         b = fr.corners[std::size_t((i + 2) % 3)] - p;
+        const int v = vertex_local_[g_.faces[f][std::size_t(i)]];
+        defect[std::size_t(v)] -= std::atan2(a.x * b.y - a.y * b.x, glm::dot(a, b));
+        area[std::size_t(v)] += fr.area / 3.0;
+        // The corner's cotangent weighs the opposite edge (clamped: obtuse slivers stay positive).
+        const double cot = std::clamp(glm::dot(a, b) / std::max(std::abs(a.x * b.y - a.y * b.x), 1e-300), 0.0, 1e3);
+        const int u = vertex_local_[g_.faces[f][std::size_t((i + 1) % 3)]], w = vertex_local_[g_.faces[f][std::size_t((i + 2) % 3)]];
+        const double c = 0.5 * cot * length * length;
+        lt.emplace_back(u, u, c);
+        lt.emplace_back(w, w, c);
+        lt.emplace_back(u, w, -c);
+        lt.emplace_back(w, u, -c);
+      }
+    }
+    // (M + l^2 L) k' = M k with M k = K: the right-hand side is the defect itself.
+    Eigen::VectorXd mass_density(nv);
+    for (int v = 0; v < nv; ++v) {
+      if (boundary_[std::size_t(v)]) defect[std::size_t(v)] = 0;  // no holonomy to keep at a boundary
+      mass_density[v] = defect[std::size_t(v)];
+      lt.emplace_back(v, v, area[std::size_t(v)]);
+    }
+    SparseMatrix heat(nv, nv);
+    heat.setFromTriplets(lt.begin(), lt.end());
+    Eigen::SimplicialLDLT<SparseMatrix> diffuse(heat);
+    if (diffuse.info() != Eigen::Success) return;
+    const Eigen::VectorXd smoothed = diffuse.solve(mass_density);  // density k'
+    Eigen::VectorXd change(nv);
+    for (int v = 0; v < nv; ++v) change[v] = boundary_[std::size_t(v)] ? 0.0 : smoothed[v] * area[std::size_t(v)] - defect[std::size_t(v)];
+    change.array() -= change.mean();  // what diffusion moved to boundary vertices, spread back evenly
+    for (std::uint32_t e : edges_) {
+      const auto& ed = g_.edges[e];
+      if (!ed.interior()) continue;
+      const int a = vertex_local_[ed.a], b = vertex_local_[ed.b];
+      gt.emplace_back(a, a, 1.0);
+      gt.emplace_back(b, b, 1.0);
+      gt.emplace_back(a, b, -1.0);
+      gt.emplace_back(b, a, -1.0);
+    }
+    for (int v = 0; v < nv; ++v) gt.emplace_back(v, v, 1e-9);
+    SparseMatrix graph(nv, nv);
+    graph.setFromTriplets(gt.begin(), gt.end());
+    Eigen::SimplicialLDLT<SparseMatrix> potential(graph);
+    if (potential.info() != Eigen::Success) return;
+    const Eigen::VectorXd psi = potential.solve(change);
+    for (std::uint32_t e : edges_) {
+      const auto& ed = g_.edges[e];
+      if (!ed.interior()) continue;
+      const std::uint32_t start = g_.faces[std::size_t(ed.f0)][std::size_t(ed.c0)];
+      const std::uint32_t end = start == ed.a ? ed.b : ed.a;
+      adjust_[e] = psi[vertex_local_[end]] - psi[vertex_local_[start]];
+    }
+  }
+
   void solve_field() {
+    smooth_curvature();
     const int faces = int(faces_.size());
     std::vector<Triplet> t;
     t.reserve(std::size_t(12) * edges_.size() + 2 * std::size_t(faces));
@@ -221,7 +297,7 @@ class ComponentSolver {
       const auto& edge = g_.edges[e];
       if (!edge.interior()) continue;
       const int i = local_[std::size_t(edge.f0)], j = local_[std::size_t(edge.f1)];
-      const std::complex<double> r = std::polar(1.0, n_ * (alpha_[e][1] - alpha_[e][0]));
+      const std::complex<double> r = std::polar(1.0, n_ * (alpha_[e][1] - alpha_[e][0] + adjust_[e]));
       const double w = edge_weight(e);
       add_complex(t, i, i, w);
       add_complex(t, j, j, w);

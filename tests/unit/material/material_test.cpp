@@ -157,6 +157,9 @@ TEST(MaterialTiling, ParsesEveryKey) {
   // A dotted key at the top level is the same key.
   const Material d = load_material(test::write_text(dir / "d.toml", "tiling.symmetry = 2\n" + kHeader));
   EXPECT_EQ(d.tiling.options.symmetry, 2);
+  EXPECT_DOUBLE_EQ(d.tiling.options.cone_smoothing, 0.0);
+  const Material c = load_material(test::write_text(dir / "c.toml", kHeader + "[tiling]\ncone_smoothing = 1.5\n"));
+  EXPECT_DOUBLE_EQ(c.tiling.options.cone_smoothing, 1.5);
 }
 
 TEST(MaterialTiling, ExplainShowsTheKeysAndParsesToTheSame) {
@@ -197,6 +200,8 @@ TEST(MaterialTiling, BadValuesNameTheLineKeyAndWhatIsAllowed) {
       {"align = \"vertical\"\n", ErrorId::ConfigRange, "tiling.align = \"vertical\" is not allowed"},
       {"align = \"vertical\"\n", ErrorId::ConfigRange, "\"smooth\" \"curvature\" \"up\""},
       {"align = 1\n", ErrorId::ConfigType, "tiling.align is an integer"},
+      {"cone_smoothing = 9.0\n", ErrorId::ConfigRange, "[0, 8]"},
+      {"cone_smoothing = -1.0\n", ErrorId::ConfigRange, "tiling.cone_smoothing = -1 is out of range"},
       {"mode = \"atlas\"\n", ErrorId::ConfigRange, "tiling.mode = \"atlas\" is not allowed"},
       {"mode = \"Auto\"\n", ErrorId::ConfigRange, "one of \"auto\" \"uv\""},
       {"mode = true\n", ErrorId::ConfigType, "tiling.mode is a boolean"},

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <unistd.h>
@@ -102,6 +103,22 @@ TEST(Tiling, MergedPoleSingularitiesAreSplit) {
   EXPECT_EQ(t.stats.cone_index_sum_quarters, 8);
   EXPECT_EQ(t.stats.defect_edges, 0u);
   EXPECT_EQ(t.stats.degenerate_faces, 0u);
+}
+
+TEST(Tiling, ConeSmoothingTradesConesForStretch) {
+  // The genus-2 frame's smoothest field has cones at its many corners; spreading the curvature
+  // over two tiles gathers them: fewer cones, the same index sum, still seamless.
+  const auto m = geometry::make_genus2(3, 0.4f);
+  TilingOptions sharp = kSquare, smoothed = kSquare;
+  smoothed.cone_smoothing = 2.0;
+  const auto a = parametrize(m, sharp, "genus2"), b = parametrize(m, smoothed, "genus2");
+  EXPECT_LT(b.cones.size(), a.cones.size());
+  EXPECT_EQ(b.stats.cone_index_sum_quarters, -8);  // chi = -2
+  EXPECT_EQ(b.stats.defect_edges, 0u);
+  // Whether the scale gains or loses depends on the model (here it gains: the corners' cones
+  // sat a tile apart); docs/TILING.md has the trade on every shared model.
+  std::printf("genus2: %zu cones, within20 %.3f; smoothed: %zu cones, within20 %.3f\n", a.cones.size(),
+              a.stats.scale_within_20, b.cones.size(), b.stats.scale_within_20);
 }
 
 TEST(Tiling, UpAlignmentKeepsCoursesLevelOnWalls) {

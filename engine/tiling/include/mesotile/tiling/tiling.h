@@ -44,6 +44,10 @@ struct TilingOptions {
   int symmetry = 4;         // N: the tile looks the same turned by 360/N degrees (1, 2 or 4)
   Alignment align = Alignment::Smooth;
   glm::vec3 up{0.0f, 1.0f, 0.0f};  // the world axis for Alignment::Up (tile y follows it where it can)
+  // Tiles over which the surface's curvature is spread before the field is solved: 0 keeps a cone
+  // wherever the mesh concentrates curvature (the best scale); 1-4 gather them into fewer cones
+  // at the price of stretch (docs/TILING.md has the trade measured).
+  double cone_smoothing = 0.0;
 };
 
 // A singular vertex of the field: the lattice turns by index * 360 degrees around it.

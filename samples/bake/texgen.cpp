@@ -37,18 +37,31 @@ double smoothstep(double e0, double e1, double x) {
   const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
   return t * t * (3 - 2 * t);
 }
-// Periodic value noise with `cells` lattice cells per tile.
-double noise(double x, double y, int cells, std::uint64_t seed) {
+// Periodic value noise with `cells` lattice cells per tile. `centrosymmetric`: the lattice point
+// (i, j) and its 180-degree image (-i, -j) (mod cells) draw the same value, so that
+// noise(-x, -y) = noise(x, y) (the smoothstep weights are symmetric too: s(1 - t) = 1 - s(t)); a
+// tile that must map onto itself by 180 degrees (bricks: tiling.symmetry = 2) needs that.
+double noise(double x, double y, int cells, std::uint64_t seed, bool centrosymmetric = false) {
   const double fx = x * cells, fy = y * cells;
   const int ix = int(std::floor(fx)), iy = int(std::floor(fy));
   const double ax = smoothstep(0, 1, fx - ix), ay = smoothstep(0, 1, fy - iy);
-  auto v = [&](int i, int j) { return random01(seed, std::uint64_t(((i % cells) + cells) % cells), std::uint64_t(((j % cells) + cells) % cells)); };
+  auto v = [&](int i, int j) {
+    i = ((i % cells) + cells) % cells, j = ((j % cells) + cells) % cells;
+    if (centrosymmetric) {
+      // The pair's lexicographically smaller member keys the draw: half the lattice keeps the
+      // values it had without the option.
+      const int mi = (cells - i) % cells, mj = (cells - j) % cells;
+      if (mi < i || (mi == i && mj < j)) i = mi, j = mj;
+    }
+    return random01(seed, std::uint64_t(i), std::uint64_t(j));
+  };
   const double top = v(ix, iy) + ax * (v(ix + 1, iy) - v(ix, iy));
   const double bottom = v(ix, iy + 1) + ax * (v(ix + 1, iy + 1) - v(ix, iy + 1));
   return top + ay * (bottom - top);
 }
-double fbm(double x, double y, std::uint64_t seed) {
-  return 0.5 * noise(x, y, 8, seed) + 0.3 * noise(x, y, 16, seed + 1) + 0.2 * noise(x, y, 32, seed + 2);
+double fbm(double x, double y, std::uint64_t seed, bool centrosymmetric = false) {
+  return 0.5 * noise(x, y, 8, seed, centrosymmetric) + 0.3 * noise(x, y, 16, seed + 1, centrosymmetric) +
+         0.2 * noise(x, y, 32, seed + 2, centrosymmetric);
 }
 
 struct Sample {
@@ -58,18 +71,29 @@ struct Sample {
 using Pattern = std::function<Sample(double x, double y)>;
 
 // Bricks: 4 courses per tile, 2 bricks per course, every other course offset by half a brick.
+// The tile maps onto itself turned by 180 degrees about its corner (so about every half-tile
+// point): H(-x, -y) = H(x, y). Engine-made tile coordinates of a symmetry-2 material may turn by
+// 180 degrees across a seam (DESIGN 6), and the pattern then continues. Why the layout is shifted:
+// the turn maps course k onto course 3 - k, the other parity, so it must carry one parity's head
+// joints onto the other's. With even-course joints at x = 1/8 and 5/8 and odd-course joints at
+// 3/8 and 7/8 (x -> -x swaps the two sets) it does; unshifted (joints at 0, 1/2 and 1/4, 3/4) the
+// turn's centres would sit 1/8 tile off the half-tile grid. The per-brick draws and the noise are
+// made symmetric as well (brick_key, fbm's centrosymmetric lattice).
 Sample bricks(double x, double y) {
   const int course = int(std::floor(y * 4));
   const double cy = y * 4 - course;
-  const double bx = x * 2 + (course % 2 ? 0.5 : 0.0);
+  const double bx = x * 2 - 0.25 + (course % 2 ? 0.5 : 0.0);
   const int brick = int(std::floor(bx));
   const double cx = bx - brick;
   const double mortar_x = 0.035 * 2, mortar_y = 0.035 * 4;  // mortar half-widths in cell units
   const double ex = std::min(cx, 1 - cx) / mortar_x, ey = std::min(cy, 1 - cy) / mortar_y;
   const double edge = std::min(ex, ey);  // 1 at the mortar boundary
   const double bevel = smoothstep(1.0, 1.8, edge);
-  const std::uint64_t id = std::uint64_t((brick % 2 + 2) % 2 + 2 * course);
-  const double n = fbm(x, y, 11);
+  // The turn carries brick b of course k (b = 0, 1 along x) onto brick 1 - b of course 3 - k:
+  // the pair shares one key (its smaller id), so both bricks draw the same height and tint.
+  const int b = (brick % 2 + 2) % 2;
+  const std::uint64_t id = std::uint64_t(std::min(b + 2 * course, (1 - b) + 2 * (3 - course)));
+  const double n = fbm(x, y, 11, /*centrosymmetric=*/true);
   const double h = 0.18 + 0.08 * n + bevel * (0.62 + 0.08 * random01(id, 3) + 0.12 * (n - 0.5));
   const double tint = 0.75 + 0.35 * random01(id, 5);
   std::array<double, 3> brick_col{0.42 * tint, 0.12 * tint, 0.07 * tint};

@@ -1,53 +1,254 @@
 // mesotile-inspect FILE [--json]: what a user checks before binding a material, per mesh:
 // vertices, triangles, closed or not, genus, UV charts and seam edges, UV-density anisotropy,
 // curvature range (min, max, median of both principal curvatures), generated tangents or not.
+//
+// --tiling auto [--tile-size M] [--symmetry N] [--align smooth|curvature|up] [--write OUT.glb]:
+// also builds the engine's own tile coordinates for every mesh (tiling::parametrize, never the
+// cache: inspect measures) and reports what docs/TILING.md asks of them: cones with their indices
+// against the Euler characteristic, cut edges, rotation seams, defects and the worst transition
+// error, flipped and degenerate faces, tile width and anisotropy, warnings, time. --write merges
+// every mesh (world space) into one and writes it with the tile coordinates as TEXCOORD_0
+// (docs/GEOMETRY.md: "Engine tile coordinates from the command line").
 #include <mesotile/core/error.h>
 #include <mesotile/scene/gltf.h>
+#include <mesotile/tiling/tiling.h>
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <numeric>
+#include <optional>
 #include <sstream>
 
 namespace {
+
+using namespace mesotile;
 
 std::string quoted(const std::string& s) {
   std::ostringstream out;
   out << '"';
   for (char c : s) {
-    if (c == '"' || c == '\\') out << '\\';
-    out << c;
+    if (c == '"' || c == '\\') out << '\\' << c;
+    // Control characters (a warning with a newline, a strange mesh name) must be escaped for the
+    // output to stay JSON.
+    else if (static_cast<unsigned char>(c) < 0x20) out << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c) << std::dec;
+    else out << c;
   }
   out << '"';
   return out.str();
 }
 
-std::string range_json(const mesotile::geometry::Range& r) {
+// JSON has no NaN or infinity: a measure that could not be taken is null rather than a broken file.
+std::string number(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream out;
+  out << std::setprecision(7) << v;
+  return out.str();
+}
+
+std::string range_json(const geometry::Range& r) {
   std::ostringstream out;
   out << "{\"min\": " << r.min << ", \"max\": " << r.max << ", \"median\": " << r.median << '}';
   return out.str();
 }
 
+// A cone index (in quarter turns) as the fraction a reader expects: +1/4, -1/2, +1, 0.
+std::string index_fraction(int quarters) {
+  if (quarters == 0) return "0";
+  const int g = std::gcd(std::abs(quarters), 4);
+  const int num = quarters / g, den = 4 / g;
+  std::string s = (num > 0 ? "+" : "") + std::to_string(num);
+  if (den != 1) s += "/" + std::to_string(den);
+  return s;
+}
+
+std::string vec3_json(const glm::vec3& p) {
+  return "[" + number(p.x) + ", " + number(p.y) + ", " + number(p.z) + "]";
+}
+
+// The values of the tiling options, checked here so that a wrong one is an error naming the
+// option and what it accepts, before any file is read.
+struct TilingRequest {
+  bool enabled = false;
+  tiling::TilingOptions options;
+  std::string write;  // empty: do not write
+};
+
+TilingRequest parse_tiling_request(const std::string& mode, const std::string& tile_size, const std::string& symmetry,
+                                   const std::string& align, const std::string& write) {
+  TilingRequest r;
+  if (!mode.empty()) {
+    const auto m = tiling::parse_tiling_mode(mode);
+    if (!m) throw Error(ErrorId::CommandLine, "", "--tiling '" + mode + "'", "auto (the engine's tile coordinates) or uv (the file's UVs only, the default report)");
+    r.enabled = *m == tiling::TilingMode::Auto;
+  }
+  // Options that only mean something for engine tile coordinates are refused without them rather
+  // than silently ignored: the user would believe they had been applied.
+  const char* needs_auto = !tile_size.empty() ? "--tile-size" : !symmetry.empty() ? "--symmetry" : !align.empty() ? "--align" : !write.empty() ? "--write" : nullptr;
+  if (needs_auto && !r.enabled) throw Error(ErrorId::CommandLine, "", std::string(needs_auto) + " without --tiling auto", std::string("--tiling auto ") + needs_auto + " ...");
+  r.options.tile_size = 0.1;  // metres: the issue's default for inspect (a brick course is 7.5 cm)
+  if (!tile_size.empty()) {
+    char* end = nullptr;
+    const double v = std::strtod(tile_size.c_str(), &end);
+    if (end == tile_size.c_str() || *end != '\0' || !std::isfinite(v) || v <= 0)
+      throw Error(ErrorId::CommandLine, "", "--tile-size '" + tile_size + "'", "a tile width in metres > 0, for example 0.1");
+    r.options.tile_size = v;
+  }
+  if (!symmetry.empty()) {
+    if (symmetry != "1" && symmetry != "2" && symmetry != "4")
+      throw Error(ErrorId::CommandLine, "", "--symmetry '" + symmetry + "'", "1, 2 or 4 (the tile's rotational symmetry)");
+    r.options.symmetry = std::atoi(symmetry.c_str());
+  }
+  if (!align.empty()) {
+    const auto a = tiling::parse_alignment(align);
+    if (!a) throw Error(ErrorId::CommandLine, "", "--align '" + align + "'", "smooth, curvature or up");
+    r.options.align = *a;
+  }
+  if (!write.empty()) {
+    const std::filesystem::path p(write);
+    std::string ext = p.extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".glb") throw Error(ErrorId::CommandLine, "", "--write '" + write + "'", "a .glb path (binary glTF)");
+    r.write = write;
+  }
+  return r;
+}
+
+// The outcome of one mesh's tiling: the parametrization, or the error that refused it.
+struct MeshTiling {
+  std::optional<tiling::TileParametrization> result;
+  std::string error;
+};
+
+std::string tiling_json(const MeshTiling& mt, const tiling::TilingOptions& o, bool closed) {
+  std::ostringstream out;
+  out << "{\"mode\": \"auto\", \"tile_size\": " << number(o.tile_size) << ", \"symmetry\": " << o.symmetry
+      << ", \"align\": " << quoted(tiling::alignment_name(o.align));
+  if (!mt.result) {
+    out << ", \"error\": " << quoted(mt.error) << '}';
+    return out.str();
+  }
+  const auto& t = *mt.result;
+  const auto& s = t.stats;
+  out << ", \"seconds\": " << number(s.seconds) << ", \"faces\": " << s.faces << ", \"vertices\": " << s.vertices
+      << ", \"edges\": " << s.edges << ", \"cone_count\": " << t.cones.size() << ", \"cones\": [";
+  for (std::size_t i = 0; i < t.cones.size(); ++i) {
+    const auto& c = t.cones[i];
+    out << (i ? ", " : "") << "{\"vertex\": " << c.vertex << ", \"position\": " << vec3_json(c.position)
+        << ", \"index\": " << quoted(index_fraction(c.index_quarters)) << ", \"index_quarters\": " << c.index_quarters << '}';
+  }
+  out << "], \"cone_index_sum\": " << quoted(index_fraction(s.cone_index_sum_quarters))
+      << ", \"cone_index_sum_quarters\": " << s.cone_index_sum_quarters << ", \"euler_characteristic\": " << s.euler_characteristic
+      // Poincare-Hopf in this form (indices add up to chi) is a statement about closed surfaces;
+      // on an open one the boundary's turning enters, so it is not checked (null).
+      << ", \"poincare_hopf\": " << (closed ? (s.cone_index_sum_quarters == 4 * s.euler_characteristic ? "true" : "false") : "null")
+      << ", \"cut_edges\": " << s.cut_edges << ", \"rotation_seams\": " << s.rotation_seams << ", \"defect_edges\": " << s.defect_edges
+      << ", \"defects\": [";
+  for (std::size_t i = 0; i + 1 < t.defect_edges.size(); i += 2)
+    out << (i ? ", " : "") << '[' << t.defect_edges[i] << ", " << t.defect_edges[i + 1] << ']';
+  out << "], \"max_transition_error\": " << number(s.max_transition_error) << ", \"flipped_faces\": " << s.flipped_faces
+      << ", \"degenerate_faces\": " << s.degenerate_faces << ", \"tile_width_median\": " << number(s.tile_width_median)
+      << ", \"scale_within_20\": " << number(s.scale_within_20) << ", \"anisotropy_95\": " << number(s.anisotropy_95) << ", \"warnings\": [";
+  for (std::size_t i = 0; i < t.warnings.size(); ++i) out << (i ? ", " : "") << quoted(t.warnings[i]);
+  out << "]}";
+  return out.str();
+}
+
+void print_tiling(const MeshTiling& mt, const tiling::TilingOptions& o, bool closed) {
+  std::cout << "  tiling auto (tile " << o.tile_size << " m, symmetry " << o.symmetry << ", align " << tiling::alignment_name(o.align) << ")";
+  if (!mt.result) {
+    std::cout << ": refused\n    " << mt.error << "\n";
+    return;
+  }
+  const auto& t = *mt.result;
+  const auto& s = t.stats;
+  std::cout << ": " << std::fixed << std::setprecision(3) << s.seconds << " s" << std::defaultfloat << std::setprecision(6) << "\n"
+            << "    cones: " << t.cones.size() << ", index sum " << index_fraction(s.cone_index_sum_quarters) << ", Euler characteristic "
+            << s.euler_characteristic;
+  if (closed)
+    std::cout << (s.cone_index_sum_quarters == 4 * s.euler_characteristic ? " (Poincare-Hopf holds)" : " (Poincare-Hopf FAILS)");
+  else
+    std::cout << " (open surface: Poincare-Hopf not checked)";
+  std::cout << "\n";
+  // Every cone on screen would drown the report on a noisy mesh; --json lists them all.
+  const std::size_t shown = std::min<std::size_t>(t.cones.size(), 24);
+  for (std::size_t i = 0; i < shown; ++i) {
+    const auto& c = t.cones[i];
+    std::cout << "      " << std::setw(5) << index_fraction(c.index_quarters) << " at vertex " << c.vertex << " (" << c.position.x << ", "
+              << c.position.y << ", " << c.position.z << ")\n";
+  }
+  if (shown < t.cones.size()) std::cout << "      ... and " << t.cones.size() - shown << " more (--json lists them all)\n";
+  std::cout << "    cut edges " << s.cut_edges << " (" << s.rotation_seams << " rotation seams), defect edges " << s.defect_edges
+            << ", max transition error " << s.max_transition_error << " tiles\n"
+            << "    flipped faces " << s.flipped_faces << ", degenerate faces " << s.degenerate_faces << "\n"
+            << "    tile width median " << s.tile_width_median << " m, " << std::fixed << std::setprecision(1) << 100 * s.scale_within_20
+            << std::defaultfloat << std::setprecision(6) << "% of the area within 20% of " << o.tile_size << " m; anisotropy p95 "
+            << s.anisotropy_95 << "\n";
+  for (const auto& w : t.warnings) std::cout << "    warning: " << w << "\n";
+}
+
+// Every mesh of the model, in world space, as one mesh with its tile coordinates in uvs.
+geometry::TriangleMesh merged_tiled_mesh(const scene::Scene& s, const std::vector<MeshTiling>& tilings, const std::string& name) {
+  geometry::TriangleMesh out;
+  out.name = name;
+  for (std::size_t i = 0; i < s.meshes.size(); ++i) {
+    // repeat 1: uvs = (t.x, -t.y), one UV unit per tile (tiling::apply); a material with
+    // repeat = 1 then draws exactly the engine's tiles.
+    const geometry::TriangleMesh m = tiling::apply(s.meshes[i].mesh, *tilings[i].result, 1.0);
+    const auto base = std::uint32_t(out.positions.size());
+    out.positions.insert(out.positions.end(), m.positions.begin(), m.positions.end());
+    out.normals.insert(out.normals.end(), m.normals.begin(), m.normals.end());
+    out.tangents.insert(out.tangents.end(), m.tangents.begin(), m.tangents.end());
+    out.uvs.insert(out.uvs.end(), m.uvs.begin(), m.uvs.end());
+    for (std::uint32_t v : m.indices) out.indices.push_back(base + v);
+  }
+  // apply() fills every attribute per vertex; should one ever come back partial, the merged
+  // arrays would not line up and write_glb would write a broken file.
+  MESOTILE_ASSERT(out.normals.size() == out.positions.size() && out.uvs.size() == out.positions.size() &&
+                      out.tangents.size() == out.positions.size(),
+                  "tiling::apply returned a mesh without per-vertex normals, uvs or tangents");
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace mesotile;
-  CLI::App app{"mesotile-inspect: topology, UVs and curvature of the meshes of a glTF file"};
-  std::string file;
+  CLI::App app{"mesotile-inspect: topology, UVs and curvature of the meshes of a glTF file, and (--tiling auto) the engine's own tile coordinates"};
+  std::string file, tiling_mode, tile_size, symmetry, align, write;
   bool json = false;
   app.add_option("FILE", file, "a .gltf or .glb file")->required();
   app.add_flag("--json", json, "print JSON");
+  app.add_option("--tiling", tiling_mode, "auto: also build and measure the engine's tile coordinates (docs/TILING.md); uv: the file's UVs only (default)");
+  app.add_option("--tile-size", tile_size, "with --tiling auto: the world width of one tile, metres (default 0.1)");
+  app.add_option("--symmetry", symmetry, "with --tiling auto: the tile's rotational symmetry, 1, 2 or 4 (default 4)");
+  app.add_option("--align", align, "with --tiling auto: what the tile directions follow: smooth, curvature or up (default smooth)");
+  app.add_option("--write", write, "with --tiling auto: write every mesh, merged into one in world space, with the tile coordinates as TEXCOORD_0 (.glb)");
   CLI11_PARSE(app, argc, argv);
   try {
+    const TilingRequest request = parse_tiling_request(tiling_mode, tile_size, symmetry, align, write);
     scene::GltfOptions options;
     options.load_images = false;
     const scene::Scene s = scene::load_gltf(file, options);
+    std::vector<MeshTiling> tilings(s.meshes.size());
+    bool tiling_failed = false;
     if (json) std::cout << "{\"file\": " << quoted(file) << ", \"meshes\": [\n";
     for (std::size_t i = 0; i < s.meshes.size(); ++i) {
       const auto& m = s.meshes[i];
       const auto& r = m.surface;
       const auto& t = r.topology;
+      if (request.enabled) {
+        // One mesh refused (non-manifold, empty) is reported and the others still measured;
+        // the exit status says so, and --write writes nothing.
+        try {
+          tilings[i].result = tiling::parametrize(m.mesh, request.options, file + ": " + m.element);
+        } catch (const Error& e) {
+          tilings[i].error = e.what();
+          tiling_failed = true;
+        }
+      }
       if (json) {
         std::cout << "  {\"name\": " << quoted(m.name) << ", \"element\": " << quoted(m.element)
                   << ", \"vertices\": " << m.mesh.vertex_count() << ", \"welded_vertices\": " << t.vertices
@@ -58,8 +259,9 @@ int main(int argc, char** argv) {
                   << ", \"uv_seam_edges\": " << r.uv_seam_edges << ", \"anisotropy\": " << range_json(r.anisotropy)
                   << ", \"tile_scale\": " << range_json(r.tile_scale) << ", \"k1\": " << range_json(r.k1)
                   << ", \"k2\": " << range_json(r.k2) << ", \"tangents_generated\": " << (r.tangents_generated ? "true" : "false")
-                  << ", \"flat_normals_generated\": " << (m.flat_normals_generated ? "true" : "false") << '}'
-                  << (i + 1 < s.meshes.size() ? "," : "") << '\n';
+                  << ", \"flat_normals_generated\": " << (m.flat_normals_generated ? "true" : "false");
+        if (request.enabled) std::cout << ", \"tiling\": " << tiling_json(tilings[i], request.options, t.closed());
+        std::cout << '}' << (i + 1 < s.meshes.size() ? "," : "") << '\n';
       } else {
         std::cout << m.name << " (" << m.element << ")\n"
                   << "  " << m.mesh.vertex_count() << " vertices (" << t.vertices << " welded), " << m.mesh.triangle_count()
@@ -70,14 +272,42 @@ int main(int argc, char** argv) {
                     << "); anisotropy median " << r.anisotropy.median << ", max " << r.anisotropy.max << " ("
                     << r.anisotropic_vertices << " vertices above 1.5)\n";
         else
-          std::cout << "  no UVs: a VDM material cannot be bound\n";
+          std::cout << (request.enabled ? "  no UVs (not needed with --tiling auto)\n" : "  no UVs: a VDM material cannot be bound (try --tiling auto)\n");
         std::cout << "  curvature k1 " << r.k1.min << ".." << r.k1.max << " (median " << r.k1.median << "), k2 " << r.k2.min
                   << ".." << r.k2.max << " (median " << r.k2.median << ") 1/m\n"
                   << "  tangents " << (r.tangents_generated ? "generated" : "from the file")
                   << (m.flat_normals_generated ? "; flat normals generated (file had none)" : "") << "\n";
+        if (request.enabled) print_tiling(tilings[i], request.options, t.closed());
       }
     }
-    if (json) std::cout << "]}\n";
+    std::string written;
+    if (!request.write.empty() && !tiling_failed) {
+      if (s.meshes.empty())
+        throw Error(ErrorId::CommandLine, file, "--write: the file has no triangle meshes to write", "a glTF with at least one triangle mesh");
+      const std::string name = s.meshes.size() == 1 ? s.meshes[0].name : std::filesystem::path(file).stem().string();
+      const geometry::TriangleMesh merged = merged_tiled_mesh(s, tilings, name);
+      scene::GlbWriteOptions wo;
+      wo.generator = "mesotile-inspect --tiling auto";
+      // The coordinates were made for tiling: a loader keeps them (with the material's repeat)
+      // instead of building its own again.
+      wo.tiling_hint = tiling::TilingMode::Uv;
+      scene::write_glb(request.write, merged, wo);
+      written = request.write;
+      if (!json)
+        std::cout << "wrote " << written << ": " << s.meshes.size() << (s.meshes.size() == 1 ? " mesh" : " meshes merged into one")
+                  << " (world space), " << merged.vertex_count() << " vertices, " << merged.triangle_count()
+                  << " triangles; TEXCOORD_0 = tile coordinates (t.x, -t.y), use repeat = 1\n";
+    }
+    if (json) {
+      std::cout << "]";
+      if (!written.empty()) std::cout << ", \"written\": " << quoted(written);
+      std::cout << "}\n";
+    }
+    if (tiling_failed) {
+      std::cerr << "mesotile-inspect: the tiling of at least one mesh was refused (see its report)"
+                << (request.write.empty() ? "" : "; nothing written") << "\n";
+      return 1;
+    }
   } catch (const Error& e) {
     std::cerr << e.what() << '\n';
     return 1;

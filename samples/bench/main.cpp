@@ -1,5 +1,5 @@
-// mesotile-bench [bake|render|memory|micro|all] [--json FILE] [--quick] [--shadows on|off|both]: the measurements of DESIGN 9
-// and issue 8. Prints tables and writes JSON. Timings on a shared 2-core machine with llvmpipe:
+// mesotile-bench [bake|render|memory|tiling|micro|all] [--json FILE] [--quick] [--shadows on|off|both]: the measurements of
+// DESIGN 9, issue 8 and (tiling) issue 12. Prints tables and writes JSON. Timings on a shared 2-core machine with llvmpipe:
 // compare within one run (ratios), never across runs.
 #include <mesotile/core/error.h>
 #include <mesotile/core/file.h>
@@ -13,6 +13,7 @@
 #include <mesotile/vdm/height_field.h>
 
 #include "micro.h"
+#include "tiling.h"
 
 #include <CLI/CLI.hpp>
 #include <epoxy/gl.h>
@@ -247,10 +248,12 @@ int main(int argc, char** argv) {
   CLI::App app{"mesotile-bench: bake, render and memory measurements (DESIGN 9, docs/PERFORMANCE.md)"};
   std::string what = "all", json_path, shadows = "both";
   bool quick = false, no_shadows = false;
-  app.add_option("what", what, "what to measure (micro: Google Benchmark runs of the walk, the reference marcher and the SVD)")
-      ->check(CLI::IsMember({"bake", "render", "memory", "micro", "all"}));
+  app.add_option("what", what,
+                 "what to measure (tiling: engine tile coordinates on 10k to 400k triangles; micro: Google Benchmark runs of the walk, "
+                 "the reference marcher and the SVD)")
+      ->check(CLI::IsMember({"bake", "render", "memory", "tiling", "micro", "all"}));
   app.add_option("--json", json_path, "also write the measurements as JSON to this file");
-  app.add_flag("--quick", quick, "smaller run: no paper-size table, one screen size, 3 frames per mode");
+  app.add_flag("--quick", quick, "smaller run: no paper-size table, one screen size, 3 frames per mode, tiling up to 100k triangles once each");
   app.add_option("--shadows", shadows, "render with the shadow pass on, off or both")->check(CLI::IsMember({"on", "off", "both"}));
   app.add_flag("--no-shadows", no_shadows, "the same as --shadows off");
   CLI11_PARSE(app, argc, argv);
@@ -264,6 +267,10 @@ int main(int argc, char** argv) {
     if (what == "bake" || what == "all") bench_bake(json, quick);
     if (what == "memory" || what == "all") bench_memory(json, quick);
     if (what == "render" || what == "all") bench_render(json, quick, shadow_states);
+    if (what == "tiling" || what == "all") {
+      json.key("tiling");
+      json.out << bench::run_tiling(quick);
+    }
     if (what == "micro" || what == "all") {
       const std::string micro_json = json_path.empty() ? "" : json_path.substr(0, json_path.rfind('.')) + "-micro.json";
       bench::run_micro(micro_json, quick ? 0.05 : 0.3);

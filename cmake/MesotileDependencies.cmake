@@ -35,6 +35,17 @@ if(NOT TARGET OpenSubdiv::osdCPU)
     INTERFACE_INCLUDE_DIRECTORIES "${OPENSUBDIV_INCLUDE_DIR}")
 endif()
 
+# CHOLMOD (SuiteSparse, Debian libsuitesparse-dev): the supernodal Cholesky the tiling's sparse
+# solves use through Eigen's CholmodSupport. Debian 12 ships no CMake config for SuiteSparse 5.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY NAMES cholmod REQUIRED)
+if(NOT TARGET SuiteSparse::CHOLMOD)
+  add_library(SuiteSparse::CHOLMOD SHARED IMPORTED)
+  set_target_properties(SuiteSparse::CHOLMOD PROPERTIES
+    IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}")
+endif()
+
 if(MESOTILE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -9,7 +9,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 packages=(
   cmake ninja-build g++ pkg-config
   libopenmesh-dev libosd-dev libglfw3-dev libglm-dev libopenimageio-dev openimageio-tools
-  libtinygltf-dev libepoxy-dev libtomlplusplus-dev libeigen3-dev libcli11-dev libtbb-dev libimgui-dev
+  libtinygltf-dev libepoxy-dev libtomlplusplus-dev libeigen3-dev libsuitesparse-dev libopenblas0-pthread libcli11-dev libtbb-dev libimgui-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libegl-mesa0 libgl1-mesa-dri libegl-dev libgl-dev
   xvfb xauth

@@ -26,6 +26,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
@@ -45,6 +46,17 @@ using detail::FaceFrame;
 using detail::SurfaceGraph;
 using detail::face_frames;
 using SparseMatrix = Eigen::SparseMatrix<double>;
+// CHOLMOD's supernodal Cholesky (with OpenBLAS: the reference BLAS halves its speed). The
+// translation columns couple whole cut paths and fill the factor; supernodes turn that fill into
+// dense blocks. A 90k-triangle torus: 12.1 s with Eigen's SimplicialLDLT and a factorization per
+// solve, 3.1 s with CHOLMOD, one symbolic analysis for every position solve and the field in
+// complex arithmetic (2 cores, docs/PERFORMANCE.md).
+using CholeskyBase = Eigen::CholmodSupernodalLLT<SparseMatrix>;
+using ComplexMatrix = Eigen::SparseMatrix<std::complex<double>>;
+using ComplexCholesky = Eigen::CholmodSupernodalLLT<ComplexMatrix>;
+// CHOLMOD's default ordering (AMD, then METIS where AMD fills much) measured best overall on
+// the 90k torus: AMD alone factors faster but solves slower, METIS alone is slower at both.
+using Cholesky = CholeskyBase;
 using Triplet = Eigen::Triplet<double>;
 using Mat2 = Eigen::Matrix2d;
 constexpr double kPi = 3.14159265358979323846;
@@ -205,14 +217,6 @@ class ComponentSolver {
     return 3.0 * glm::dot(d, d) / std::max(area, 1e-300);
   }
 
-  // Complex entries of the Hermitian smoothness form, in the real 2x2 embedding.
-  static void add_complex(std::vector<Triplet>& t, int row, int col, std::complex<double> h) {
-    t.emplace_back(2 * row, 2 * col, h.real());
-    t.emplace_back(2 * row, 2 * col + 1, -h.imag());
-    t.emplace_back(2 * row + 1, 2 * col, h.imag());
-    t.emplace_back(2 * row + 1, 2 * col + 1, h.real());
-  }
-
   // Curvature smoothing at the scale of a tile. On a coarse model the angle defect sits on single
   // vertices (a fox's ear tips, a cow's hooves), and the smoothest field puts a cone on each:
   // dozens of cones a few tiles apart, each pinned to the lattice by the rounding, which shears
@@ -291,20 +295,23 @@ class ComponentSolver {
   void solve_field() {
     smooth_curvature();
     const int faces = int(faces_.size());
-    std::vector<Triplet> t;
-    t.reserve(std::size_t(12) * edges_.size() + 2 * std::size_t(faces));
+    // The Hermitian form in complex arithmetic (half the unknowns of its real embedding: the
+    // ordering and the supernodes of the factorization are those of the face graph itself).
+    using Complex = std::complex<double>;
+    std::vector<Eigen::Triplet<Complex>> t;
+    t.reserve(std::size_t(4) * edges_.size() + std::size_t(faces));
     for (std::uint32_t e : edges_) {
       const auto& edge = g_.edges[e];
       if (!edge.interior()) continue;
       const int i = local_[std::size_t(edge.f0)], j = local_[std::size_t(edge.f1)];
-      const std::complex<double> r = std::polar(1.0, n_ * (alpha_[e][1] - alpha_[e][0] + adjust_[e]));
+      const Complex r = std::polar(1.0, n_ * (alpha_[e][1] - alpha_[e][0] + adjust_[e]));
       const double w = edge_weight(e);
-      add_complex(t, i, i, w);
-      add_complex(t, j, j, w);
-      add_complex(t, j, i, -w * r);
-      add_complex(t, i, j, -w * std::conj(r));
+      t.emplace_back(i, i, w);
+      t.emplace_back(j, j, w);
+      t.emplace_back(j, i, -w * r);
+      t.emplace_back(i, j, -w * std::conj(r));
     }
-    Eigen::VectorXd x(2 * faces);
+    Eigen::VectorXcd u(faces);
     double total_confidence = 0;
     if (targets_) {
       for (std::uint32_t f : faces_) total_confidence += (*confidence_)[f];
@@ -313,23 +320,21 @@ class ComponentSolver {
     if (targets_ && !aligned)
       out_.warnings.push_back(what_ + ": nothing to align the tiling to (align = \"" + alignment_name(options_.align) +
                               "\" finds no direction), so it takes the smoothest field");
+    ComplexMatrix h(faces, faces);
     if (aligned) {
       // (H + lambda C) u = lambda C q: the smoothest field that follows the targets where they are confident.
       const double lambda = options_.align == Alignment::Up ? 1.0 : 0.2;
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * faces);
+      Eigen::VectorXcd rhs(faces);
       for (int i = 0; i < faces; ++i) {
         const std::uint32_t f = faces_[std::size_t(i)];
         const double c = lambda * (*confidence_)[f] + 1e-9;
-        t.emplace_back(2 * i, 2 * i, c);
-        t.emplace_back(2 * i + 1, 2 * i + 1, c);
-        rhs[2 * i] = c * (*targets_)[f].real();
-        rhs[2 * i + 1] = c * (*targets_)[f].imag();
+        t.emplace_back(i, i, c);
+        rhs[i] = c * (*targets_)[f];
       }
-      SparseMatrix h(2 * faces, 2 * faces);
       h.setFromTriplets(t.begin(), t.end());
-      Eigen::SimplicialLDLT<SparseMatrix> solver(h);
+      ComplexCholesky solver(h);
       if (solver.info() != Eigen::Success) throw Error(ErrorId::MeshInvalid, what_, "the orientation field's system is singular");
-      x = solver.solve(rhs);
+      u = solver.solve(rhs);
     } else {
       // The smoothest field: the eigenvector of H with the smallest eigenvalue, by inverse power
       // iteration from the world x axis projected on each face (deterministic, and already
@@ -339,19 +344,22 @@ class ComponentSolver {
         glm::dvec3 axis(1, 0, 0);
         if (std::abs(glm::dot(axis, fr.n)) > 0.9) axis = glm::dvec3(0, 0, 1);
         const double psi = std::atan2(glm::dot(axis, fr.e2), glm::dot(axis, fr.e1));
-        x[2 * i] = std::cos(n_ * psi);
-        x[2 * i + 1] = std::sin(n_ * psi);
+        u[i] = std::polar(1.0, n_ * psi);
       }
-      for (int i = 0; i < 2 * faces; ++i) t.emplace_back(i, i, 1e-6);
-      SparseMatrix h(2 * faces, 2 * faces);
+      for (int i = 0; i < faces; ++i) t.emplace_back(i, i, 1e-6);
       h.setFromTriplets(t.begin(), t.end());
-      Eigen::SimplicialLDLT<SparseMatrix> solver(h);
+      ComplexCholesky solver(h);
       if (solver.info() != Eigen::Success) throw Error(ErrorId::MeshInvalid, what_, "the orientation field's system is singular");
       for (int it = 0; it < 12; ++it) {
-        x = solver.solve(x);
-        x /= std::max(x.norm(), 1e-300);
-        x *= std::sqrt(double(faces));
+        u = solver.solve(u);
+        u /= std::max(u.norm(), 1e-300);
+        u *= std::sqrt(double(faces));
       }
+    }
+    Eigen::VectorXd x(2 * faces);
+    for (int i = 0; i < faces; ++i) {
+      x[2 * i] = u[i].real();
+      x[2 * i + 1] = u[i].imag();
     }
     build_vertex_edges();
     split_merged_singularities(x);
@@ -877,26 +885,21 @@ class ComponentSolver {
     d.setFromTriplets(dt.begin(), dt.end());
     const SparseMatrix gm = d * p;
 
-    // Normal equations of the columns [first, first + count), factored once per column set.
-    struct Factored {
-      SparseMatrix sub, sub_t;
-      Eigen::SimplicialLDLT<SparseMatrix> solver;
-    };
-    // `row_scale`: per-row factors (the stiffening below); empty: all 1.
-    auto factor = [&](int first_col, int count, const Eigen::VectorXd& row_scale) {
-      auto f = std::make_unique<Factored>();
-      f->sub = gm.middleCols(first_col, count);
-      if (row_scale.size() > 0) f->sub = row_scale.asDiagonal() * f->sub;
-      f->sub_t = f->sub.transpose();
-      SparseMatrix normal = f->sub_t * f->sub;
-      // A whisper of regularisation for columns the energy does not see (an m no face uses).
-      for (int j = 0; j < count; ++j) normal.coeffRef(j, j) += 1e-10;
-      f->solver.compute(normal);
-      if (f->solver.info() != Eigen::Success)
+    // The normal equations, with one symbolic analysis for every solve below: fixing a translation
+    // adds a stiff spring to its diagonal (the pattern stays), so each rounding batch is one
+    // numeric factorization (CHOLMOD reuses the ordering and the supernodes).
+    SparseMatrix normal = SparseMatrix(gm.transpose()) * gm;
+    // A whisper of regularisation for columns the energy does not see (an m no face uses).
+    for (int j = 0; j < cols; ++j) normal.coeffRef(j, j) += 1e-10;
+    const SparseMatrix gm_t = gm.transpose();
+    Cholesky solver;
+    solver.analyzePattern(normal);
+    auto factorize = [&](const SparseMatrix& m) {
+      solver.factorize(m);
+      if (solver.info() != Eigen::Success)
         throw Error(ErrorId::MeshInvalid, what_, "the tile coordinates' system could not be factored");
-      return f;
     };
-    const Eigen::VectorXd unscaled;
+    factorize(normal);
     // Local step of a local/global iteration (Liu et al., "A Local/Global Approach to Mesh
     // Parameterization", SGP 2008): each face's target Jacobian becomes the rotation closest to its
     // current one (blended half-way with the field's where the field was aligned to something)
@@ -926,15 +929,11 @@ class ComponentSolver {
       return next;
     };
     constexpr int kIterations = 8;
-    Eigen::VectorXd z = Eigen::VectorXd::Zero(cols);
+    Eigen::VectorXd z = solver.solve(gm_t * target);
     Eigen::VectorXd goal = target;
-    {
-      const auto full = factor(0, cols, unscaled);
-      z = full->solver.solve(full->sub_t * goal);
-      for (int it = 0; it < kIterations; ++it) {
-        goal = local_step(z);
-        z = full->solver.solve(full->sub_t * goal);
-      }
+    for (int it = 0; it < kIterations; ++it) {
+      goal = local_step(z);
+      z = solver.solve(gm_t * goal);
     }
     // Whole tiles for every translation, rounded progressively as in Bommes et al. 2009 (section
     // 4.2, greedy rounding, here in four batches): the m's nearest to whole numbers first, then
@@ -943,6 +942,11 @@ class ComponentSolver {
     const int m_cols = cols - root_cols;
     std::vector<int> open_m(static_cast<std::size_t>(m_cols));
     std::iota(open_m.begin(), open_m.end(), root_cols);
+    std::vector<int> fixed_m;
+    // The spring: stiff enough that a fixed m moves by 1e-9 of a tile, soft enough for doubles.
+    double diagonal = 0;
+    for (int j = 0; j < cols; ++j) diagonal = std::max(diagonal, normal.coeff(j, j));
+    const double spring = 1e9 * std::max(diagonal, 1e-30);
     constexpr int kBatches = 4;
     for (int batch = 0; batch < kBatches && !open_m.empty(); ++batch) {
       std::sort(open_m.begin(), open_m.end(), [&](int x, int y) {
@@ -950,37 +954,20 @@ class ComponentSolver {
         return fx != fy ? fx < fy : x < y;
       });
       const std::size_t take = batch + 1 == kBatches ? open_m.size() : (open_m.size() + std::size_t(kBatches - batch) - 1) / std::size_t(kBatches - batch);
-      for (std::size_t i = 0; i < take; ++i) z[open_m[i]] = std::round(z[open_m[i]]);
-      open_m.erase(open_m.begin(), open_m.begin() + std::ptrdiff_t(take));
-      std::sort(open_m.begin(), open_m.end());
-      // Free columns: the roots and the m's still open; the rest moves to the right-hand side.
-      std::vector<int> free_cols(static_cast<std::size_t>(root_cols));
-      std::iota(free_cols.begin(), free_cols.end(), 0);
-      free_cols.insert(free_cols.end(), open_m.begin(), open_m.end());
-      if (free_cols.empty()) break;
-      std::vector<Triplet> sel;
-      std::vector<char> is_free(static_cast<std::size_t>(cols), 0);
-      for (std::size_t i = 0; i < free_cols.size(); ++i) {
-        sel.emplace_back(free_cols[i], int(i), 1.0);
-        is_free[std::size_t(free_cols[i])] = 1;
+      for (std::size_t i = 0; i < take; ++i) {
+        z[open_m[i]] = std::round(z[open_m[i]]);
+        fixed_m.push_back(open_m[i]);
       }
-      SparseMatrix pick(cols, Eigen::Index(free_cols.size()));
-      pick.setFromTriplets(sel.begin(), sel.end());
-      Eigen::VectorXd z_fixed = z;
-      for (int j = 0; j < cols; ++j)
-        if (is_free[std::size_t(j)]) z_fixed[j] = 0;
-      const Eigen::VectorXd fixed = gm * z_fixed;
-      Factored f;
-      f.sub = gm * pick;
-      f.sub_t = f.sub.transpose();
-      SparseMatrix normal = f.sub_t * f.sub;
-      for (Eigen::Index j = 0; j < normal.cols(); ++j) normal.coeffRef(j, j) += 1e-10;
-      f.solver.compute(normal);
-      if (f.solver.info() != Eigen::Success)
-        throw Error(ErrorId::MeshInvalid, what_, "the tile coordinates' system could not be factored");
+      open_m.erase(open_m.begin(), open_m.begin() + std::ptrdiff_t(take));
+      SparseMatrix stiff = normal;
+      for (int j : fixed_m) stiff.coeffRef(j, j) += spring;
+      factorize(stiff);
       for (int it = 0; it < 3; ++it) {
-        const Eigen::VectorXd x = f.solver.solve(f.sub_t * (goal - fixed));
-        for (std::size_t i = 0; i < free_cols.size(); ++i) z[free_cols[i]] = x[Eigen::Index(i)];
+        Eigen::VectorXd rhs = gm_t * goal;
+        for (int j : fixed_m) rhs[j] += spring * z[j];
+        const Eigen::VectorXd whole = z;
+        z = solver.solve(rhs);
+        for (int j : fixed_m) z[j] = whole[j];  // exactly whole
         if (it < 2) goal = local_step(z);
       }
     }

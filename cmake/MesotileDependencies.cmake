@@ -24,27 +24,25 @@ if(_oiio_inc)
   set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
 endif()
 
+# A shared library found by hand, as an imported target (for packages without a usable CMake config).
+function(mesotile_import_library target library include_dir)
+  if(NOT TARGET ${target})
+    add_library(${target} SHARED IMPORTED GLOBAL)
+    set_target_properties(${target} PROPERTIES IMPORTED_LOCATION "${library}" INTERFACE_INCLUDE_DIRECTORIES "${include_dir}")
+  endif()
+endfunction()
+
 # OpenSubdiv: Debian's OpenSubdivConfig names a libosdCPU.a that is not shipped, so
 # find_package(OpenSubdiv) fails. Find the header and shared libraries ourselves.
 find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/version.h REQUIRED)
 find_library(OPENSUBDIV_CPU_LIBRARY NAMES osdCPU REQUIRED)
-if(NOT TARGET OpenSubdiv::osdCPU)
-  add_library(OpenSubdiv::osdCPU SHARED IMPORTED)
-  set_target_properties(OpenSubdiv::osdCPU PROPERTIES
-    IMPORTED_LOCATION "${OPENSUBDIV_CPU_LIBRARY}"
-    INTERFACE_INCLUDE_DIRECTORIES "${OPENSUBDIV_INCLUDE_DIR}")
-endif()
+mesotile_import_library(OpenSubdiv::osdCPU "${OPENSUBDIV_CPU_LIBRARY}" "${OPENSUBDIV_INCLUDE_DIR}")
 
 # CHOLMOD (SuiteSparse, Debian libsuitesparse-dev): the supernodal Cholesky the tiling's sparse
 # solves use through Eigen's CholmodSupport. Debian 12 ships no CMake config for SuiteSparse 5.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY NAMES cholmod REQUIRED)
-if(NOT TARGET SuiteSparse::CHOLMOD)
-  add_library(SuiteSparse::CHOLMOD SHARED IMPORTED)
-  set_target_properties(SuiteSparse::CHOLMOD PROPERTIES
-    IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
-    INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}")
-endif()
+mesotile_import_library(SuiteSparse::CHOLMOD "${CHOLMOD_LIBRARY}" "${CHOLMOD_INCLUDE_DIR}")
 
 if(MESOTILE_BUILD_TESTS)
   find_package(GTest REQUIRED)

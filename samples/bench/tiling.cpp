@@ -1,7 +1,7 @@
 // mesotile-bench tiling: the cost of engine-made tile coordinates (tiling::parametrize, DESIGN 6)
 // and how it grows with the mesh, issue 12's target being at most 2 s for 100k triangles on the
-// project's 2-core machine. parametrize is single-threaded, so the second core only keeps the
-// machine's other work off the measurement.
+// project's 2-core machine. parametrize's sparse factorizations (CHOLMOD on OpenBLAS) use both
+// cores for their dense blocks; the rest of it is single-threaded.
 #include "tiling.h"
 
 #include <mesotile/core/log.h>
@@ -96,7 +96,7 @@ std::string run_tiling(bool quick) {
   tiling::TilingOptions options;
   options.tile_size = 0.1;  // metres, on objects about 1 to 2 m across (mesotile-inspect's default)
 
-  std::printf("\ntiling::parametrize (tile %.2f m, symmetry %d, align %s; single-threaded; %d run%s each)\n", options.tile_size,
+  std::printf("\ntiling::parametrize (tile %.2f m, symmetry %d, align %s; CHOLMOD on OpenBLAS threads; %d run%s each)\n", options.tile_size,
               options.symmetry, tiling::alignment_name(options.align), repetitions, repetitions == 1 ? "" : "s");
   std::printf("%-12s %9s %8s %8s %8s %6s %6s %6s %6s %6s %6s %8s %8s %5s\n", "mesh", "triangles", "median s", "min s", "max s", "growth",
               "cones", "cut", "defect", "flip", "degen", "in 20%", "aniso95", "warn");

@@ -34,12 +34,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  const auto dir = fs::path(MESOTILE_TEST_BINARY_DIR) / "scratch" / "gltf_validator" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return test::scratch_dir("gltf_validator", name); }
 
 std::vector<fs::path> glb_files(const fs::path& dir) {
   std::vector<fs::path> out;

@@ -19,12 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  const auto dir = fs::path(MESOTILE_TEST_BINARY_DIR) / "scratch" / "inspect_tiling" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return test::scratch_dir("inspect_tiling", name); }
 
 // A closed genus-0 mesh with no UVs and no tangents (as Box.glb): only --tiling auto can tile it.
 fs::path sphere_without_uvs(const fs::path& dir) {

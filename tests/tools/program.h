@@ -16,6 +16,14 @@
 
 namespace mesotile::test {
 
+// An empty scratch folder for one test: <build>/tests/scratch/<group>/<name>.
+inline std::filesystem::path scratch_dir(const std::string& group, const std::string& name) {
+  const auto dir = std::filesystem::path(MESOTILE_TEST_BINARY_DIR) / "scratch" / group / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 // A word for /bin/sh: single-quoted, with any single quote closed, escaped and reopened.
 inline std::string sh_quote(const std::string& s) {
   std::string out = "'";

@@ -36,7 +36,9 @@ class Writer {
   template <typename T> void put(const T& v) { raw(&v, sizeof v); }
   // A std::string buffer: GCC 12 misreads small vector<uint8_t> inserts of fixed-size values as
   // overflows (-Wstringop-overflow, -Warray-bounds), which -Werror would turn into a failed build.
-  void raw(const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); }
+  void raw(const void* p, std::size_t n) {
+    if (n > 0) bytes.append(static_cast<const char*>(p), n);  // an empty array's data() may be null
+  }
   std::string bytes;
 };
 
@@ -45,6 +47,7 @@ class Reader {
   explicit Reader(const std::vector<std::uint8_t>& b) : bytes_(b) {}
   template <typename T> bool get(T& v) { return raw(&v, sizeof v); }
   bool raw(void* p, std::size_t n) {
+    if (n == 0) return true;  // an empty array's data() may be null: no memcpy from or to it
     if (n > bytes_.size() - pos_) return false;
     std::memcpy(p, bytes_.data() + pos_, n);
     pos_ += n;

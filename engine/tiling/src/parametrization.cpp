@@ -469,7 +469,8 @@ class ComponentSolver {
   // small constant near such a vertex, u - eps, splits the zero into N * index simple zeros at
   // |u| = eps (Ray et al. 2008 describe singularities as the zeros of u; this is the unfolding of
   // z^k into z^k - eps). eps is |u| two rings out, tapered to 0 over six rings, so only the
-  // neighbourhood changes. The unit-norm sweeps afterwards settle the split cones.
+  // neighbourhood changes. (Unit-norm Gauss-Seidel sweeps after the split, tried, merged the
+  // cones again on a capsule: the discrete energy of a fan of thin triangles hides a merged one.)
   void split_merged_singularities(Eigen::VectorXd& x) {
     std::vector<double> theta(faces_.size());
     for (std::size_t i = 0; i < faces_.size(); ++i) theta[i] = std::atan2(x[Eigen::Index(2 * i + 1)], x[Eigen::Index(2 * i)]) / n_;

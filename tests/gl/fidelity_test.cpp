@@ -30,7 +30,7 @@ constexpr Measured kMeasured[] = {
     {"bricks-uv_sphere-front", 0.9906, 10.47},  {"bricks-uv_sphere-grazing", 0.9878, 9.14},
     {"weave-torus-front", 0.9922, 11.49},       {"weave-torus-grazing", 0.9910, 9.39},
     {"rivets-rounded_box-front", 0.9878, 5.94}, {"rivets-rounded_box-grazing", 0.9807, 5.14},
-    {"pebbles-genus2-front", 0.9934, 13.23},    {"pebbles-genus2-grazing", 0.9880, 11.37},
+    {"pebbles-genus2-front", 0.9929, 15.43},    {"pebbles-genus2-grazing", 0.9907, 12.45},
     {"bricks-torus_knot-front", 0.9818, 11.35}, {"bricks-torus_knot-grazing", 0.9859, 9.97},
     {"rivets-capsule-front", 0.9718, 6.97},     {"rivets-capsule-grazing", 0.9743, 6.61},
     // Engine-made tile coordinates on third-party models (shared_fidelity_cases).

@@ -5,7 +5,7 @@ mesotile_add_test(mesotile-unit-material LABEL unit
 # symmetries the shipped materials' tiling.symmetry relies on. Runs the program, so it depends on it.
 mesotile_add_test(mesotile-unit-textures LABEL unit
   SOURCES texture_symmetry_test.cpp
-  DEPS mesotile::image)
+  DEPS mesotile::image mesotile::material)
 target_compile_definitions(mesotile-unit-textures PRIVATE
   MESOTILE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MESOTILE_TEXGEN="$<TARGET_FILE:mesotile-texgen>")

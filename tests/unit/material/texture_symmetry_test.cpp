@@ -5,6 +5,7 @@
 // a whole-tile m: a rotation about a point of the half-tile grid (docs/MATERIALS.md).
 #include <mesotile/core/file.h>
 #include <mesotile/image/image.h>
+#include <mesotile/material/material.h>
 
 #include <gtest/gtest.h>
 
@@ -14,6 +15,9 @@
 #include <cstdlib>
 #include <functional>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 using namespace mesotile;
 
@@ -33,14 +37,28 @@ using PixelMap = std::function<std::pair<int, int>(int i, int j, int n)>;
 struct Transform {
   const char* name;
   PixelMap map;
-  bool normals_turn;  // a rotation (the normal's tangent part turns with it), else a mirror
+  int quarter_turns;  // a rotation by that many quarter turns (the normal's tangent part turns
+                      // with it); -1: a mirror
 };
-const Transform kTurn180{"turn 180", [](int i, int j, int n) { return std::pair{n - 1 - i, n - 1 - j}; }, true};
+const Transform kTurn180{"turn 180", [](int i, int j, int n) { return std::pair{n - 1 - i, n - 1 - j}; }, 2};
 // (x, y) -> (-y, x): pixel (i, j) -> (N - 1 - j, i).
-const Transform kTurn90{"turn 90", [](int i, int j, int n) { return std::pair{n - 1 - j, i}; }, true};
-const Transform kMirrorX{"mirror x", [](int i, int j, int n) { return std::pair{n - 1 - i, j}; }, false};
-const Transform kMirrorY{"mirror y", [](int i, int j, int n) { return std::pair{i, n - 1 - j}; }, false};
-const Transform kMirrorDiagonal{"mirror x=y", [](int i, int j, int) { return std::pair{j, i}; }, false};
+const Transform kTurn90{"turn 90", [](int i, int j, int n) { return std::pair{n - 1 - j, i}; }, 1};
+const Transform kMirrorX{"mirror x", [](int i, int j, int n) { return std::pair{n - 1 - i, j}; }, -1};
+const Transform kMirrorY{"mirror y", [](int i, int j, int n) { return std::pair{i, n - 1 - j}; }, -1};
+const Transform kMirrorDiagonal{"mirror x=y", [](int i, int j, int) { return std::pair{j, i}; }, -1};
+
+// The turns a material's tiling.symmetry N promises (DESIGN 6: a seam turns the lattice by a
+// multiple of 360/N degrees): the map must look the same under each.
+std::vector<Transform> turns_of(int symmetry) {
+  if (symmetry == 4) return {kTurn90, kTurn180};
+  if (symmetry == 2) return {kTurn180};
+  return {};
+}
+
+// tiling.symmetry of materials/<map>.toml, read the way the engine reads it.
+int declared_symmetry(const char* map) {
+  return material::load_material(fs::path(MESOTILE_SOURCE_DIR) / "materials" / (std::string(map) + ".toml")).tiling.options.symmetry;
+}
 
 // max over pixels and channels of |image(T p) - image(p)|.
 double symmetry_error(const Image& image, const Transform& t) {
@@ -49,6 +67,23 @@ double symmetry_error(const Image& image, const Transform& t) {
     for (int i = 0; i < image.width; ++i) {
       const auto [ti, tj] = t.map(i, j, image.width);
       for (int c = 0; c < image.channels; ++c) worst = std::max(worst, double(std::abs(image.at(ti, tj, c) - image.at(i, j, c))));
+    }
+  return worst;
+}
+
+// The same for a normal map, which must turn with the tile: n(T p) = R n(p) in its tangent part.
+// Encoded e = n / 2 + 1/2 with image +Y up, i.e. toward decreasing rows (glTF; DESIGN 2), so the
+// tangent part in tile axes (x right, y = rows down) is (2 e_x - 1, 1 - 2 e_y).
+double normal_symmetry_error(const Image& normal, const Transform& t) {
+  EXPECT_GE(t.quarter_turns, 0) << "a mirror does not keep the normal map's handedness";
+  double worst = 0;
+  for (int j = 0; j < normal.height; ++j)
+    for (int i = 0; i < normal.width; ++i) {
+      const auto [ti, tj] = t.map(i, j, normal.width);
+      double a = 2 * normal.at(i, j, 0) - 1, b = 1 - 2 * normal.at(i, j, 1);
+      for (int q = 0; q < t.quarter_turns; ++q) std::tie(a, b) = std::pair{-b, a};  // (x, y) -> (-y, x)
+      const double expected[3] = {0.5 + 0.5 * a, 0.5 - 0.5 * b, normal.at(i, j, 2)};
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(normal.at(ti, tj, c) - expected[c]));
     }
   return worst;
 }
@@ -94,60 +129,49 @@ TEST(ProceduralTextures, CommittedFilesAreWhatTexgenWrites) {
     }
 }
 
-// Bricks (tiling.symmetry = 2): the tile maps onto itself turned by 180 degrees about a half-tile
-// point, so across a 180-degree seam both the courses and the head joints continue. The albedo
-// too (the same draws), and the normal map turns with it: n(T p) = (-nx, -ny, nz)(p).
-TEST(ProceduralTextures, BricksMapOntoThemselvesTurnedBy180Degrees) {
+// Every procedural map looks the same under every turn its material's tiling.symmetry promises
+// (read from materials/<map>.toml, so the check follows the material files), about a tile corner:
+// the height, the albedo (the same draws) and the normal map turned with it. So across a turning
+// seam of engine-made coordinates the pattern continues: bricks and rivets by 180 degrees, weave
+// and pebbles by 90 (mesotile-texgen says how each is made so). Committed and freshly generated
+// files both, so that neither a stale commit nor a formula change slips by.
+TEST(ProceduralTextures, EveryMapTurnsIntoItselfByItsMaterialsSymmetry) {
   const fs::path generated = run_texgen();
-  for (const fs::path& dir : {kTextures, generated}) {
-    SCOPED_TRACE(dir.string());
-    EXPECT_LE(symmetry_error(read_height(dir / "bricks_height.png"), kTurn180), kOneStep);
-    EXPECT_LE(symmetry_error(read_image(dir / "bricks_albedo.png"), kTurn180), kOneStep);
-    const Image normal = read_image(dir / "bricks_normal.png");
-    double worst = 0;
-    for (int j = 0; j < normal.height; ++j)
-      for (int i = 0; i < normal.width; ++i) {
-        const auto [ti, tj] = kTurn180.map(i, j, normal.width);
-        // Encoded e = n / 2 + 1/2, so -n encodes as 1 - e (up to one rounding step each way).
-        for (int c = 0; c < 3; ++c) {
-          const double expected = c < 2 ? 1.0 - normal.at(i, j, c) : normal.at(i, j, c);
-          worst = std::max(worst, std::abs(normal.at(ti, tj, c) - expected));
-        }
+  for (const char* map : kMaps) {
+    const int symmetry = declared_symmetry(map);
+    for (const fs::path& dir : {kTextures, generated})
+      for (const Transform& t : turns_of(symmetry)) {
+        SCOPED_TRACE(std::string(map) + " (symmetry " + std::to_string(symmetry) + "), " + t.name + ", " + dir.string());
+        EXPECT_LE(symmetry_error(read_height(dir / (std::string(map) + "_height.png")), t), kOneStep);
+        EXPECT_LE(symmetry_error(read_image(dir / (std::string(map) + "_albedo.png")), t), kOneStep);
+        // -n encodes as 1 - e up to one rounding step each way.
+        EXPECT_LE(normal_symmetry_error(read_image(dir / (std::string(map) + "_normal.png")), t), 1.5 * kOneStep);
       }
-    EXPECT_LE(worst, 1.5 * kOneStep);
   }
-  // Not 4-fold: a quarter turn would stand the courses up.
-  EXPECT_GT(symmetry_error(read_height(kTextures / "bricks_height.png"), kTurn90), 0.25);
 }
 
-// The other maps' symmetries, exactly as they are (docs/MATERIALS.md "Tile size and symmetry" says
-// what each material declares and why): printed for every map and transform, and the facts the
-// table states checked. Weave: the threads turn into themselves by 90 (so 180) degrees; only the
-// fibre lines break it: their term, +-0.04 times the thread height (at most 0.95), changes sign
-// or direction under the turn, so at most 2 x 0.04 x 0.95 of the height. Rivets: the panel, brace
-// and rivets turn into themselves by 180 degrees about the tile centre (and mirror about x = y);
-// only the panel's noise, 0.05 of the height, breaks it. Pebbles: random, none.
+// A material declares the most its map has: a 2-fold map is far from 4-fold (bricks: a quarter
+// turn would stand the courses up; rivets: it would flip the x = y brace onto x = -y), so
+// declaring 4 would put visible jumps at quarter-turn seams.
+TEST(ProceduralTextures, TwoFoldMapsAreNotFourFold) {
+  for (const char* map : kMaps)
+    if (declared_symmetry(map) == 2) {
+      EXPECT_GT(symmetry_error(read_height(kTextures / (std::string(map) + "_height.png")), kTurn90), 0.25) << map;
+    }
+}
+
+// Every map's symmetries, as they are (docs/MATERIALS.md "Tile size and symmetry" says what each
+// material declares and why): printed for every map and transform; the mirrors are not promised
+// by any tiling (a seam never mirrors the lattice) and are shown for what they are.
 TEST(ProceduralTextures, SymmetriesOfEveryMap) {
   const Transform transforms[] = {kTurn180, kTurn90, kMirrorX, kMirrorY, kMirrorDiagonal};
-  std::printf("%-8s", "map");
+  std::printf("%-8s  %8s", "map", "declared");
   for (const Transform& t : transforms) std::printf("  %10s", t.name);
   std::printf("   (max |H(T p) - H(p)|, in 8-bit steps)\n");
   for (const char* map : kMaps) {
     const Image h = read_height(kTextures / (std::string(map) + "_height.png"));
-    std::printf("%-8s", map);
+    std::printf("%-8s  %8d", map, declared_symmetry(map));
     for (const Transform& t : transforms) std::printf("  %10.2f", symmetry_error(h, t) / kOneStep);
     std::printf("\n");
   }
-  const Image weave = read_height(kTextures / "weave_height.png");
-  for (const Transform& t : {kTurn90, kTurn180}) {
-    EXPECT_GT(symmetry_error(weave, t), kOneStep) << t.name;
-    EXPECT_LE(symmetry_error(weave, t), 2 * 0.04 * 0.95 + kOneStep) << t.name;
-  }
-  const Image rivets = read_height(kTextures / "rivets_height.png");
-  for (const Transform& t : {kTurn180, kMirrorDiagonal}) {
-    EXPECT_GT(symmetry_error(rivets, t), kOneStep) << t.name;
-    EXPECT_LE(symmetry_error(rivets, t), 0.05 + kOneStep) << t.name;
-  }
-  EXPECT_GT(symmetry_error(rivets, kTurn90), 0.25);
-  EXPECT_GT(symmetry_error(read_height(kTextures / "pebbles_height.png"), kTurn180), 0.25);
 }

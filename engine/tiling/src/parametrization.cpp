@@ -695,77 +695,90 @@ class ComponentSolver {
     std::vector<std::vector<std::int32_t>> vertex_wedges(nv);
     for (std::size_t w = 0; w < nw; ++w) vertex_wedges[wedge_vertex_[w]].push_back(std::int32_t(w));
 
-    // Per vertex: express its wedges from its root; a closed cycle gives a constraint.
-    std::vector<char> root_fixed(nv, 0);          // a cone whose rotation fixes it
-    std::vector<BlockMap> root_expression(nv);    // for fixed roots: sum over segments of C_s m_s
+    // Per vertex: express its wedges from a root; a closed cycle gives a constraint. A vertex
+    // has one root per group of wedges the cut's relations connect: one, except where two fans of
+    // an open surface meet at one vertex (a pinch), whose groups are independent.
+    std::vector<int> group(nw, -1);               // the root group of each wedge
+    std::vector<char> root_fixed;                 // per group: a cone whose rotation fixes it
+    std::vector<BlockMap> root_expression;        // for fixed roots: sum over segments of C_s m_s
     std::vector<BlockMap> constraints;            // sum_s M_s m_s = 0 (two rows each)
     for (std::size_t v = 0; v < nv; ++v) {
       auto& ws = vertex_wedges[v];
-      wedges_[std::size_t(ws[0])].set = true;
-      bool progress = true;
       std::vector<char> used(relations[v].size(), 0);
-      while (progress) {
-        progress = false;
-        for (std::size_t r = 0; r < relations[v].size(); ++r) {
-          if (used[r]) continue;
-          const Relation& rel = relations[v][r];
-          WedgeExpression& l = wedges_[std::size_t(rel.left)];
-          WedgeExpression& rt = wedges_[std::size_t(rel.right)];
-          const int q = segments_[std::size_t(rel.segment)].q;
-          if (l.set && !rt.set) {
-            rt.set = true;
-            rt.q = (l.q + q) % 4;
-            for (const auto& t : l.terms) rt.terms.push_back({t.segment, (t.q + q) % 4, t.sign});
-            rt.terms.push_back({rel.segment, 0, +1});
-          } else if (rt.set && !l.set) {
-            l.set = true;
-            l.q = ((rt.q - q) % 4 + 4) % 4;
-            for (const auto& t : rt.terms) l.terms.push_back({t.segment, ((t.q - q) % 4 + 4) % 4, t.sign});
-            l.terms.push_back({rel.segment, (4 - q) % 4, -1});
-          } else if (!l.set) {
-            continue;
-          } else {
-            // Closure: right - R(q) left - m_s = 0.
-            Mat2 root = quarter_turn(rt.q) - quarter_turn(l.q + q);
-            BlockMap m;
-            auto add = [&](int s, const Mat2& b) {
-              auto it = m.find(s);
-              if (it == m.end()) m.emplace(s, b);
-              else it->second += b;
-            };
-            for (const auto& t : rt.terms) add(t.segment, t.sign * quarter_turn(t.q));
-            for (const auto& t : l.terms) add(t.segment, -t.sign * quarter_turn(t.q + q));
-            add(rel.segment, -Mat2::Identity());
-            if (root_fixed[v]) {
-              // The root is already a function of the m's: substitute it.
-              for (const auto& [s, c] : root_expression[v]) add(s, root * c);
-              root.setZero();
-            }
-            if (root.norm() > 1e-9) {
-              const Mat2 inverse = root.inverse();
-              root_fixed[v] = 1;
-              for (const auto& [s, b] : m) root_expression[v][s] = -inverse * b;
+      for (const std::int32_t start : ws) {
+        if (wedges_[std::size_t(start)].set) continue;
+        const int g = int(root_fixed.size());
+        wedges_[std::size_t(start)].set = true;
+        group[std::size_t(start)] = g;
+        root_fixed.push_back(0);
+        root_expression.emplace_back();
+        bool progress = true;
+        while (progress) {
+          progress = false;
+          for (std::size_t r = 0; r < relations[v].size(); ++r) {
+            if (used[r]) continue;
+            const Relation& rel = relations[v][r];
+            WedgeExpression& l = wedges_[std::size_t(rel.left)];
+            WedgeExpression& rt = wedges_[std::size_t(rel.right)];
+            const int q = segments_[std::size_t(rel.segment)].q;
+            if (l.set && !rt.set) {
+              rt.set = true;
+              group[std::size_t(rel.right)] = group[std::size_t(rel.left)];
+              rt.q = (l.q + q) % 4;
+              for (const auto& t : l.terms) rt.terms.push_back({t.segment, (t.q + q) % 4, t.sign});
+              rt.terms.push_back({rel.segment, 0, +1});
+            } else if (rt.set && !l.set) {
+              l.set = true;
+              group[std::size_t(rel.left)] = group[std::size_t(rel.right)];
+              l.q = ((rt.q - q) % 4 + 4) % 4;
+              for (const auto& t : rt.terms) l.terms.push_back({t.segment, ((t.q - q) % 4 + 4) % 4, t.sign});
+              l.terms.push_back({rel.segment, (4 - q) % 4, -1});
+            } else if (!l.set) {
+              continue;
             } else {
-              BlockMap nonzero;
-              for (const auto& [s, b] : m)
-                if (b.norm() > 1e-9) nonzero.emplace(s, b);
-              if (!nonzero.empty()) constraints.push_back(std::move(nonzero));
+              // Closure: right - R(q) left - m_s = 0.
+              Mat2 root = quarter_turn(rt.q) - quarter_turn(l.q + q);
+              BlockMap m;
+              auto add = [&](int s, const Mat2& b) {
+                auto it = m.find(s);
+                if (it == m.end()) m.emplace(s, b);
+                else it->second += b;
+              };
+              for (const auto& t : rt.terms) add(t.segment, t.sign * quarter_turn(t.q));
+              for (const auto& t : l.terms) add(t.segment, -t.sign * quarter_turn(t.q + q));
+              add(rel.segment, -Mat2::Identity());
+              const std::size_t rg = std::size_t(group[std::size_t(rel.left)]);
+              if (root_fixed[rg]) {
+                // The root is already a function of the m's: substitute it.
+                for (const auto& [s, c] : root_expression[rg]) add(s, root * c);
+                root.setZero();
+              }
+              if (root.norm() > 1e-9) {
+                const Mat2 inverse = root.inverse();
+                root_fixed[rg] = 1;
+                for (const auto& [s, b] : m) root_expression[rg][s] = -inverse * b;
+              } else {
+                BlockMap nonzero;
+                for (const auto& [s, b] : m)
+                  if (b.norm() > 1e-9) nonzero.emplace(s, b);
+                if (!nonzero.empty()) constraints.push_back(std::move(nonzero));
+              }
             }
+            used[r] = 1;
+            progress = true;
           }
-          used[r] = 1;
-          progress = true;
         }
       }
-      for (std::int32_t w : ws) MESOTILE_ASSERT(wedges_[std::size_t(w)].set, "a wedge no relation reaches");
     }
+    const std::size_t ng = root_fixed.size();
 
     // The translation gauge: one vertex sits at t = 0. Where every vertex is a cone (a cube), that
     // is a constraint on the m's: t_root = sum C_s m_s = 0 (doubled, so that the halves of
     // (I - R)^-1 become whole numbers and the pivots stay +-1).
-    std::size_t gauge = nv;
-    for (std::size_t v = 0; v < nv && gauge == nv; ++v)
-      if (!root_fixed[v]) gauge = v;
-    if (gauge == nv && nv > 0) {
+    std::size_t gauge = ng;
+    for (std::size_t r = 0; r < ng && gauge == ng; ++r)
+      if (!root_fixed[r]) gauge = r;
+    if (gauge == ng && ng > 0) {
       BlockMap pin;
       for (const auto& [s, b] : root_expression[0])
         if (b.norm() > 1e-9) pin.emplace(s, 2.0 * b);
@@ -806,12 +819,12 @@ class ComponentSolver {
     if (!integral)
       out_.warnings.push_back(what_ + ": a branch of the cut has a transition without a unit pivot; its edges may be defects");
 
-    // Columns of the solve: roots of free vertices (one gauge vertex fixed at 0), then free m's.
-    std::vector<int> root_col(nv, -1);
+    // Columns of the solve: free roots (one gauge root fixed at 0), then free m's.
+    std::vector<int> root_col(ng, -1);
     int cols = 0;
-    for (std::size_t v = 0; v < nv; ++v) {
-      if (root_fixed[v] || v == gauge) continue;
-      root_col[v] = cols;
+    for (std::size_t r = 0; r < ng; ++r) {
+      if (root_fixed[r] || r == gauge) continue;
+      root_col[r] = cols;
       cols += 2;
     }
     const int root_cols = cols;
@@ -844,7 +857,7 @@ class ComponentSolver {
     std::vector<Triplet> pt;
     for (std::size_t w = 0; w < nw; ++w) {
       const WedgeExpression& ex = wedges_[w];
-      const std::size_t v = wedge_vertex_[w];
+      const std::size_t v = std::size_t(group[w]);  // the wedge's root group
       const Mat2 r = quarter_turn(ex.q);
       const Form root[2] = {root_form(v, 0), root_form(v, 1)};
       for (int k = 0; k < 2; ++k) {

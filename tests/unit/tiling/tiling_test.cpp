@@ -156,6 +156,21 @@ TEST(Tiling, OpenAndSeveralComponentsAreTiledWithWarnings) {
   EXPECT_TRUE(said);
 }
 
+TEST(Tiling, HolesAndPinchedVerticesTile) {
+  // A torus with scattered triangles removed: holes, some of which share a vertex, so that two
+  // fans of the open surface meet at one vertex (each fan gets its own root in the solve).
+  auto m = geometry::make_torus(1.0f, 0.35f, 24, 12, 4, 2);
+  std::vector<std::uint32_t> kept;
+  for (std::size_t f = 0; f < m.triangle_count(); ++f)
+    if (f % 7 != 3 && f % 13 != 5) kept.insert(kept.end(), m.indices.begin() + std::ptrdiff_t(3 * f), m.indices.begin() + std::ptrdiff_t(3 * f + 3));
+  m.indices = kept;
+  for (int n : {1, 2, 4}) {
+    const auto t = parametrize(m, with(0.1, n, Alignment::Smooth), "holes");
+    EXPECT_EQ(t.stats.defect_edges, 0u) << "N = " << n;
+    for (const glm::vec2& c : t.corner_tiles) ASSERT_TRUE(std::isfinite(c.x) && std::isfinite(c.y));
+  }
+}
+
 TEST(Tiling, DegenerateTrianglesAreSkippedAndCovered) {
   auto m = cube(1.0f);
   m.indices.insert(m.indices.end(), {0, 1, 1});        // two corners on one vertex

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <unistd.h>
 
 using namespace mesotile;
@@ -168,6 +169,36 @@ TEST(Tiling, HolesAndPinchedVerticesTile) {
     const auto t = parametrize(m, with(0.1, n, Alignment::Smooth), "holes");
     EXPECT_EQ(t.stats.defect_edges, 0u) << "N = " << n;
     for (const glm::vec2& c : t.corner_tiles) ASSERT_TRUE(std::isfinite(c.x) && std::isfinite(c.y));
+  }
+}
+
+TEST(Tiling, RandomHolesNoiseAndOptionsNeverTripTheSolver) {
+  // 60 meshes drawn with a fixed seed: procedural shapes of random resolution, jittered vertices,
+  // random triangles removed (holes, pinches, islands), every symmetry, alignment and smoothing.
+  // Each must tile without an assertion, an exception or a defect edge.
+  std::mt19937 rng(20261215);
+  std::uniform_real_distribution<float> jitter(-1.0f, 1.0f);
+  for (int i = 0; i < 60; ++i) {
+    geometry::TriangleMesh m;
+    switch (rng() % 4) {
+      case 0: m = geometry::make_uv_sphere(1.0f, 8 + int(rng() % 24), 4 + int(rng() % 12)); break;
+      case 1: m = geometry::make_torus(1.0f, 0.3f, 8 + int(rng() % 24), 4 + int(rng() % 12), 2, 1); break;
+      case 2: m = geometry::make_capsule(0.3f, 0.5f, 8 + int(rng() % 16), 2 + int(rng() % 6), 2 + int(rng() % 4), 2); break;
+      default: m = geometry::make_cylinder(0.5f, 1.0f, 6 + int(rng() % 20), 1 + int(rng() % 8), 2); break;
+    }
+    const float amount = float(rng() % 3) * 0.02f;
+    for (auto& p : m.positions) p += amount * glm::vec3(jitter(rng), jitter(rng), jitter(rng));
+    if (rng() % 5 != 0) {
+      std::vector<std::uint32_t> kept;
+      for (std::size_t f = 0; f < m.triangle_count(); ++f)
+        if (rng() % 40 != 0) kept.insert(kept.end(), m.indices.begin() + std::ptrdiff_t(3 * f), m.indices.begin() + std::ptrdiff_t(3 * f + 3));
+      m.indices = kept;
+    }
+    const int symmetries[3] = {1, 2, 4};
+    TilingOptions o = with(0.05 + double(rng() % 10) * 0.05, symmetries[rng() % 3], Alignment(rng() % 3));
+    o.cone_smoothing = double(rng() % 3) * 0.5;
+    const auto t = parametrize(m, o, "random mesh " + std::to_string(i));
+    EXPECT_EQ(t.stats.defect_edges, 0u) << "mesh " << i;
   }
 }
 

@@ -458,12 +458,16 @@ TEST(Game, MaterialReloadWithANewTileSizeRetilesItsObjects) {
 
   // Later than the load's stamp, and a different size: FileStamps sees it whatever the clock.
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // Polls until a reload past `seen` events has finished (two minutes at most).
+  auto await_reload = [&](int seen) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while ((world.reload_events() == seen || world.busy()) && std::chrono::steady_clock::now() < until) {
+      world.poll();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  };
   write_atomic(material, std::regex_replace(text, std::regex(R"(tile_size = 0\.30)"), "tile_size = 0.45  # bigger"));
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while ((world.reload_events() == 0 || world.busy()) && std::chrono::steady_clock::now() < until) {
-    world.poll();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  await_reload(0);
   ASSERT_EQ(world.reload_events(), 1) << log.text();
   ASSERT_FALSE(world.busy()) << log.text();
   EXPECT_EQ(world.tiling_events(), 1) << log.text();
@@ -478,11 +482,7 @@ TEST(Game, MaterialReloadWithANewTileSizeRetilesItsObjects) {
   ASSERT_TRUE(settle(world, 90));
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   write_atomic(material, std::regex_replace(text, std::regex(R"(tile_size = 0\.30)"), "tile_size = 0.45  # bigger, again"));
-  const auto until2 = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while ((world.reload_events() == 1 || world.busy()) && std::chrono::steady_clock::now() < until2) {
-    world.poll();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  await_reload(1);
   EXPECT_EQ(world.reload_events(), 2);
   EXPECT_EQ(world.tiling_events(), 2) << "only the panel's rebuild";
   EXPECT_DOUBLE_EQ(world.tiling_of(object)->options.tile_size, 0.2);

@@ -16,8 +16,10 @@
 namespace mesotile::tiling {
 namespace {
 
-// Bump when the algorithm or the layout changes: every cached tiling is rebuilt.
-constexpr std::uint32_t kTilingVersion = 1;
+// Bump when the algorithm or the layout changes: every cached tiling is rebuilt. 2: the
+// algorithm of 2026-12-15's end (gauge pin, batch rounding, CHOLMOD, per-group roots); version-1
+// files written by earlier builds of that day hold other coordinates.
+constexpr std::uint32_t kTilingVersion = 2;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);
 

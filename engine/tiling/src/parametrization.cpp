@@ -27,7 +27,6 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <Eigen/CholmodSupport>
-#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <chrono>
@@ -794,7 +793,6 @@ class ComponentSolver {
       for (const auto& [s, b] : constraints[i]) c.block(2 * Eigen::Index(i), 2 * s, 2, 2) = b;
     std::vector<int> pivot_of_column(std::size_t(nm_raw), -1);
     int rank = 0;
-    bool integral = true;
     for (int row = 0; row < c.rows() && rank < c.rows(); ++row) {
       int best = -1;
       double best_score = 0;
@@ -809,15 +807,12 @@ class ComponentSolver {
         }
       }
       if (best < 0) continue;  // a redundant row
-      if (best_score < 1e9) integral = false;
       c.row(row) /= c(row, best);
       for (int other = 0; other < c.rows(); ++other)
         if (other != row && std::abs(c(other, best)) > 1e-12) c.row(other) -= c(other, best) * c.row(row);
       pivot_of_column[std::size_t(best)] = row;
       ++rank;
     }
-    if (!integral)
-      out_.warnings.push_back(what_ + ": a branch of the cut has a transition without a unit pivot; its edges may be defects");
 
     // Columns of the solve: free roots (one gauge root fixed at 0), then free m's.
     std::vector<int> root_col(ng, -1);
@@ -1152,6 +1147,13 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   std::sort(result.cones.begin(), result.cones.end(), [](const Cone& a, const Cone& b) { return a.vertex < b.vertex; });
   for (const auto& w : result.warnings) log::warn(w);
   result.stats = detail::measure_graph(g, frames, result.corner_tiles, options, &result.defect_edges);
+  // A branch point whose constraint had no +-1 pivot can leave a translation off the lattice:
+  // measured, not guessed, and said only when it happened.
+  if (result.stats.defect_edges > 0) {
+    result.warnings.push_back(what + ": " + std::to_string(result.stats.defect_edges) +
+                              " edges where the two sides do not agree up to a lattice symmetry; the pattern jumps there");
+    log::warn(result.warnings.back());
+  }
   result.stats.euler_characteristic = int(g.topology.euler_characteristic);
   for (const Cone& c : result.cones) result.stats.cone_index_sum_quarters += c.index_quarters;
   result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

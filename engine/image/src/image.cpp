@@ -19,7 +19,49 @@ constexpr int kMaxImageChannels = 64;
 // OpenEXR 3.1 (Debian 12) allocates and fills each header attribute at the size the file claims
 // before it compares that size with the file: a 600-byte file claiming a 2 GB string attribute
 // costs gigabytes and seconds (found by fuzzing, tests/fuzz/regressions/height_map/timeout-*).
-// So an EXR header is walked here first: every attribute must fit in the file.
+// A part's data window and chunk offset table are held to the file the same way: the window must
+// fit the pixel limit of read_image, and the offset table (which the file stores, 8 bytes per
+// scanline block or tile) must fit in the file, so a 300-byte file cannot claim a 2^28-line
+// window and have OpenEXR walk or reconstruct 2^28 chunk offsets. OpenEXR file layout:
+// https://openexr.com/en/latest/OpenEXRFileLayout.html
+struct ExrPart {
+  std::int64_t width = 0, height = 0;  // of the data window; 0 = no dataWindow attribute yet
+  std::uint32_t tile_x = 0, tile_y = 0;  // 0 = scanline part
+  int lines_per_chunk = 1;               // scanline blocks: by compression
+  std::int64_t chunk_count = -1;         // multipart files declare it
+};
+
+std::uint32_t little_endian_u32(const unsigned char* b) {
+  return std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+}
+
+[[noreturn]] void exr_refused(const fs::path& path, const std::string& what) {
+  throw Error(ErrorId::ImageRead, path.string(), what, "a complete OpenEXR file within the read limit");
+}
+
+void check_exr_part(const fs::path& path, const ExrPart& part, std::uint64_t file_size) {
+  if (part.width <= 0 || part.height <= 0) return;  // OpenEXR reports a missing or empty window
+  if (std::uint64_t(part.width) * std::uint64_t(part.height) * sizeof(float) > kMaxImageBytes) {
+    std::ostringstream msg;
+    msg << "EXR data window of " << part.width << " x " << part.height << " pixels would need "
+        << ((std::uint64_t(part.width) * std::uint64_t(part.height) * sizeof(float)) >> 20) << " MiB per channel as float, over the "
+        << (kMaxImageBytes >> 20) << " MiB read limit";
+    exr_refused(path, msg.str());
+  }
+  std::uint64_t chunks = 0;
+  if (part.chunk_count >= 0) chunks = std::uint64_t(part.chunk_count);
+  else if (part.tile_x > 0 && part.tile_y > 0)  // level 0 alone; mip levels only add to it
+    chunks = ((std::uint64_t(part.width) + part.tile_x - 1) / part.tile_x) * ((std::uint64_t(part.height) + part.tile_y - 1) / part.tile_y);
+  else
+    chunks = (std::uint64_t(part.height) + part.lines_per_chunk - 1) / std::uint64_t(part.lines_per_chunk);
+  if (chunks > file_size / 8) {
+    std::ostringstream msg;
+    msg << "EXR part of " << part.width << " x " << part.height << " pixels claims " << chunks
+        << " chunks, whose offset table alone (8 bytes each) is larger than the file (" << file_size << " bytes)";
+    exr_refused(path, msg.str());
+  }
+}
+
 void check_exr_header(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   unsigned char head[8];
@@ -36,11 +78,17 @@ void check_exr_header(const fs::path& path) {
     }
     return false;
   };
+  // Scanlines per chunk by compression (NONE RLE ZIPS ZIP PIZ PXR24 B44 B44A DWAA DWAB); the
+  // smallest block a compression could use is what a claim is held to, so 1 for unknown codes.
+  constexpr int kLinesPerChunk[] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
+  ExrPart part;
   bool previous_empty = false;
   for (int attributes = 0; attributes < 100000; ++attributes) {
     std::string name, type;
     if (!read_name(name)) return;  // truncated: OpenEXR reports it
-    if (name.empty()) {
+    if (name.empty()) {            // the end of one part's header
+      check_exr_part(path, part, file_size);
+      part = ExrPart{};
       if (!multipart || previous_empty) return;
       previous_empty = true;
       continue;
@@ -48,8 +96,7 @@ void check_exr_header(const fs::path& path) {
     previous_empty = false;
     unsigned char size_bytes[4];
     if (!read_name(type) || !in.read(reinterpret_cast<char*>(size_bytes), 4)) return;
-    const std::int32_t size = std::int32_t(std::uint32_t(size_bytes[0]) | std::uint32_t(size_bytes[1]) << 8 |
-                                           std::uint32_t(size_bytes[2]) << 16 | std::uint32_t(size_bytes[3]) << 24);
+    const std::int32_t size = std::int32_t(little_endian_u32(size_bytes));
     const std::uint64_t at = std::uint64_t(in.tellg());
     if (size < 0 || std::uint64_t(size) > file_size - std::min(at, file_size)) {
       std::ostringstream msg;
@@ -57,7 +104,27 @@ void check_exr_header(const fs::path& path) {
           << " left";
       throw Error(ErrorId::ImageRead, path.string(), msg.str(), "a complete OpenEXR file");
     }
-    in.seekg(size, std::ios::cur);
+    unsigned char value[16];
+    const bool known = (name == "dataWindow" && type == "box2i" && size == 16) || (name == "tiles" && type == "tiledesc" && size == 9) ||
+                       (name == "compression" && type == "compression" && size == 1) || (name == "chunkCount" && type == "int" && size == 4);
+    if (!known) {
+      in.seekg(size, std::ios::cur);
+      continue;
+    }
+    if (!in.read(reinterpret_cast<char*>(value), size)) return;
+    if (name == "dataWindow") {
+      const auto x0 = std::int32_t(little_endian_u32(value)), y0 = std::int32_t(little_endian_u32(value + 4));
+      const auto x1 = std::int32_t(little_endian_u32(value + 8)), y1 = std::int32_t(little_endian_u32(value + 12));
+      part.width = std::int64_t(x1) - x0 + 1;
+      part.height = std::int64_t(y1) - y0 + 1;
+    } else if (name == "tiles") {
+      part.tile_x = little_endian_u32(value);
+      part.tile_y = little_endian_u32(value + 4);
+    } else if (name == "compression") {
+      part.lines_per_chunk = value[0] < std::size(kLinesPerChunk) ? kLinesPerChunk[value[0]] : 1;
+    } else {
+      part.chunk_count = std::int32_t(little_endian_u32(value));
+    }
   }
 }
 

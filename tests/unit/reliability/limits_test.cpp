@@ -6,6 +6,7 @@
 #include <mesotile/scene/gltf.h>
 #include <mesotile/vdm/atlas_file.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -96,5 +97,57 @@ TEST(Limits, ImageClaimingHugeSizeIsRefusedBeforeAllocating) {
   const fs::path path = test::write_bytes(dir / "huge.png", test::png_header(200000, 200000));
   g_largest = 0;
   EXPECT_EQ(error_of([&] { read_image(path); }), ErrorId::ImageRead);
+  EXPECT_LT(g_largest.load(), kSmall);
+}
+
+namespace {
+
+// Overwrites the value of the first header attribute NAME of type TYPE in an EXR file's bytes.
+void patch_exr_attribute(std::vector<std::uint8_t>& bytes, const std::string& name, const std::string& type,
+                         const std::vector<std::uint8_t>& value) {
+  std::string key = name;
+  key += '\0';
+  key += type;
+  key += '\0';
+  const auto at = std::search(bytes.begin(), bytes.end(), key.begin(), key.end());
+  ASSERT_NE(at, bytes.end()) << "no attribute " << name;
+  const std::size_t value_at = std::size_t(at - bytes.begin()) + key.size() + 4;
+  ASSERT_EQ(bytes[value_at - 4], value.size()) << name;
+  std::copy(value.begin(), value.end(), bytes.begin() + std::ptrdiff_t(value_at));
+}
+
+std::vector<std::uint8_t> le32(std::initializer_list<std::int32_t> values) {
+  std::vector<std::uint8_t> out;
+  for (const std::int32_t v : values)
+    for (int b = 0; b < 4; ++b) out.push_back(std::uint8_t(std::uint32_t(v) >> (8 * b)));
+  return out;
+}
+
+}  // namespace
+
+// An EXR whose header claims a 1 x 2^28 window with one scanline per chunk: within the pixel limit
+// (2^28 floats is 1 GiB), but the file would have to hold a 2 GiB chunk offset table. Refused on
+// the header, naming the chunks, before OpenEXR is asked to open it and before anything large is
+// allocated.
+TEST(Limits, ExrClaimingAnOffsetTableLargerThanTheFileIsRefusedBeforeAllocating) {
+  const fs::path dir = test::scratch("limits_exr");
+  Image small(4, 4, 1);
+  write_exr(dir / "small.exr", small);
+  std::vector<std::uint8_t> bytes = test::read_bytes(dir / "small.exr");
+  patch_exr_attribute(bytes, "dataWindow", "box2i", le32({0, 0, 0, (1 << 28) - 1}));
+  patch_exr_attribute(bytes, "compression", "compression", {0});
+  const fs::path path = test::write_bytes(dir / "tall.exr", bytes);
+  g_largest = 0;
+  std::string what;
+  EXPECT_EQ(error_of([&] { read_image(path); }, &what), ErrorId::ImageRead);
+  EXPECT_NE(what.find("chunks"), std::string::npos) << what;
+  EXPECT_LT(g_largest.load(), kSmall);
+
+  // A window over the pixel limit is refused on the header too, naming its size.
+  patch_exr_attribute(bytes, "dataWindow", "box2i", le32({0, 0, 65535, 65535}));
+  const fs::path wide = test::write_bytes(dir / "wide.exr", bytes);
+  g_largest = 0;
+  EXPECT_EQ(error_of([&] { read_image(wide); }, &what), ErrorId::ImageRead);
+  EXPECT_NE(what.find("65536 x 65536"), std::string::npos) << what;
   EXPECT_LT(g_largest.load(), kSmall);
 }

@@ -12,9 +12,6 @@
 namespace mesotile {
 
 namespace {
-// What an image file may make read_image allocate, checked on the header before any pixel is
-// read (docs/ERRORS.md, "Limits"): 1 GiB of float pixels (16384 x 16384 grey, 8192 x 8192 RGBA).
-constexpr std::uint64_t kMaxImageBytes = std::uint64_t(1) << 30;
 constexpr int kMaxImageChannels = 64;
 // OpenEXR 3.1 (Debian 12) allocates and fills each header attribute at the size the file claims
 // before it compares that size with the file: a 600-byte file claiming a 2 GB string attribute
@@ -39,13 +36,13 @@ std::uint32_t little_endian_u32(const unsigned char* b) {
   throw Error(ErrorId::ImageRead, path.string(), what, "a complete OpenEXR file within the read limit");
 }
 
-void check_exr_part(const fs::path& path, const ExrPart& part, std::uint64_t file_size) {
+void check_exr_part(const fs::path& path, const ExrPart& part, std::uint64_t file_size, std::uint64_t max_bytes) {
   if (part.width <= 0 || part.height <= 0) return;  // OpenEXR reports a missing or empty window
-  if (std::uint64_t(part.width) * std::uint64_t(part.height) * sizeof(float) > kMaxImageBytes) {
+  if (std::uint64_t(part.width) * std::uint64_t(part.height) * sizeof(float) > max_bytes) {
     std::ostringstream msg;
     msg << "EXR data window of " << part.width << " x " << part.height << " pixels would need "
         << ((std::uint64_t(part.width) * std::uint64_t(part.height) * sizeof(float)) >> 20) << " MiB per channel as float, over the "
-        << (kMaxImageBytes >> 20) << " MiB read limit";
+        << (max_bytes >> 20) << " MiB read limit";
     exr_refused(path, msg.str());
   }
   std::uint64_t chunks = 0;
@@ -62,7 +59,7 @@ void check_exr_part(const fs::path& path, const ExrPart& part, std::uint64_t fil
   }
 }
 
-void check_exr_header(const fs::path& path) {
+void check_exr_header(const fs::path& path, std::uint64_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   unsigned char head[8];
   if (!in.read(reinterpret_cast<char*>(head), 8) || head[0] != 0x76 || head[1] != 0x2f || head[2] != 0x31 || head[3] != 0x01) return;
@@ -87,7 +84,7 @@ void check_exr_header(const fs::path& path) {
     std::string name, type;
     if (!read_name(name)) return;  // truncated: OpenEXR reports it
     if (name.empty()) {            // the end of one part's header
-      check_exr_part(path, part, file_size);
+      check_exr_part(path, part, file_size, max_bytes);
       part = ExrPart{};
       if (!multipart || previous_empty) return;
       previous_empty = true;
@@ -130,10 +127,10 @@ void check_exr_header(const fs::path& path) {
 
 }  // namespace
 
-Image read_image(const fs::path& path) {
+Image read_image(const fs::path& path, std::uint64_t max_bytes) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(ErrorId::FileNotFound, path.string(), "image file does not exist");
-  check_exr_header(path);
+  check_exr_header(path, max_bytes);
   auto input = OIIO::ImageInput::open(path.string());
   if (!input) throw Error(ErrorId::ImageRead, path.string(), "cannot read image: " + OIIO::geterror(), "an image file OpenImageIO can read (PNG, JPEG, EXR, TIFF, ...)");
   const OIIO::ImageSpec& spec = input->spec();
@@ -141,12 +138,12 @@ Image read_image(const fs::path& path) {
     throw Error(ErrorId::ImageRead, path.string(), "image has no pixels", "width, height and channels > 0");
   if (spec.deep) throw Error(ErrorId::ImageRead, path.string(), "deep image (several samples per pixel)", "a flat image");
   const std::uint64_t bytes = std::uint64_t(spec.width) * std::uint64_t(spec.height) * std::uint64_t(spec.nchannels) * sizeof(float);
-  if (spec.nchannels > kMaxImageChannels || bytes > kMaxImageBytes) {
+  if (spec.nchannels > kMaxImageChannels || bytes > max_bytes) {
     std::ostringstream msg;
     msg << "image of " << spec.width << " x " << spec.height << " pixels, " << spec.nchannels << " channel(s) would need "
         << (bytes >> 20) << " MiB as float";
     std::ostringstream expected;
-    expected << "at most " << (kMaxImageBytes >> 20) << " MiB (width x height x channels x 4 bytes) and " << kMaxImageChannels
+    expected << "at most " << (max_bytes >> 20) << " MiB (width x height x channels x 4 bytes) and " << kMaxImageChannels
              << " channels";
     throw Error(ErrorId::ImageRead, path.string(), msg.str(), expected.str());
   }

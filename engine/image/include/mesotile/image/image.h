@@ -26,7 +26,13 @@ struct Image {
 // Reads any format OpenImageIO reads; values are converted to float in [0, 1] for integer formats
 // (8/16-bit), unchanged for float formats. No colour-space conversion is applied: the caller says
 // what the values mean. Throws Error (FileNotFound, ImageRead) naming the file.
-Image read_image(const fs::path& path);
+//
+// What a file may make it allocate is checked on the header before any pixel is read: at most
+// `max_bytes` of float pixels (width x height x channels x 4), 1 GiB by default (16384 x 16384
+// grey, 8192 x 8192 RGBA; docs/ERRORS.md, "Limits"). A caller with a smaller budget (a fuzzer, a
+// tool that only needs small maps) passes its own.
+inline constexpr std::uint64_t kMaxImageBytes = std::uint64_t(1) << 30;
+Image read_image(const fs::path& path, std::uint64_t max_bytes = kMaxImageBytes);
 
 // sRGB transfer function (IEC 61966-2-1), per channel.
 float linear_to_srgb(float linear);

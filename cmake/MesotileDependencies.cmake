@@ -12,6 +12,10 @@ find_package(glfw3 3.3 REQUIRED)
 find_package(TBB QUIET)
 find_package(benchmark REQUIRED)   # Google Benchmark: mesotile-bench micro
 
+# Highway (Debian libhwy-dev): SIMD with dynamic dispatch, the bake's theta_max search across texels.
+# Its CMake config is not in Debian 12's package; pkg-config is.
+pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy)
+
 # libepoxy ships no CMake config. It loads libEGL / libGL at run time, so no -lEGL / -lGL.
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 

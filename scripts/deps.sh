@@ -13,7 +13,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libegl-mesa0 libgl1-mesa-dri libegl-dev libgl-dev
   xvfb xauth
-  clang libclang-rt-14-dev nlohmann-json3-dev libstb-dev
+  clang libclang-rt-14-dev nlohmann-json3-dev libstb-dev libhwy-dev
 )
 
 missing=()

@@ -1,17 +1,29 @@
 #!/usr/bin/env bash
-# Fuzzes the loaders with libFuzzer (clang, ASan + UBSan): scripts/fuzz.sh [TARGET|all] [SECONDS]
-# TARGET: gltf scene material atlas height_map (default all, one after the other); SECONDS per
-# target (default 300). Builds them in build-sanitize/ (scripts/test.sh --sanitize --build-only).
+# Fuzzes the loaders and the tiling with libFuzzer (clang, ASan + UBSan):
+#   scripts/fuzz.sh [TARGET|all] [SECONDS]
+#   scripts/fuzz.sh --long     the run to make once per change to a loader or the tiling (not CI):
+#                              every target for 300 s, one after the other (about 30 min), then a
+#                              table of executions, coverage and findings per target
+# TARGET: gltf scene material atlas height_map tiling (default all, one after the other); SECONDS
+# per target (default 300; CI runs 10 each as a smoke test). Builds them in build-sanitize/
+# (MESOTILE_SANITIZE_BUILD_DIR; scripts/test.sh --sanitize --build-only). One fuzzer at a time:
+# on the project's 2-core machine two would halve each other's executions.
 #
 # The working corpus, build-sanitize/fuzz/corpus/TARGET/, grows across runs; it starts from the
 # committed seeds (tests/fuzz/corpus/TARGET), the past findings (tests/fuzz/regressions/TARGET)
 # and the project's assets (assets/, materials/, tests/fixtures/, a baked atlas under build*/atlas,
 # ../shared/assets when present; files over 1 MB skipped). A finding (crash, sanitizer report,
 # leak, timeout, out of memory) is copied into tests/fuzz/regressions/TARGET/, which ctest replays
-# from then on, and the script fails. Each target prints its executions and coverage.
+# from then on, and the script fails. Each target prints its executions and coverage (the
+# summary table: build-sanitize/fuzz/summary.txt). tiling takes no files: its inputs are meshes
+# encoded as tests/fuzz/fuzz_tiling.cpp describes, seeded from tests/fuzz/corpus/tiling only.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-all=(gltf scene material atlas height_map)
+all=(gltf scene material atlas height_map tiling)
+if [[ ${1:-} == --long ]]; then
+  [[ $# -eq 1 ]] || { echo "usage: scripts/fuzz.sh --long (every target, 300 s each)" >&2; exit 2; }
+  set -- all 300
+fi
 target=${1:-all}
 seconds=${2:-300}
 if [[ $target == all ]]; then targets=("${all[@]}"); else targets=("$target"); fi
@@ -40,6 +52,9 @@ seed() {  # seed TARGET DIR: copies the seeds of TARGET into DIR
 }
 
 status=0
+summary=$build/fuzz/summary.txt
+mkdir -p "$build/fuzz"
+printf '%-11s %8s %12s %9s %8s %8s %8s %s\n' target seconds executions exec/s cov ft corpus findings >"$summary"
 for t in "${targets[@]}"; do
   corpus=$build/fuzz/corpus/$t artifacts=$build/fuzz/artifacts/$t
   mkdir -p "$corpus" "$artifacts"
@@ -47,6 +62,7 @@ for t in "${targets[@]}"; do
   case $t in
     gltf|height_map) max_len=65536 ;;
     atlas) max_len=32768 ;;
+    tiling) max_len=4096 ;;  # 256 vertices and 1024 triangles of a soup fit in 3.9 kB
     *) max_len=8192 ;;
   esac
   dict=()
@@ -64,6 +80,9 @@ for t in "${targets[@]}"; do
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+' "$log" | tail -1 || true)
   findings=$(find "$artifacts" -type f | wc -l)
+  read -r _ c _ f _ n <<<"${cov:-cov: ? ft: ? corp: ?}"
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  printf '%-11s %8s %12s %9s %8s %8s %8s %s\n' "$t" "$seconds" "${runs:-?}" "${rate:-?}" "$c" "$f" "$n" "$findings" >>"$summary"
   if [[ $rc -ne 0 || $findings -gt 0 ]]; then
     mkdir -p "$root/tests/fuzz/regressions/$t"
     find "$artifacts" -type f -exec cp {} "$root/tests/fuzz/regressions/$t/" \;
@@ -74,4 +93,6 @@ for t in "${targets[@]}"; do
     echo "mesotile: fuzz $t: ${runs:-?} executions in $seconds s, ${cov:-no coverage line}, no findings"
   fi
 done
+echo "mesotile: fuzz summary ($summary):"
+cat "$summary"
 exit $status

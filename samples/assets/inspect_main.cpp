@@ -14,6 +14,7 @@
 #include <mesotile/tiling/tiling.h>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -21,39 +22,16 @@
 #include <iostream>
 #include <numeric>
 #include <optional>
-#include <sstream>
 
 namespace {
 
 using namespace mesotile;
 
-std::string quoted(const std::string& s) {
-  std::ostringstream out;
-  out << '"';
-  for (char c : s) {
-    if (c == '"' || c == '\\') out << '\\' << c;
-    // Control characters (a warning with a newline, a strange mesh name) must be escaped for the
-    // output to stay JSON.
-    else if (static_cast<unsigned char>(c) < 0x20) out << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c) << std::dec;
-    else out << c;
-  }
-  out << '"';
-  return out.str();
-}
+using json = nlohmann::ordered_json;
 
-// JSON has no NaN or infinity: a measure that could not be taken is null rather than a broken file.
-std::string number(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream out;
-  out << std::setprecision(7) << v;
-  return out.str();
-}
-
-std::string range_json(const geometry::Range& r) {
-  std::ostringstream out;
-  out << "{\"min\": " << r.min << ", \"max\": " << r.max << ", \"median\": " << r.median << '}';
-  return out.str();
-}
+// nlohmann-json escapes control characters in strings and writes NaN and infinities as null (JSON
+// has neither): a measure that could not be taken is null rather than a broken file.
+json range_json(const geometry::Range& r) { return {{"min", r.min}, {"max", r.max}, {"median", r.median}}; }
 
 // A cone index (in quarter turns) as the fraction a reader expects: +1/4, -1/2, +1, 0.
 std::string index_fraction(int quarters) {
@@ -65,9 +43,7 @@ std::string index_fraction(int quarters) {
   return s;
 }
 
-std::string vec3_json(const glm::vec3& p) {
-  return "[" + number(p.x) + ", " + number(p.y) + ", " + number(p.z) + "]";
-}
+json vec3_json(const glm::vec3& p) { return json::array({p.x, p.y, p.z}); }
 
 // The values of the tiling options, checked here so that a wrong one is an error naming the
 // option and what it accepts, before any file is read.
@@ -123,38 +99,44 @@ struct MeshTiling {
   std::string error;
 };
 
-std::string tiling_json(const MeshTiling& mt, const tiling::TilingOptions& o, bool closed) {
-  std::ostringstream out;
-  out << "{\"mode\": \"auto\", \"tile_size\": " << number(o.tile_size) << ", \"symmetry\": " << o.symmetry
-      << ", \"align\": " << quoted(tiling::alignment_name(o.align));
+json tiling_json(const MeshTiling& mt, const tiling::TilingOptions& o, bool closed) {
+  json out = {{"mode", "auto"}, {"tile_size", o.tile_size}, {"symmetry", o.symmetry}, {"align", tiling::alignment_name(o.align)}};
   if (!mt.result) {
-    out << ", \"error\": " << quoted(mt.error) << '}';
-    return out.str();
+    out["error"] = mt.error;
+    return out;
   }
   const auto& t = *mt.result;
   const auto& s = t.stats;
-  out << ", \"seconds\": " << number(s.seconds) << ", \"faces\": " << s.faces << ", \"vertices\": " << s.vertices
-      << ", \"edges\": " << s.edges << ", \"cone_count\": " << t.cones.size() << ", \"cones\": [";
-  for (std::size_t i = 0; i < t.cones.size(); ++i) {
-    const auto& c = t.cones[i];
-    out << (i ? ", " : "") << "{\"vertex\": " << c.vertex << ", \"position\": " << vec3_json(c.position)
-        << ", \"index\": " << quoted(index_fraction(c.index_quarters)) << ", \"index_quarters\": " << c.index_quarters << '}';
-  }
-  out << "], \"cone_index_sum\": " << quoted(index_fraction(s.cone_index_sum_quarters))
-      << ", \"cone_index_sum_quarters\": " << s.cone_index_sum_quarters << ", \"euler_characteristic\": " << s.euler_characteristic
-      // Poincare-Hopf in this form (indices add up to chi) is a statement about closed surfaces;
-      // on an open one the boundary's turning enters, so it is not checked (null).
-      << ", \"poincare_hopf\": " << (closed ? (s.cone_index_sum_quarters == 4 * s.euler_characteristic ? "true" : "false") : "null")
-      << ", \"cut_edges\": " << s.cut_edges << ", \"rotation_seams\": " << s.rotation_seams << ", \"defect_edges\": " << s.defect_edges
-      << ", \"defects\": [";
-  for (std::size_t i = 0; i + 1 < t.defect_edges.size(); i += 2)
-    out << (i ? ", " : "") << '[' << t.defect_edges[i] << ", " << t.defect_edges[i + 1] << ']';
-  out << "], \"max_transition_error\": " << number(s.max_transition_error) << ", \"flipped_faces\": " << s.flipped_faces
-      << ", \"degenerate_faces\": " << s.degenerate_faces << ", \"tile_width_median\": " << number(s.tile_width_median)
-      << ", \"scale_within_20\": " << number(s.scale_within_20) << ", \"anisotropy_95\": " << number(s.anisotropy_95) << ", \"warnings\": [";
-  for (std::size_t i = 0; i < t.warnings.size(); ++i) out << (i ? ", " : "") << quoted(t.warnings[i]);
-  out << "]}";
-  return out.str();
+  json cones = json::array();
+  for (const auto& c : t.cones)
+    cones.push_back({{"vertex", c.vertex}, {"position", vec3_json(c.position)}, {"index", index_fraction(c.index_quarters)},
+                     {"index_quarters", c.index_quarters}});
+  json defects = json::array();
+  for (std::size_t i = 0; i + 1 < t.defect_edges.size(); i += 2) defects.push_back({t.defect_edges[i], t.defect_edges[i + 1]});
+  out.update(json{{"seconds", s.seconds},
+                  {"faces", s.faces},
+                  {"vertices", s.vertices},
+                  {"edges", s.edges},
+                  {"cone_count", t.cones.size()},
+                  {"cones", cones},
+                  {"cone_index_sum", index_fraction(s.cone_index_sum_quarters)},
+                  {"cone_index_sum_quarters", s.cone_index_sum_quarters},
+                  {"euler_characteristic", s.euler_characteristic},
+                  // Poincare-Hopf in this form (indices add up to chi) is a statement about closed
+                  // surfaces; on an open one the boundary's turning enters, so it is not checked (null).
+                  {"poincare_hopf", closed ? json(s.cone_index_sum_quarters == 4 * s.euler_characteristic) : json(nullptr)},
+                  {"cut_edges", s.cut_edges},
+                  {"rotation_seams", s.rotation_seams},
+                  {"defect_edges", s.defect_edges},
+                  {"defects", defects},
+                  {"max_transition_error", s.max_transition_error},
+                  {"flipped_faces", s.flipped_faces},
+                  {"degenerate_faces", s.degenerate_faces},
+                  {"tile_width_median", s.tile_width_median},
+                  {"scale_within_20", s.scale_within_20},
+                  {"anisotropy_95", s.anisotropy_95},
+                  {"warnings", t.warnings}});
+  return out;
 }
 
 void print_tiling(const MeshTiling& mt, const tiling::TilingOptions& o, bool closed) {
@@ -218,9 +200,9 @@ geometry::TriangleMesh merged_tiled_mesh(const scene::Scene& s, const std::vecto
 int main(int argc, char** argv) {
   CLI::App app{"mesotile-inspect: topology, UVs and curvature of the meshes of a glTF file, and (--tiling auto) the engine's own tile coordinates"};
   std::string file, tiling_mode, tile_size, symmetry, align, write;
-  bool json = false;
+  bool as_json = false;
   app.add_option("FILE", file, "a .gltf or .glb file")->required();
-  app.add_flag("--json", json, "print JSON");
+  app.add_flag("--json", as_json, "print JSON");
   app.add_option("--tiling", tiling_mode, "auto: also build and measure the engine's tile coordinates (docs/TILING.md); uv: the file's UVs only (default)");
   app.add_option("--tile-size", tile_size, "with --tiling auto: the world width of one tile, metres (default 0.1)");
   app.add_option("--symmetry", symmetry, "with --tiling auto: the tile's rotational symmetry, 1, 2 or 4 (default 4)");
@@ -234,7 +216,7 @@ int main(int argc, char** argv) {
     const scene::Scene s = scene::load_gltf(file, options);
     std::vector<MeshTiling> tilings(s.meshes.size());
     bool tiling_failed = false;
-    if (json) std::cout << "{\"file\": " << quoted(file) << ", \"meshes\": [\n";
+    json report = {{"file", file}, {"meshes", json::array()}};
     for (std::size_t i = 0; i < s.meshes.size(); ++i) {
       const auto& m = s.meshes[i];
       const auto& r = m.surface;
@@ -249,19 +231,28 @@ int main(int argc, char** argv) {
           tiling_failed = true;
         }
       }
-      if (json) {
-        std::cout << "  {\"name\": " << quoted(m.name) << ", \"element\": " << quoted(m.element)
-                  << ", \"vertices\": " << m.mesh.vertex_count() << ", \"welded_vertices\": " << t.vertices
-                  << ", \"triangles\": " << m.mesh.triangle_count() << ", \"closed\": " << (t.closed() ? "true" : "false")
-                  << ", \"manifold\": " << (t.manifold() ? "true" : "false") << ", \"genus\": " << t.genus
-                  << ", \"components\": " << t.components << ", \"boundary_edges\": " << t.boundary_edges
-                  << ", \"has_uvs\": " << (r.has_uvs ? "true" : "false") << ", \"uv_charts\": " << r.uv_charts
-                  << ", \"uv_seam_edges\": " << r.uv_seam_edges << ", \"anisotropy\": " << range_json(r.anisotropy)
-                  << ", \"tile_scale\": " << range_json(r.tile_scale) << ", \"k1\": " << range_json(r.k1)
-                  << ", \"k2\": " << range_json(r.k2) << ", \"tangents_generated\": " << (r.tangents_generated ? "true" : "false")
-                  << ", \"flat_normals_generated\": " << (m.flat_normals_generated ? "true" : "false");
-        if (request.enabled) std::cout << ", \"tiling\": " << tiling_json(tilings[i], request.options, t.closed());
-        std::cout << '}' << (i + 1 < s.meshes.size() ? "," : "") << '\n';
+      if (as_json) {
+        json mesh = {{"name", m.name},
+                     {"element", m.element},
+                     {"vertices", m.mesh.vertex_count()},
+                     {"welded_vertices", t.vertices},
+                     {"triangles", m.mesh.triangle_count()},
+                     {"closed", t.closed()},
+                     {"manifold", t.manifold()},
+                     {"genus", t.genus},
+                     {"components", t.components},
+                     {"boundary_edges", t.boundary_edges},
+                     {"has_uvs", r.has_uvs},
+                     {"uv_charts", r.uv_charts},
+                     {"uv_seam_edges", r.uv_seam_edges},
+                     {"anisotropy", range_json(r.anisotropy)},
+                     {"tile_scale", range_json(r.tile_scale)},
+                     {"k1", range_json(r.k1)},
+                     {"k2", range_json(r.k2)},
+                     {"tangents_generated", r.tangents_generated},
+                     {"flat_normals_generated", m.flat_normals_generated}};
+        if (request.enabled) mesh["tiling"] = tiling_json(tilings[i], request.options, t.closed());
+        report["meshes"].push_back(std::move(mesh));
       } else {
         std::cout << m.name << " (" << m.element << ")\n"
                   << "  " << m.mesh.vertex_count() << " vertices (" << t.vertices << " welded), " << m.mesh.triangle_count()
@@ -293,15 +284,15 @@ int main(int argc, char** argv) {
       wo.tiling_hint = tiling::TilingMode::Uv;
       scene::write_glb(request.write, merged, wo);
       written = request.write;
-      if (!json)
+      if (!as_json)
         std::cout << "wrote " << written << ": " << s.meshes.size() << (s.meshes.size() == 1 ? " mesh" : " meshes merged into one")
                   << " (world space), " << merged.vertex_count() << " vertices, " << merged.triangle_count()
                   << " triangles; TEXCOORD_0 = tile coordinates (t.x, -t.y), use repeat = 1\n";
     }
-    if (json) {
-      std::cout << "]";
-      if (!written.empty()) std::cout << ", \"written\": " << quoted(written);
-      std::cout << "}\n";
+    if (as_json) {
+      if (!written.empty()) report["written"] = written;
+      // replace: a mesh name or message that is not UTF-8 still gives valid JSON.
+      std::cout << report.dump(1, ' ', false, json::error_handler_t::replace) << '\n';
     }
     if (tiling_failed) {
       std::cerr << "mesotile-inspect: the tiling of at least one mesh was refused (see its report)"

@@ -1,18 +1,23 @@
 // mesotile-bake FILE... [--out DIR] [--json] [--explain] [--threads N] [--force]
+// mesotile-bake --import DIR [--name N] [--tile-size M] [--out FILE.toml]: writes a material file
+// for a folder of texture maps named as ambientCG, Poly Haven or plainly (material/import.h).
 // Bakes each material file into <out>/<name>.vdm (+ .preview.png, + .normal.png when the
 // material names no normal map), skipping materials whose atlas is up to date. A progress bar
 // with the time left on a terminal, plain lines otherwise; Ctrl-C leaves no partial file.
 #include <mesotile/core/error.h>
 #include <mesotile/core/log.h>
 #include <mesotile/material/bake_material.h>
+#include <mesotile/material/import.h>
 #include <mesotile/material/material.h>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -22,16 +27,6 @@ namespace {
 
 std::atomic<bool> g_cancel{false};
 extern "C" void on_signal(int) { g_cancel.store(true); }
-
-std::string json_escape(const std::string& s) {
-  std::ostringstream out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out << '\\' << c;
-    else if (static_cast<unsigned char>(c) < 0x20) out << ' ';
-    else out << c;
-  }
-  return out.str();
-}
 
 // One progress line per material: a bar on a terminal, a line per quarter otherwise.
 class ProgressPrinter {
@@ -85,14 +80,48 @@ int main(int argc, char** argv) {
   std::string out_dir = "out/atlas";
   bool json = false, explain = false, force = false, quiet = false;
   int threads = 0;
-  app.add_option("files", files, "material files (materials/*.toml)")->required();
-  app.add_option("--out", out_dir, "output folder for <name>.vdm, <name>.preview.png, <name>.normal.png")->capture_default_str();
+  std::string import_dir, import_name;
+  std::optional<double> tile_size;
+  app.add_option("files", files, "material files (materials/*.toml)");
+  app.add_option("--out", out_dir,
+                 "output folder for <name>.vdm, <name>.preview.png, <name>.normal.png; with --import the material "
+                 "file to write (default <name>.toml)")
+      ->capture_default_str();
+  app.add_option("--import", import_dir, "write a material file for this folder of texture maps (ambientCG, Poly Haven or plain names)");
+  app.add_option("--name", import_name, "with --import: the material's name (and which set, when the folder holds several)");
+  app.add_option("--tile-size", tile_size, "with --import: the world width of one tile, metres")->check(CLI::Range(0.001, 100.0));
   app.add_flag("--json", json, "print one JSON object per material on stdout");
   app.add_flag("--explain", explain, "print each material with its defaults filled in, bake nothing");
   app.add_flag("--force", force, "rebake even when the atlas is up to date");
   app.add_flag("--quiet", quiet, "no progress output");
   app.add_option("--threads", threads, "bake threads (0: all cores)")->check(CLI::Range(0, 256));
   CLI11_PARSE(app, argc, argv);
+  if (!import_dir.empty()) {
+    if (!files.empty()) {
+      std::fprintf(stderr, "mesotile-bake: --import takes no material files\n");
+      return 2;
+    }
+    try {
+      material::ImportOptions options;
+      options.name = import_name;
+      options.tile_size = tile_size;
+      options.out = app.count("--out") ? fs::path(out_dir) : fs::path();
+      const material::ImportResult r = material::import_material_file(import_dir, options);
+      const fs::path written = options.out.empty() ? fs::path(r.name + ".toml") : options.out;
+      std::cerr << "mesotile-bake: " << import_dir << " (" << r.scheme << " names) -> " << written.string() << "\n";
+      for (const auto& p : r.placed) std::cerr << "  " << p.role << ": " << p.path.filename().string() << " (" << p.why << ")\n";
+      for (const auto& g : r.guesses) std::cerr << "  guessed: " << g << "\n";
+      for (const auto& u : r.unplaced) std::cerr << "  not placed: " << u << "\n";
+      return 0;
+    } catch (const Error& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 1;
+    }
+  }
+  if (files.empty()) {
+    std::fprintf(stderr, "mesotile-bake: no material files (or --import DIR)\n%s", app.help().c_str());
+    return 2;
+  }
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -116,22 +145,35 @@ int main(int argc, char** argv) {
       const material::BakeOutcome o = material::bake_material(m, request);
       const auto& d = o.dims;
       if (json) {
-        std::cout << (first ? "" : ",\n") << "  {\"material\": \"" << json_escape(file) << "\", \"name\": \"" << json_escape(o.name)
-                  << "\", \"atlas\": \"" << json_escape(o.atlas.string()) << "\", \"preview\": \"" << json_escape(o.preview.string())
-                  << "\", \"cache_hit\": " << (o.cache_hit ? "true" : "false") << ", \"reason\": \"" << o.reason
-                  << "\", \"texels\": [" << d.nx << ", " << d.ny << "], \"polar_angles\": " << d.n_theta
-                  << ", \"azimuths\": " << d.n_phi << ", \"curvatures\": " << d.n_c << ", \"rays\": " << o.rays
-                  << ", \"bake_seconds\": " << o.bake_seconds << ", \"total_seconds\": " << o.total_seconds
-                  << ", \"memory_bytes\": " << o.memory_bytes;
+        nlohmann::ordered_json j = {{"material", file},
+                                    {"name", o.name},
+                                    {"atlas", o.atlas.string()},
+                                    {"preview", o.preview.string()},
+                                    {"cache_hit", o.cache_hit},
+                                    {"reason", o.reason},
+                                    {"texels", {d.nx, d.ny}},
+                                    {"polar_angles", d.n_theta},
+                                    {"azimuths", d.n_phi},
+                                    {"curvatures", d.n_c},
+                                    {"rays", o.rays},
+                                    {"bake_seconds", o.bake_seconds},
+                                    {"total_seconds", o.total_seconds},
+                                    {"memory_bytes", o.memory_bytes}};
         if (o.compression) {
           const auto& c = *o.compression;
-          std::cout << ", \"compression\": {\"rank\": " << c.rank << ", \"raw_bytes\": " << c.raw_bytes
-                    << ", \"compressed_bytes\": " << c.compressed_bytes << ", \"theta_max_bytes\": " << c.theta_max_bytes
-                    << ", \"rms_error\": " << c.rms_error << ", \"max_error\": " << c.max_error
-                    << ", \"rms_fraction_of_depth\": " << c.rms_fraction << ", \"max_fraction_of_depth\": " << c.max_fraction
-                    << ", \"energy_kept\": " << c.energy_kept << "}";
+          j["compression"] = {{"rank", c.rank},
+                              {"raw_bytes", c.raw_bytes},
+                              {"compressed_bytes", c.compressed_bytes},
+                              {"theta_max_bytes", c.theta_max_bytes},
+                              {"rms_error", c.rms_error},
+                              {"max_error", c.max_error},
+                              {"rms_fraction_of_depth", c.rms_fraction},
+                              {"max_fraction_of_depth", c.max_fraction},
+                              {"energy_kept", c.energy_kept}};
         }
-        std::cout << "}";
+        // One object per material as it is baked (the array is closed on cancel too); replace:
+        // a path that is not UTF-8 still gives valid JSON.
+        std::cout << (first ? "" : ",\n") << "  " << j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << std::flush;
         first = false;
       } else {
         std::ostringstream line;

@@ -17,7 +17,6 @@
 #include <cstdio>
 #include <functional>
 #include <set>
-#include <sstream>
 #include <vector>
 
 namespace mesotile::bench {
@@ -75,21 +74,9 @@ struct Row {
   double median() const { return seconds[seconds.size() / 2]; }
 };
 
-std::string json_string(const std::string& s) {
-  std::ostringstream out;
-  out << '"';
-  for (char c : s) {
-    if (c == '"' || c == '\\') out << '\\' << c;
-    else if (static_cast<unsigned char>(c) < 0x20) out << ' ';
-    else out << c;
-  }
-  out << '"';
-  return out.str();
-}
-
 }  // namespace
 
-std::string run_tiling(bool quick) {
+nlohmann::ordered_json run_tiling(bool quick) {
   const int repetitions = quick ? 1 : 3;
   std::vector<int> sizes = {10'000, 25'000, 50'000, 100'000, 200'000, 400'000};
   if (quick) sizes.resize(4);
@@ -181,27 +168,34 @@ std::string run_tiling(bool quick) {
     for (const auto& w : unique) std::printf("warning (%s %zu): %s\n", r.family.c_str(), r.triangles, w.c_str());
   }
 
-  std::ostringstream json;
-  json << "[";
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const auto& r = rows[i];
+  nlohmann::ordered_json json = nlohmann::ordered_json::array();
+  for (const auto& r : rows) {
     const auto& s = r.result.stats;
-    json << (i ? "," : "") << "{\"mesh\":" << json_string(r.family) << ",\"triangles\":" << r.triangles << ",\"vertices\":" << r.vertices
-         << ",\"repetitions\":" << r.seconds.size() << ",\"seconds_median\":" << r.median() << ",\"seconds_min\":" << r.seconds.front()
-         << ",\"seconds_max\":" << r.seconds.back() << ",\"growth\":" << r.growth << ",\"cones\":" << r.result.cones.size()
-         << ",\"cone_index_sum_quarters\":" << s.cone_index_sum_quarters << ",\"euler_characteristic\":" << s.euler_characteristic
-         << ",\"cut_edges\":" << s.cut_edges << ",\"rotation_seams\":" << s.rotation_seams << ",\"defect_edges\":" << s.defect_edges
-         << ",\"flipped_faces\":" << s.flipped_faces << ",\"degenerate_faces\":" << s.degenerate_faces
-         << ",\"max_transition_error\":" << s.max_transition_error << ",\"scale_within_20\":" << s.scale_within_20
-         << ",\"anisotropy_95\":" << s.anisotropy_95 << ",\"tile_width_median\":" << s.tile_width_median << ",\"warnings\":[";
-    for (std::size_t w = 0; w < r.result.warnings.size(); ++w) json << (w ? "," : "") << json_string(r.result.warnings[w]);
-    json << "]}";
+    json.push_back({{"mesh", r.family},
+                    {"triangles", r.triangles},
+                    {"vertices", r.vertices},
+                    {"repetitions", r.seconds.size()},
+                    {"seconds_median", r.median()},
+                    {"seconds_min", r.seconds.front()},
+                    {"seconds_max", r.seconds.back()},
+                    {"growth", r.growth},
+                    {"cones", r.result.cones.size()},
+                    {"cone_index_sum_quarters", s.cone_index_sum_quarters},
+                    {"euler_characteristic", s.euler_characteristic},
+                    {"cut_edges", s.cut_edges},
+                    {"rotation_seams", s.rotation_seams},
+                    {"defect_edges", s.defect_edges},
+                    {"flipped_faces", s.flipped_faces},
+                    {"degenerate_faces", s.degenerate_faces},
+                    {"max_transition_error", s.max_transition_error},
+                    {"scale_within_20", s.scale_within_20},
+                    {"anisotropy_95", s.anisotropy_95},
+                    {"tile_width_median", s.tile_width_median},
+                    {"warnings", r.result.warnings}});
   }
   for (const auto& k : skipped)
-    json << (rows.empty() ? "" : ",") << "{\"mesh\":" << json_string(k.family) << ",\"triangles\":" << k.triangles
-         << ",\"skipped\":true,\"predicted_seconds\":" << k.predicted_seconds << "}";
-  json << "]";
-  return json.str();
+    json.push_back({{"mesh", k.family}, {"triangles", k.triangles}, {"skipped", true}, {"predicted_seconds", k.predicted_seconds}});
+  return json;
 }
 
 }  // namespace mesotile::bench

@@ -1,7 +1,7 @@
 // The tiling section of mesotile-bench (tiling.cpp).
 #pragma once
 
-#include <string>
+#include <nlohmann/json.hpp>
 
 namespace mesotile::bench {
 
@@ -11,6 +11,6 @@ namespace mesotile::bench {
 // returns the runs as a JSON array. A run over 20 s is not repeated, and a family's next size is
 // skipped (listed with its predicted time) when it would take over 240 s. quick: up to 100k
 // triangles, one run each.
-std::string run_tiling(bool quick);
+nlohmann::ordered_json run_tiling(bool quick);
 
 }  // namespace mesotile::bench

@@ -1,5 +1,7 @@
 // mesotile-fidelity: runs the fidelity cases (render/fidelity.h) and reports how close vdm, pom
-// and normal mapping come to the true-displacement reference: a markdown table and one contact
+// and normal mapping come to the true-displacement reference: markdown tables (colour error over
+// the whole union of masks, its interior and its rim; mask IoU; silhouette distance; with
+// --convergence how much the finer reference differs; the reference's cost) and one contact
 // sheet per case (reference | vdm | pom | normal | vdm error x4).
 #include <mesotile/core/error.h>
 #include <mesotile/core/file.h>
@@ -14,51 +16,87 @@
 
 using namespace mesotile;
 
+namespace {
+
+std::string levels(double fraction) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", fraction * 255.0);
+  return text;
+}
+
+std::string fixed(double value, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", digits, value);
+  return text;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"mesotile-fidelity: vdm, pom and normal mapping against real displaced geometry"};
   std::string out_dir = "out/fidelity", markdown, only;
-  int width = 320, height = 240, msaa = 4;
-  bool convergence = false;
+  int width = 640, height = 480, msaa = 4;
+  bool convergence = false, no_shared = false;
+  render::ReferenceParams reference;
   app.add_option("--out", out_dir, "folder for the contact sheets")->capture_default_str();
-  app.add_option("--markdown", markdown, "also write the table to this file");
+  app.add_option("--markdown", markdown, "also write the tables to this file");
   app.add_option("--case", only, "run only the cases whose name contains this");
-  app.add_option("--width", width, "panel width")->capture_default_str();
-  app.add_option("--height", height, "panel height")->capture_default_str();
-  app.add_option("--msaa", msaa, "samples per pixel")->capture_default_str();
-  app.add_flag("--convergence", convergence, "also measure how much one more reference level changes the image");
+  app.add_option("--width", width, "panel width")->capture_default_str()->check(CLI::Range(16, 8192));
+  app.add_option("--height", height, "panel height")->capture_default_str()->check(CLI::Range(16, 8192));
+  app.add_option("--msaa", msaa, "samples per pixel")->capture_default_str()->check(CLI::Range(1, 16));
+  app.add_option("--edge-pixels", reference.edge_pixels, "reference: target edge on screen, pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(0.05, 64.0));
+  app.add_option("--edge-texels", reference.edge_texels, "reference: target edge, height-map texels")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 64.0));
+  app.add_flag("--convergence", convergence,
+               "also measure how much the finer reference (one more base level, half the target edges) changes the image");
+  app.add_flag("--no-shared", no_shared, "skip the cases on ../shared/assets (models and real-texture materials)");
   CLI11_PARSE(app, argc, argv);
   try {
     auto context = render::GLContext::create({.kind = render::ContextKind::Headless});
-    std::ostringstream table;
-    table << "| case | IoU vdm | IoU pom-32 | IoU normal | colour error vdm | pom-32 | normal | silhouette p99 vdm | pom-32 | normal |"
-          << (convergence ? " reference change |" : "") << "\n";
-    table << "|---|---|---|---|---|---|---|---|---|---|" << (convergence ? "---|" : "") << "\n";
+    std::ostringstream table, cost;
+    table << "| case | IoU vdm | pom-32 | normal | colour vdm | pom-32 | normal | interior vdm | pom-32 | normal | rim vdm | pom-32 "
+             "| normal | silhouette p99 vdm | pom-32 | normal |"
+          << (convergence ? " reference change: colour | interior | rim | 1 - IoU |" : "") << "\n";
+    table << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|" << (convergence ? "---|---|---|---|" : "") << "\n";
+    cost << "| case | base triangles (level) | tessellated triangles (shadow + colour) | build s | frame s |\n|---|---|---|---|---|\n";
     auto all_cases = render::default_fidelity_cases();
-    for (auto& c : render::shared_fidelity_cases()) all_cases.push_back(c);
+    if (!no_shared) {
+      for (auto& c : render::shared_material_fidelity_cases()) all_cases.push_back(c);
+      for (auto& c : render::shared_fidelity_cases()) all_cases.push_back(c);
+    }
+    if (!paths::shared_asset_dir())
+      std::fprintf(stderr, "mesotile-fidelity: ../shared/assets is absent: skipping the shared models and materials\n");
     for (auto c : all_cases) {
       if (!only.empty() && c.name.find(only) == std::string::npos) continue;
       c.width = width;
       c.height = height;
       c.samples = msaa;
-      const auto r = render::run_fidelity_case(c, paths::atlas_dir(), convergence);
+      const auto r = render::run_fidelity_case(c, paths::atlas_dir(), convergence, reference);
       const fs::path sheet = fs::path(out_dir) / (c.name + ".png");
       write_png8(sheet, r.sheet);
-      char line[512];
-      std::snprintf(line, sizeof line, "| %s | %.4f | %.4f | %.4f | %.2f | %.2f | %.2f | %.1f | %.1f | %.1f |", c.name.c_str(),
-                    r.vdm.mask_iou, r.pom.mask_iou, r.normal.mask_iou, r.vdm.mean_color_error * 255.0,
-                    r.pom.mean_color_error * 255.0, r.normal.mean_color_error * 255.0, r.vdm.silhouette_distance_p99,
-                    r.pom.silhouette_distance_p99, r.normal.silhouette_distance_p99);
-      table << line;
-      if (convergence) {
-        std::snprintf(line, sizeof line, " %.2f |", r.reference_convergence * 255.0);
-        table << line;
-      }
+      table << "| " << c.name << " | " << fixed(r.vdm.mask_iou, 4) << " | " << fixed(r.pom.mask_iou, 4) << " | "
+            << fixed(r.normal.mask_iou, 4) << " | " << levels(r.vdm.mean_color_error) << " | " << levels(r.pom.mean_color_error)
+            << " | " << levels(r.normal.mean_color_error) << " | " << levels(r.vdm.interior_color_error) << " | "
+            << levels(r.pom.interior_color_error) << " | " << levels(r.normal.interior_color_error) << " | "
+            << levels(r.vdm.rim_color_error) << " | " << levels(r.pom.rim_color_error) << " | "
+            << levels(r.normal.rim_color_error) << " | " << fixed(r.vdm.silhouette_distance_p99, 1) << " | "
+            << fixed(r.pom.silhouette_distance_p99, 1) << " | " << fixed(r.normal.silhouette_distance_p99, 1) << " |";
+      if (r.convergence)
+        table << " " << levels(r.convergence->mean_color_error) << " | " << levels(r.convergence->interior_color_error) << " | "
+              << levels(r.convergence->rim_color_error) << " | " << fixed(1.0 - r.convergence->mask_iou, 5) << " |";
       table << "\n";
+      cost << "| " << c.name << " | " << r.reference_base_triangles << " (" << r.reference_level << ") | " << r.reference_tessellated_triangles << " | "
+           << fixed(r.reference_build_seconds, 2) << " | " << fixed(r.reference_frame_seconds, 2) << " |\n";
       std::fprintf(stderr, "%s: %s\n", c.name.c_str(), sheet.c_str());
     }
-    std::printf("colour errors in 8-bit sRGB levels (mean absolute, inside the union of masks); silhouette distances in pixels\n\n%s",
-                table.str().c_str());
-    if (!markdown.empty()) write_file_atomic(markdown, table.str());
+    const std::string text = table.str() + "\n" + cost.str();
+    std::printf("colour errors in 8-bit sRGB levels (mean absolute; union of masks, interior farther than %g px inside both, "
+                "rim the rest); silhouette distances in pixels\n\n%s",
+                kDefaultRimPixels, text.c_str());
+    if (!markdown.empty()) write_file_atomic(markdown, text);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mesotile-fidelity: %s\n", e.what());

@@ -15,6 +15,12 @@
 
 #define MT_ATLAS_FORMAT_VERSION 1
 #define MT_ATLAS_GUTTER 2
+// Mip levels the GPU keeps of the atlas and of the W images: 0..1. The gutter halves with each
+// level, so beyond log2(gutter) levels neighbouring patches would bleed into each other; farther
+// away the material fades to normal mapping.
+#define MT_ATLAS_MAX_MIP_LEVEL 1
+// Compressed lookups: at most this many RGBA layers of W (rank + theta_max channels <= 4 x this).
+#define MT_VDM_MAX_W_LAYERS 10
 
 // Size of one patch and of one slice image, in texels.
 #define MT_ATLAS_PATCH_WIDTH(nx) ((nx) + 2 * MT_ATLAS_GUTTER)

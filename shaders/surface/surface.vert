@@ -1,6 +1,6 @@
 #version 450 core
 // Vertex stage shared by every surface mode (normal, pom, vdm): world position, the tangent
-// frame, UV, and for VDM the curvature tensor and tile scale (DESIGN 5).
+// frame, UV (and the model's own UV), and for VDM the curvature tensor and tile scale (DESIGN 5).
 #include "../common/frame.glsl"
 
 layout(location = MT_ATTRIB_POSITION) in vec3 a_position;
@@ -9,6 +9,7 @@ layout(location = MT_ATTRIB_TANGENT) in vec4 a_tangent;
 layout(location = MT_ATTRIB_UV) in vec2 a_uv;
 layout(location = MT_ATTRIB_CURVATURE) in vec3 a_curvature;
 layout(location = MT_ATTRIB_TILE_SCALE) in float a_tile_scale;
+layout(location = MT_ATTRIB_MODEL_UV) in vec2 a_model_uv;  // the model's own TEXCOORD_0 (= a_uv unless the engine made the tile coordinates)
 
 out SurfaceVarying {
   vec3 world_position;
@@ -17,6 +18,7 @@ out SurfaceVarying {
   vec2 uv;
   vec3 curvature;
   float tile_scale;
+  vec2 model_uv;
 } v_out;
 
 void main() {
@@ -27,5 +29,6 @@ void main() {
   v_out.uv = a_uv;
   v_out.curvature = a_curvature;
   v_out.tile_scale = a_tile_scale;
+  v_out.model_uv = a_model_uv;
   gl_Position = u_view_projection * world;
 }

@@ -1,6 +1,7 @@
 #version 450 core
 // Mode `vdm`: view-dependent displacement mapping (Wang et al. 2003), DESIGN section 5, one
-// fixed-cost lookup per pixel plus one for the self-shadow.
+// fixed-cost lookup per pixel plus one for the self-shadow, each refined by features.refine_steps
+// fixed steps on the full-resolution height map (issue 13, docs/VDM.md "Refinement").
 #include "surface_common.glsl"
 #include "vdm_lookup.glsl"
 #include "tile_view.glsl"
@@ -10,6 +11,75 @@ layout(depth_greater) out float gl_FragDepth;
 #ifndef MT_SHADOW_RELATIVE_BIAS
 #define MT_SHADOW_RELATIVE_BIAS 0.1  // measured on the fidelity cases: 0 -> 0.1 takes pebbles-genus2 from 14.9 to 13.2 levels
 #endif
+// Refinement (docs/VDM.md "Refinement"): the bracket around a table distance d is
+// d +- (MT_REFINE_WINDOW d + MT_REFINE_WINDOW_DEPTH depth / cos(theta)) along the ray: the
+// relative part covers the polar-angle interpolation (21% worst case at 8 angles, docs/VDM.md
+// "Sampling"), the depth part the texel interpolation across the mesostructure's edges.
+#ifndef MT_REFINE_WINDOW
+#define MT_REFINE_WINDOW 0.25
+#endif
+#ifndef MT_REFINE_WINDOW_DEPTH
+#define MT_REFINE_WINDOW_DEPTH 0.15
+#endif
+
+// Mip level of the height map for the fragment's screen derivatives dx, dy (tile units): one
+// level for every sample of the refinement, so each is a textureLod (llvmpipe computes a
+// textureGrad's level per fetch); the same isotropic level as mesostructure_depth's textureGrad.
+float vdm_height_lod(vec2 dx, vec2 dy) {
+  return vdm_mip_level(tile_to_texture(dx), tile_to_texture(dy), vec2(textureSize(u_height_map, 0)));
+}
+
+// Gap of a ray at distance t from its entry point `tile` (tile units; polar angle theta, unit
+// azimuth vector `azimuth`, curvature c, the circle of DESIGN 3): the mesostructure's depth under
+// the ray (full-resolution height map, bilinear, at mip level lod) minus the ray's depth. > 0:
+// above the surface.
+float vdm_gap(vec2 tile, vec2 azimuth, float theta, float c, float t, float lod) {
+  vec2 p = vdm_ray_point(t, theta, c);
+  return DEPTH * (1.0 - textureLod(u_height_map, tile_to_texture(tile + p.x * azimuth), lod).r) - p.y;
+}
+
+// The bracket [lo, hi] along the ray around the table's distance d.
+vec2 vdm_refine_window(float d, float theta) {
+  float w = MT_REFINE_WINDOW * d + MT_REFINE_WINDOW_DEPTH * DEPTH / max(cos(theta), 0.05);
+  return vec2(max(d - w, 0.0), d + w);
+}
+
+// The view ray's first crossing of the height field inside the bracket around the table's hit d:
+// steps + 1 samples, the first at or below the surface intersected linearly with the last above
+// (the secant step, as POM's last step: Tatarchuk 2006). Below the surface at the bracket's start
+// (the true hit is nearer): its start; above it throughout: the table's d.
+float vdm_refine_hit(vec2 tile, vec2 azimuth, float theta, float c, float d, int steps, float lod) {
+  vec2 w = vdm_refine_window(d, theta);
+  float h = (w.y - w.x) / float(steps);
+  float t_prev = w.x, g_prev = vdm_gap(tile, azimuth, theta, c, w.x, lod);
+  bool found = g_prev <= 0.0;
+  float t_hit = found ? w.x : d;
+  for (int i = 1; i <= steps && !found; ++i) {
+    float t = w.x + h * float(i);
+    float g = vdm_gap(tile, azimuth, theta, c, t, lod);
+    if (g <= 0.0) {
+      t_hit = mix(t_prev, t, g_prev / (g_prev - g));
+      found = true;
+    }
+    t_prev = t;
+    g_prev = g;
+  }
+  return t_hit;
+}
+
+// The light ray's self-shadow on the height map: from its entry point, `steps` samples (midpoints)
+// of the bracket around the table's d_l, clipped to the path up to the relative bias before the
+// hit (the point lit itself must not shadow itself): the most the ray runs below the surface
+// there, less the material's absolute bias. > 0: blocked.
+float vdm_refine_shadow(vec2 entry, vec2 azimuth, float theta, float c, float d_l, float path, int steps, float lod) {
+  float end = path * (1.0 - MT_SHADOW_RELATIVE_BIAS);
+  vec2 w = min(vdm_refine_window(min(d_l, end), theta), vec2(end));
+  float h = (w.y - w.x) / float(steps);
+  float worst = -1e9;
+  for (int i = 0; i < steps; ++i)
+    worst = max(worst, -vdm_gap(entry, azimuth, theta, c, w.x + h * (float(i) + 0.5), lod));
+  return worst - u_surface_debug.y;
+}
 
 void main() {
   TangentFrame f = surface_frame();
@@ -50,6 +120,12 @@ void main() {
     if (hit.coverage < 0.5) discard;
     if (u_vdm_options.x > 1.5) alpha = clamp(hit.coverage * 2.0 - 0.5, 0.0, 1.0);
   }
+  // 3b. Refinement on the full-resolution height map from the table's hit (0 steps: the table
+  // alone, the paper's method). Silhouettes stay the table's coverage.
+  int refine_steps = int(u_surface_debug.z);
+  vec2 azimuth = vec2(cos(phi), sin(phi));
+  float height_lod = vdm_height_lod(dx, dy);
+  if (refine_steps > 0 && !flat_lod) hit.d = vdm_refine_hit(tile0, azimuth, theta, c, hit.d, refine_steps, height_lod);
 
   // 7. Depth of the hit: P + r d s (d is the straight distance along the ray, flat or curved).
   vec3 world_hit = v_in.world_position + eye_to_fragment * hit.d * tile_length;
@@ -61,7 +137,6 @@ void main() {
 
   // 4. The hit point: arc position and depth along the circle of curvature c.
   vec2 along = vdm_ray_point(hit.d, theta, c);
-  vec2 azimuth = vec2(cos(phi), sin(phi));
   vec2 tile_hit = tile0 + along.x * azimuth;
   float depth_hit = along.y;
 
@@ -75,7 +150,8 @@ void main() {
     float theta_l = acos(clamp(l.z, -1.0, 1.0));
     float phi_l = atan(-l.y, -l.x);  // direction of travel of the light ray
     float c_l = u_vdm_options.y > 0.5 ? normal_curvature(v_in.curvature, phi_l) * tile_length : 0.0;
-    vec2 entry = tile_hit - depth_hit * tan(theta_l) * vec2(cos(phi_l), sin(phi_l));
+    vec2 azimuth_l = vec2(cos(phi_l), sin(phi_l));
+    vec2 entry = tile_hit - depth_hit * tan(theta_l) * azimuth_l;
     float path = depth_hit / max(cos(theta_l), 1e-3);
     float d_l = vdm_lookup(entry, theta_l, phi_l, c_l, dx, dy).d;
     // The light ray grazes the surface it lights, so d_l ~ path wherever the point is lit, and the
@@ -83,7 +159,12 @@ void main() {
     // random: the bias is relative to the path, plus the material's absolute bias.
     float bias = u_surface_debug.y + MT_SHADOW_RELATIVE_BIAS * path;
     float blocked = path - d_l - bias;
-    lit = u_surface_pbr.w > 1.5 ? 1.0 - smoothstep(0.0, bias + 0.02 * DEPTH, blocked) : (blocked > 0.0 ? 0.0 : 1.0);
+    float soft = bias + 0.02 * DEPTH;
+    if (refine_steps > 0) {  // refined: how far the light ray runs below the height map (a depth)
+      blocked = vdm_refine_shadow(entry, azimuth_l, theta_l, c_l, d_l, path, refine_steps, height_lod);
+      soft = u_surface_debug.y + 0.02 * DEPTH;
+    }
+    lit = u_surface_pbr.w > 1.5 ? 1.0 - smoothstep(0.0, soft, blocked) : (blocked > 0.0 ? 0.0 : 1.0);
   }
 
   // The tile view at the point the shading below uses (the hit, slid toward the reference point

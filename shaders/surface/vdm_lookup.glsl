@@ -7,7 +7,7 @@
 layout(std140, binding = MT_UBO_VDM) uniform ViewDependentTable {
   vec4 u_vdm_dims;      // nx, ny, n_theta, n_phi
   vec4 u_vdm_sampling;  // n_c, theta_end (radians), c_max (tile units), tile aspect
-  vec4 u_vdm_atlas;     // slice width, slice height (texels), max mip level, compressed: rank
+  vec4 u_vdm_atlas;     // slice width, slice height (texels), max mip level, compressed: components summed (rank [+ 1])
   vec4 u_vdm_options;   // x: silhouettes (0 off, 1 hard, 2 soft), y: curvature on, z: LOD fade distance (m, 0 none), w: fade band (m)
 };
 layout(binding = MT_TEX_VDM) uniform sampler2DArray u_vdm_table;  // raw: (d, coverage) per c layer; compressed: W layers
@@ -98,8 +98,10 @@ VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 d
 // The compressed table (gpu_vdm_table.h): d = sum_k W_k(x, y, phi) E_k(theta, c). Per layer of
 // 4 channels: W bilinear at the two azimuths (2 fetches), mixed in phi, and E bilinear in
 // (theta, c) (1 fetch): the same interpolation as the raw lookup, since d is linear in W and E.
-// The channels after the rank hold theta_max / (pi/2) of the convex slices: coverage is
-// theta < theta_max, interpolated in c, with no extra fetch. Layers: at most 4 (16 channels).
+// The channels after the rank hold theta_max / (pi/2) of the convex slices: coverage is rebuilt
+// from them (below) with no extra fetch. Layers: at most MT_VDM_MAX_W_LAYERS.
+// 8-bit W (RGBA8): the scales are folded into E and the offsets ride on one constant channel, so
+// "rank" (u_vdm_atlas.w) counts the components the lookup sums, that channel included.
 VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 dy) {
   vec2 texel_scale = vec2(u_vdm_dims.x, u_vdm_dims.y / u_vdm_sampling.w);
   vec2 wrapped = tile / vec2(1.0, u_vdm_sampling.w);
@@ -119,21 +121,31 @@ VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 d
   int n_neg = int(floor((n_c - 1.0) / 2.0));
   int channels = rank + int(n_c) - 1 - n_neg;
   float d = 0.0;
-  float w[16];
+  float w0[4 * MT_VDM_MAX_W_LAYERS], w1[4 * MT_VDM_MAX_W_LAYERS];  // channels at azimuths p0, p1
   for (int layer = 0; layer * 4 < channels; ++layer) {
-    vec4 m = mix(textureLod(u_vdm_table, vec3(uv0, float(layer)), lod),
-                 textureLod(u_vdm_table, vec3(uv1, float(layer)), lod), fp);
-    if (layer * 4 < rank) d += dot(m, texture(u_vdm_components, vec3(e_uv, float(layer))));
-    w[layer * 4 + 0] = m.x; w[layer * 4 + 1] = m.y; w[layer * 4 + 2] = m.z; w[layer * 4 + 3] = m.w;
+    vec4 a = textureLod(u_vdm_table, vec3(uv0, float(layer)), lod);
+    vec4 b = textureLod(u_vdm_table, vec3(uv1, float(layer)), lod);
+    if (layer * 4 < rank) d += dot(mix(a, b, fp), texture(u_vdm_components, vec3(e_uv, float(layer))));
+    w0[layer * 4 + 0] = a.x; w0[layer * 4 + 1] = a.y; w0[layer * 4 + 2] = a.z; w0[layer * 4 + 3] = a.w;
+    w1[layer * 4 + 0] = b.x; w1[layer * 4 + 1] = b.y; w1[layer * 4 + 2] = b.z; w1[layer * 4 + 3] = b.w;
   }
-  // theta_max of slice j: pi/2 unless convex (j > n_neg); interpolated linearly in c.
+  // theta_max of slice j at the two azimuths (x: p0, y: p1): pi/2 unless convex (j > n_neg).
   int c0 = int(floor(ck));
   int c1 = min(c0 + 1, int(n_c) - 1);
-  float tm0 = c0 > n_neg ? w[rank + c0 - n_neg - 1] : 1.0;
-  float tm1 = c1 > n_neg ? w[rank + c1 - n_neg - 1] : 1.0;
-  float theta_max = mix(tm0, tm1, ck - float(c0)) * 1.5707963;
-  // Coverage from the angle margin, a soft edge half a degree wide (for soft silhouettes).
-  float coverage = clamp(0.5 + (theta_max - theta) / 0.0174533, 0.0, 1.0);
+  vec2 tm0 = c0 > n_neg ? vec2(w0[rank + c0 - n_neg - 1], w1[rank + c0 - n_neg - 1]) : vec2(1.0);
+  vec2 tm1 = c1 > n_neg ? vec2(w0[rank + c1 - n_neg - 1], w1[rank + c1 - n_neg - 1]) : vec2(1.0);
+  // Coverage as the raw table holds it: at polar sample theta_i, 1 where theta_i < theta_max (a hit),
+  // interpolated linearly in theta, phi and c like the raw lookup's coverage channel (x, y: theta_max
+  // is filtered before the test), so compressed silhouettes sit where raw ones do (issue 14).
+  float ti = vdm_theta_index(theta);
+  float t0 = floor(ti), t1 = min(t0 + 1.0, u_vdm_dims.z - 1.0);
+  float u0 = 1.0 - t0 / max(u_vdm_dims.z - 1.0, 1.0), u1 = 1.0 - t1 / max(u_vdm_dims.z - 1.0, 1.0);
+  vec2 theta_i = u_vdm_sampling.y * (1.0 - vec2(u0 * u0, u1 * u1)) / 1.5707963;  // of pi/2, as theta_max
+  // hit[c][phi] per theta sample (x: t0, y: t1)
+  vec2 h00 = vec2(lessThan(theta_i, vec2(tm0.x))), h01 = vec2(lessThan(theta_i, vec2(tm0.y)));
+  vec2 h10 = vec2(lessThan(theta_i, vec2(tm1.x))), h11 = vec2(lessThan(theta_i, vec2(tm1.y)));
+  vec2 hit = mix(mix(h00, h01, fp), mix(h10, h11, fp), ck - float(c0));
+  float coverage = mix(hit.x, hit.y, ti - t0);
   return VdmSample(d, coverage);
 }
 #endif

@@ -1,4 +1,4 @@
-# Fuzz targets for the loaders (docs/ERRORS.md, scripts/fuzz.sh). Each target is one
+# Fuzz targets for the loaders and the tiling (docs/ERRORS.md, scripts/fuzz.sh). Each target is one
 # LLVMFuzzerTestOneInput in fuzz_<name>.cpp:
 # * MESOTILE_FUZZ=ON (clang, the whole build with -fsanitize=fuzzer-no-link,address,undefined:
 #   scripts/fuzz.sh and scripts/test.sh --sanitize configure it): linked with libFuzzer.
@@ -7,12 +7,13 @@
 # finding (regressions/<name>/) through it.
 option(MESOTILE_FUZZ "Link the fuzz targets with libFuzzer (clang with -fsanitize=fuzzer-no-link)" OFF)
 
-set(_fuzz_targets gltf scene material atlas height_map)
+set(_fuzz_targets gltf scene material atlas height_map tiling)
 set(_deps_gltf mesotile::scene)
 set(_deps_scene mesotile::scene)
 set(_deps_material mesotile::material)
 set(_deps_atlas mesotile::vdm)
 set(_deps_height_map mesotile::vdm)
+set(_deps_tiling mesotile::tiling)
 
 foreach(_t ${_fuzz_targets})
   set(_sources fuzz_${_t}.cpp)

@@ -1,12 +1,18 @@
 mesotile_add_test(mesotile-gl-tests LABEL gl
   SOURCES context_test.cpp shader_program_test.cpp builtin_scene_test.cpp surface_modes_test.cpp vdm_render_test.cpp vdm_compressed_test.cpp
-          tile_view_test.cpp
+          tile_view_test.cpp vdm_refine_test.cpp pbr_maps_test.cpp
   DEPS mesotile::render PkgConfig::EPOXY)
 # The fidelity cases need the baked atlases of materials/ (the build step bakes them).
 mesotile_add_test(mesotile-gl-fidelity LABEL gl
-  SOURCES fidelity_test.cpp seams_test.cpp intersection_test.cpp pipeline_test.cpp
+  SOURCES fidelity_test.cpp reference_test.cpp seams_test.cpp intersection_test.cpp pipeline_test.cpp
   DEPS mesotile::render)
 add_dependencies(mesotile-gl-fidelity mesotile-atlases)
+# Compressed against raw renders of the fidelity cases (issue 14): bytes against image change.
+mesotile_add_test(mesotile-gl-compression LABEL gl
+  SOURCES compression_image_test.cpp
+  DEPS mesotile::render)
+add_dependencies(mesotile-gl-compression mesotile-atlases)
+target_include_directories(mesotile-gl-compression PRIVATE ${PROJECT_SOURCE_DIR}/shaders)
 
 # The headless path with DISPLAY unset, through the shipped program; and its errors.
 add_test(NAME gl.capture_headless_without_display

@@ -83,7 +83,7 @@ std::vector<std::pair<int, int>> mask_outline(const Image& mask) {
   return outline;
 }
 
-FidelityMetrics measure_fidelity(const Image& a, const Image& b, const Image& mask_a, const Image& mask_b) {
+FidelityMetrics measure_fidelity(const Image& a, const Image& b, const Image& mask_a, const Image& mask_b, double rim_pixels) {
   if (a.width != b.width || a.height != b.height || a.channels < 3 || b.channels < 3)
     throw Error(ErrorId::ImageMismatch, "", "images to compare differ in size or have no RGB",
                 "two RGB images of the same size");
@@ -91,8 +91,15 @@ FidelityMetrics measure_fidelity(const Image& a, const Image& b, const Image& ma
     if (!m->empty() && (m->width != a.width || m->height != a.height))
       throw Error(ErrorId::ImageMismatch, "", "mask size differs from the image size", "masks of the image's size");
   FidelityMetrics metrics;
+  // Distance of every pixel to the nearest pixel outside both masks' intersection: the interior
+  // is where that exceeds the rim width.
+  std::vector<std::pair<int, int>> outside;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      if (!(covered(mask_a, x, y) && covered(mask_b, x, y))) outside.emplace_back(x, y);
+  const auto to_outside = squared_distance_to(outside, a.width, a.height);
   std::size_t both = 0;
-  double color_sum = 0.0;
+  double color_sum = 0.0, interior_sum = 0.0;
   for (int y = 0; y < a.height; ++y)
     for (int x = 0; x < a.width; ++x) {
       const bool in_a = covered(mask_a, x, y), in_b = covered(mask_b, x, y);
@@ -104,9 +111,16 @@ FidelityMetrics measure_fidelity(const Image& a, const Image& b, const Image& ma
       double e = 0.0;
       for (int c = 0; c < 3; ++c) e += std::abs(double(a.at(x, y, c)) - double(b.at(x, y, c)));
       color_sum += e / 3.0;
+      if (to_outside[std::size_t(y) * a.width + x] > rim_pixels * rim_pixels) {
+        ++metrics.pixels_interior;
+        interior_sum += e / 3.0;
+      }
     }
+  metrics.pixels_rim = metrics.pixels_union - metrics.pixels_interior;
   metrics.mask_iou = metrics.pixels_union ? double(both) / double(metrics.pixels_union) : 1.0;
   metrics.mean_color_error = metrics.pixels_union ? color_sum / double(metrics.pixels_union) : 0.0;
+  metrics.interior_color_error = metrics.pixels_interior ? interior_sum / double(metrics.pixels_interior) : 0.0;
+  metrics.rim_color_error = metrics.pixels_rim ? (color_sum - interior_sum) / double(metrics.pixels_rim) : 0.0;
 
   // Symmetric outline distance: each outline pixel of one mask to the nearest outline pixel of the other.
   const auto outline_a = mask_outline(mask_a), outline_b = mask_outline(mask_b);
@@ -133,8 +147,10 @@ std::string FidelityMetrics::to_json() const {
   out.precision(6);
   out << "{\"mask_iou\": " << mask_iou << ", \"mean_color_error\": " << mean_color_error
       << ", \"silhouette_distance_p99\": " << silhouette_distance_p99
+      << ", \"interior_color_error\": " << interior_color_error << ", \"rim_color_error\": " << rim_color_error
       << ", \"silhouette_distance_max\": " << silhouette_distance_max << ", \"pixels_a\": " << pixels_a
-      << ", \"pixels_b\": " << pixels_b << ", \"pixels_union\": " << pixels_union << "}";
+      << ", \"pixels_b\": " << pixels_b << ", \"pixels_union\": " << pixels_union
+      << ", \"pixels_interior\": " << pixels_interior << ", \"pixels_rim\": " << pixels_rim << "}";
   return out.str();
 }
 

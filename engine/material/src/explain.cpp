@@ -19,6 +19,7 @@ std::string number(double v) {
   return s;
 }
 const char* boolean(bool b) { return b ? "true" : "false"; }
+std::string cat_scalar(const std::string& input) { return "the scalar " + input + " alone"; }
 }  // namespace
 
 std::string explain_material(const Material& m) {
@@ -35,14 +36,39 @@ std::string explain_material(const Material& m) {
     << "invert = " << boolean(ms.height.invert) << "\n"
     << "depth = " << number(ms.depth) << "  # tile units, (0, 0.5]\n\n"
     << "[textures]\n";
-  if (tx.albedo) o << "albedo = " << quoted(tx.albedo_as_written) << "  # " << tx.albedo->string() << "\n";
+  constexpr const char* kModel = "  # the glTF model's own, through its own UVs (TEXCOORD_0)\n";
+  if (tx.albedo_from_model) o << "albedo = \"model\"" << kModel;
+  else if (tx.albedo) o << "albedo = " << quoted(tx.albedo_as_written) << "  # " << tx.albedo->string() << "\n";
   else o << "# albedo: none, base_color only\n";
-  if (tx.normal_map) o << "normal_map = " << quoted(tx.normal_map_as_written) << "  # " << tx.normal_map->string() << "\n";
+  if (tx.normal_from_model)
+    o << "normal_map = \"model\"  # the glTF model's own, bent further by the normal map derived from the height\n";
+  else if (tx.normal_map) o << "normal_map = " << quoted(tx.normal_map_as_written) << "  # " << tx.normal_map->string() << "\n";
   else o << "# normal_map: none, derived from the height map by the bake (<name>.normal.png)\n";
+  if (tx.normal_map)
+    o << "normal_convention = " << quoted(normal_convention_name(tx.normal_convention))
+      << "  # opengl (glTF, green up) | directx (green down) of normal_map\n";
+  else o << "# normal_convention: opengl (the derived and the model's normal maps are glTF's)\n";
+  if (tx.orm_from_model)
+    o << "orm_map = \"model\"  # the glTF model's occlusionTexture (r) and metallicRoughnessTexture (g, b), its UVs\n";
+  else if (tx.orm_map)
+    o << "orm_map = " << quoted(tx.orm_map_as_written) << "  # " << tx.orm_map->string() << "\n"
+      << "orm_channels = " << quoted(tx.orm_channels) << "  # channels of occlusion, roughness, metallic (r g b a, - none)\n";
+  else o << "# orm_map: none (packed occlusion, roughness, metallic)\n";
+  const char* const inputs[3] = {"occlusion", "roughness", "metallic"};
+  const PbrMap* const maps[3] = {&tx.occlusion_map, &tx.roughness_map, &tx.metallic_map};
+  for (int i = 0; i < 3; ++i) {
+    if (maps[i]->present())
+      o << inputs[i] << "_map = " << quoted(maps[i]->as_written) << "  # " << maps[i]->file->string() << "\n"
+        << inputs[i] << "_channel = \"" << "rgba"[maps[i]->channel] << "\"  # r | g | b | a\n";
+    else if (tx.orm_from_model || (tx.orm_map && tx.orm_channels[std::size_t(i)] != '-'))
+      o << "# " << inputs[i] << "_map: from orm_map\n";
+    else o << "# " << inputs[i] << "_map: none, " << (i == 0 ? "no occlusion" : cat_scalar(inputs[i])) << "\n";
+  }
   o << "base_color = [" << number(tx.base_color[0]) << ", " << number(tx.base_color[1]) << ", " << number(tx.base_color[2])
-    << "]  # linear, [0, 1]\n"
-    << "roughness = " << number(tx.roughness) << "  # [0, 1]\n"
-    << "metallic = " << number(tx.metallic) << "  # [0, 1]\n\n"
+    << "]  # linear, [0, 1], multiplies the albedo\n"
+    << "roughness = " << number(tx.roughness) << "  # [0, 1], multiplies its map where there is one\n"
+    << "metallic = " << number(tx.metallic) << "  # [0, 1], multiplies its map where there is one\n"
+    << "occlusion_strength = " << number(tx.occlusion_strength) << "  # [0, 1]: ambient *= 1 + strength (occlusion - 1)\n\n"
     << "[tiling]\n";
   const auto& tl = m.tiling;
   // An unset mode stays unset (a comment), so that the explained file parses to the same material.
@@ -80,7 +106,8 @@ std::string explain_material(const Material& m) {
     << "soft_shadows = " << boolean(f.soft_shadows) << "\n"
     << "interpolation = " << boolean(f.interpolation) << "\n"
     << "lod_fade_distance = " << number(f.lod_fade_distance) << "  # metres, 0 = never fade\n"
-    << "shadow_bias = " << number(f.shadow_bias) << "  # tile units, [0, 0.5]\n";
+    << "shadow_bias = " << number(f.shadow_bias) << "  # tile units, [0, 0.5]\n"
+    << "refine_steps = " << f.refine_steps << "  # [0, 16], 0 = the table alone\n";
   return o.str();
 }
 

@@ -26,7 +26,25 @@ std::optional<fs::path> path_as_written(ConfigReader& r, const std::string& key,
   return resolved;
 }
 
+// `key = "model"`: the glTF model's own texture (the key is then no path).
+bool from_model(ConfigReader& r, const std::string& key) {
+  const toml::node* n = r.node(key);
+  return n && n->is_string() && *n->value<std::string>() == "model";
+}
+
 }  // namespace
+
+const char* normal_convention_name(NormalConvention c) { return c == NormalConvention::DirectX ? "directx" : "opengl"; }
+
+PbrMap pbr_map(const Material& m, PbrInput input) {
+  const auto& tx = m.textures;
+  const int i = int(input);
+  const PbrMap& own = i == 0 ? tx.occlusion_map : i == 1 ? tx.roughness_map : tx.metallic_map;
+  if (own.present() || !tx.orm_map) return own;
+  const char c = tx.orm_channels[std::size_t(i)];
+  if (c == '-') return {};
+  return {tx.orm_map, tx.orm_map_as_written, int(std::string_view("rgba").find(c))};
+}
 
 const char* shading_model_name(ShadingModel model) {
   return model == ShadingModel::BlinnPhong ? "blinn-phong" : "metallic-roughness";
@@ -68,12 +86,51 @@ Material parse_material(std::string_view text, const fs::path& path) {
 
   // [textures]
   auto& tx = m.textures;
-  tx.albedo = path_as_written(r, "textures.albedo", tx.albedo_as_written);
-  tx.normal_map = path_as_written(r, "textures.normal_map", tx.normal_map_as_written);
+  tx.albedo_from_model = from_model(r, "textures.albedo");
+  if (!tx.albedo_from_model) tx.albedo = path_as_written(r, "textures.albedo", tx.albedo_as_written);
+  tx.normal_from_model = from_model(r, "textures.normal_map");
+  if (!tx.normal_from_model) tx.normal_map = path_as_written(r, "textures.normal_map", tx.normal_map_as_written);
+  tx.normal_convention = r.choice("textures.normal_convention", "opengl", {"opengl", "directx"}) == "directx"
+                             ? NormalConvention::DirectX
+                             : NormalConvention::OpenGL;
+  if (tx.normal_convention == NormalConvention::DirectX && !tx.normal_map)
+    r.fail(ErrorId::ConfigRange, "textures.normal_convention", "textures.normal_convention = \"directx\" without a normal_map file",
+           "a textures.normal_map image to flip (the derived and the model's normal maps are OpenGL / glTF)");
+  tx.orm_from_model = from_model(r, "textures.orm_map");
+  if (!tx.orm_from_model) tx.orm_map = path_as_written(r, "textures.orm_map", tx.orm_map_as_written);
+  if (const auto channels = r.string("textures.orm_channels")) {
+    const bool letters = channels->size() == 3 && channels->find_first_not_of("rgba-") == std::string::npos;
+    if (!letters || *channels == "---")
+      r.fail(ErrorId::ConfigRange, "textures.orm_channels", cat("textures.orm_channels = \"", *channels, "\" is not allowed"),
+             "3 letters of r g b a, or - for an input the map lacks, naming the channel of occlusion, roughness and metallic "
+             "in turn (glTF: \"rgb\", glTF metallicRoughnessTexture: \"-gb\")");
+    if (!tx.orm_map)
+      r.fail(ErrorId::ConfigRange, "textures.orm_channels", "textures.orm_channels without an orm_map file", "a textures.orm_map image");
+    tx.orm_channels = *channels;
+  }
+  const char* const inputs[3] = {"occlusion", "roughness", "metallic"};
+  PbrMap* const maps[3] = {&tx.occlusion_map, &tx.roughness_map, &tx.metallic_map};
+  for (int i = 0; i < 3; ++i) {
+    const std::string key = cat("textures.", inputs[i], "_map"), channel_key = cat("textures.", inputs[i], "_channel");
+    maps[i]->file = path_as_written(r, key, maps[i]->as_written);
+    const std::string channel = r.choice(channel_key, "r", {"r", "g", "b", "a"});
+    maps[i]->channel = int(std::string_view("rgba").find(channel[0]));
+    if (r.line(channel_key) && !maps[i]->file)
+      r.fail(ErrorId::ConfigRange, channel_key, cat(channel_key, " without ", key), cat("a ", key, " image"));
+    if (maps[i]->file && (tx.orm_from_model || (tx.orm_map && tx.orm_channels[std::size_t(i)] != '-')))
+      r.fail(ErrorId::ConfigRange, key, cat(key, " and textures.orm_map both give ", inputs[i]),
+             cat("one of them (or orm_channels with - for ", inputs[i], ")"));
+  }
+  const bool model = tx.albedo_from_model;
   if (const auto color = r.numbers("textures.base_color", 3, 0.0, 1.0))
     for (std::size_t i = 0; i < 3; ++i) tx.base_color[i] = (*color)[i];
-  tx.roughness = r.number("textures.roughness", 0.6, 0.0, 1.0);
-  tx.metallic = r.number("textures.metallic", 0.0, 0.0, 1.0);
+  else if (model)
+    tx.base_color = {1.0, 1.0, 1.0};  // the model's colour as painted (its own baseColorFactor applies)
+  // With a map (or the model's) the scalar is glTF's factor on it, 1 by default: the map alone.
+  const bool orm = tx.orm_from_model || tx.orm_map;
+  tx.roughness = r.number("textures.roughness", orm || tx.roughness_map.present() ? 1.0 : 0.6, 0.0, 1.0);
+  tx.metallic = r.number("textures.metallic", orm || tx.metallic_map.present() ? 1.0 : 0.0, 0.0, 1.0);
+  tx.occlusion_strength = r.number("textures.occlusion_strength", 1.0, 0.0, 1.0);
 
   // [tiling]: the defaults are TilingOptions' own, so the material and the tiling module agree.
   auto& tl = m.tiling;
@@ -139,6 +196,7 @@ Material parse_material(std::string_view text, const fs::path& path) {
   f.interpolation = r.boolean("features.interpolation", true);
   f.lod_fade_distance = r.number("features.lod_fade_distance", 30.0, 0.0, 1e6);
   f.shadow_bias = r.number("features.shadow_bias", 0.002, 0.0, 0.5);
+  f.refine_steps = r.integer("features.refine_steps", 2, 0, 16);
 
   r.reject_unknown();
   // The line of every key, for errors found after parsing (every key was read: unknown ones threw).

@@ -1,3 +1,4 @@
+#include <mesotile/core/error.h>
 #include <mesotile/core/log.h>
 #include <mesotile/core/paths.h>
 #include <mesotile/geometry/surface.h>
@@ -6,6 +7,12 @@
 #include <mesotile/render/fidelity.h>
 #include <mesotile/render/scene_loader.h>
 #include <mesotile/scene/gltf.h>
+
+#include <epoxy/gl.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
 
 namespace mesotile::render {
 namespace {
@@ -27,6 +34,47 @@ Shot shoot(SceneRenderer& renderer, const FidelityCase& c, const scene::Camera& 
   return shot;
 }
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The close-up of FidelityCase::tile_pixels: the vertex nearest to the orbit camera among those
+// facing it (within 45 degrees), seen along the orbit's line of sight from where a tile there
+// spans `tile_pixels` pixels: distance s f / tile_pixels, with s the tile's width in metres
+// (from a triangle at the vertex: the square root of its world area over its tile-space area)
+// and f = (height / 2) / tan(fov / 2) pixels.
+scene::Camera close_up_camera(const std::vector<geometry::TriangleMesh>& meshes, const scene::Camera& orbit, int height,
+                              float tile_pixels, double repeat) {
+  float best = std::numeric_limits<float>::max();
+  glm::vec3 point = orbit.target;
+  double metres_per_tile = 0.0;
+  for (const auto& mesh : meshes)
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      const std::uint32_t i = mesh.indices[t];
+      const glm::vec3 to_eye = orbit.eye - mesh.positions[i];
+      const float d = glm::length(to_eye);
+      if (d >= best || glm::dot(mesh.normals[i], to_eye) < 0.7071f * d) continue;
+      const glm::vec3 p0 = mesh.positions[i], p1 = mesh.positions[mesh.indices[t + 1]], p2 = mesh.positions[mesh.indices[t + 2]];
+      const glm::dvec2 u0 = glm::dvec2(mesh.uvs[i]) * repeat, u1 = glm::dvec2(mesh.uvs[mesh.indices[t + 1]]) * repeat,
+                       u2 = glm::dvec2(mesh.uvs[mesh.indices[t + 2]]) * repeat;
+      const double tile_area = std::abs((u1.x - u0.x) * (u2.y - u0.y) - (u2.x - u0.x) * (u1.y - u0.y));
+      const double world_area = glm::length(glm::cross(glm::dvec3(p1 - p0), glm::dvec3(p2 - p0)));
+      if (tile_area <= 0.0 || world_area <= 0.0) continue;
+      best = d;
+      point = p0;
+      metres_per_tile = std::sqrt(world_area / tile_area);
+    }
+  if (metres_per_tile <= 0.0) throw Error(ErrorId::MeshInvalid, "", "no surface faces the close-up's camera", "a closed mesh with UVs");
+  const double focal = 0.5 * height / std::tan(glm::radians(double(orbit.fov_y_degrees)) * 0.5);
+  const float distance = float(metres_per_tile * focal / tile_pixels);
+  scene::Camera camera = orbit;
+  camera.target = point;
+  camera.eye = point + glm::normalize(orbit.eye - point) * distance;
+  camera.near_plane = 0.1f * distance;
+  camera.far_plane = distance + 4.0f * glm::length(orbit.eye - orbit.target);
+  return camera;
+}
+
 }  // namespace
 
 std::vector<FidelityCase> default_fidelity_cases() {
@@ -37,16 +85,38 @@ std::vector<FidelityCase> default_fidelity_cases() {
                {"bricks", "torus_knot"}, {"rivets", "capsule"}};
   std::vector<FidelityCase> cases;
   for (const auto& p : pairs)
-    for (const bool grazing : {false, true}) {
+    for (const char* view : {"front", "grazing", "close"}) {
+      const bool grazing = view == std::string("grazing");
       FidelityCase c;
-      c.name = std::string(p.material) + "-" + p.mesh + (grazing ? "-grazing" : "-front");
+      c.name = std::string(p.material) + "-" + p.mesh + "-" + view;
       c.gltf = paths::asset_dir() / "meshes" / (std::string(p.mesh) + ".glb");
       c.material = paths::material_dir() / (std::string(p.material) + ".toml");
       c.azimuth = grazing ? 75.0f : 30.0f;
       c.elevation = grazing ? 3.0f : 25.0f;
       c.distance = grazing ? 2.2f : 2.4f;
+      if (view == std::string("close")) c.tile_pixels = 128.0f;
       cases.push_back(c);
     }
+  return cases;
+}
+
+std::vector<FidelityCase> shared_material_fidelity_cases() {
+  std::vector<FidelityCase> cases;
+  if (!paths::shared_asset_dir()) return cases;
+  const struct {
+    const char* material;
+    const char* mesh;
+  } pairs[] = {{"bricks102", "torus"}, {"ground054", "uv_sphere"}, {"facade", "rounded_box"}, {"crate", "rounded_box"}};
+  for (const auto& p : pairs) {
+    FidelityCase c;
+    c.name = std::string(p.material) + "-" + p.mesh + "-front";
+    c.gltf = paths::asset_dir() / "meshes" / (std::string(p.mesh) + ".glb");
+    c.material = paths::material_dir() / "shared" / (std::string(p.material) + ".toml");
+    c.azimuth = 30.0f;
+    c.elevation = 25.0f;
+    c.distance = 2.4f;
+    cases.push_back(c);
+  }
   return cases;
 }
 
@@ -77,7 +147,8 @@ std::vector<FidelityCase> shared_fidelity_cases() {
   return cases;
 }
 
-FidelityResult run_fidelity_case(const FidelityCase& c, const fs::path& atlas_dir, bool measure_convergence) {
+FidelityResult run_fidelity_case(const FidelityCase& c, const fs::path& atlas_dir, bool measure_convergence,
+                                 const ReferenceParams& reference_params) {
   scene::GltfOptions gltf_options;
   gltf_options.surface.warn = false;  // apply_tiling warns about what the chosen mode uses
   scene::Scene loaded = scene::load_gltf(c.gltf, gltf_options);
@@ -96,26 +167,41 @@ FidelityResult run_fidelity_case(const FidelityCase& c, const fs::path& atlas_di
                  c.gltf.string() + ": " + instance.element, atlas_dir, cones);
     tiled.push_back({instance.name, std::move(instance.mesh)});
   }
-  auto make_renderer = [&](int level_offset) {
+  auto make_renderer = [&](const ReferenceParams& params) {
     auto renderer = std::make_unique<SceneRenderer>();
     for (const auto& instance : tiled) renderer->add({instance.name, instance.mesh, gpu_material.get(), glm::mat4(1.0f)});
-    if (level_offset != 0) {
-      ReferenceParams params;
-      params.level = reference_level(tiled.front().mesh, gpu_material->height_field(),
-                                     {gpu_material->params().depth, gpu_material->params().repeat}) +
-                     level_offset;
-      renderer->set_reference_params(params);
-    }
+    renderer->set_reference_params(params);
     return renderer;
   };
-  auto renderer = make_renderer(0);
-  const scene::Camera camera = scene::orbit_camera(renderer->bounds(), c.azimuth, c.elevation, c.distance * renderer->bounds().radius());
+  auto renderer = make_renderer(reference_params);
+  scene::Camera camera = scene::orbit_camera(renderer->bounds(), c.azimuth, c.elevation, c.distance * renderer->bounds().radius());
+  if (c.tile_pixels > 0.0f) {
+    std::vector<geometry::TriangleMesh> meshes;
+    for (const auto& instance : tiled) meshes.push_back(instance.mesh);
+    camera = close_up_camera(meshes, camera, c.height, c.tile_pixels, gpu_material->params().repeat);
+  }
   scene::DirectionalLight light;
   light.direction = scene::direction_from_angles(c.light_azimuth, c.light_elevation);
 
   FidelityResult result;
   result.fidelity_case = c;
+  // The reference's cost: its first frame builds the refined base; the primitives query counts
+  // what the tessellation made in both passes.
+  GLuint query = 0;
+  glGenQueries(1, &query);
+  glBeginQuery(GL_PRIMITIVES_GENERATED, query);
+  const auto start = std::chrono::steady_clock::now();
   const Shot reference = shoot(*renderer, c, camera, light, *parse_render_mode("reference"));
+  const double first_frame = seconds_since(start);
+  glEndQuery(GL_PRIMITIVES_GENERATED);
+  GLuint64 primitives = 0;
+  glGetQueryObjectui64v(query, GL_QUERY_RESULT, &primitives);
+  glDeleteQueries(1, &query);
+  result.reference_build_seconds = renderer->reference_stats().build_seconds;
+  result.reference_frame_seconds = first_frame - result.reference_build_seconds;
+  result.reference_base_triangles = renderer->reference_stats().base_triangles;
+  result.reference_level = renderer->reference_stats().level;
+  result.reference_tessellated_triangles = std::size_t(primitives);
   const Shot vdm = shoot(*renderer, c, camera, light, *parse_render_mode("vdm"));
   const Shot pom = shoot(*renderer, c, camera, light, *parse_render_mode("pom-32"));
   const Shot normal = shoot(*renderer, c, camera, light, *parse_render_mode("normal"));
@@ -124,10 +210,9 @@ FidelityResult run_fidelity_case(const FidelityCase& c, const fs::path& atlas_di
   result.normal = measure_fidelity(normal.color, reference.color, normal.mask, reference.mask);
   result.sheet = contact_sheet({reference.color, vdm.color, pom.color, normal.color, error_map(vdm.color, reference.color)});
   if (measure_convergence) {
-    auto finer = make_renderer(1);
+    auto finer = make_renderer(reference_params.finer());
     const Shot finer_reference = shoot(*finer, c, camera, light, *parse_render_mode("reference"));
-    result.reference_convergence =
-        measure_fidelity(finer_reference.color, reference.color, finer_reference.mask, reference.mask).mean_color_error;
+    result.convergence = measure_fidelity(finer_reference.color, reference.color, finer_reference.mask, reference.mask);
   }
   return result;
 }

@@ -15,10 +15,18 @@ struct Vertex {
   glm::vec2 uv;
   glm::vec3 curvature;  // (k11, k12, k22); zero when the mesh has none (flat)
   float tile_scale;     // metres per UV unit; 1 when the mesh has none (geometry::prepare_surface fills both)
+  glm::vec2 model_uv;   // the model's own UV
 };
 }  // namespace
 
-GpuMesh::GpuMesh(const geometry::TriangleMesh& mesh) : bounds_(mesh.bounds()) {
+std::vector<glm::vec2> carried_uvs(const geometry::TriangleMesh& source, const geometry::TriangleMesh& tiled) {
+  if (source.uvs.size() != source.vertex_count() || source.indices.size() != tiled.indices.size()) return {};
+  std::vector<glm::vec2> out(tiled.vertex_count(), glm::vec2(0.0f));
+  for (std::size_t c = 0; c < tiled.indices.size(); ++c) out[tiled.indices[c]] = source.uvs[source.indices[c]];
+  return out;
+}
+
+GpuMesh::GpuMesh(const geometry::TriangleMesh& mesh, std::span<const glm::vec2> model_uvs) : bounds_(mesh.bounds()) {
   MESOTILE_ASSERT(mesh.normals.size() == mesh.positions.size(), "mesh without per-vertex normals");
   std::vector<Vertex> vertices(mesh.vertex_count());
   for (std::size_t i = 0; i < vertices.size(); ++i) {
@@ -28,6 +36,7 @@ GpuMesh::GpuMesh(const geometry::TriangleMesh& mesh) : bounds_(mesh.bounds()) {
     vertices[i].uv = i < mesh.uvs.size() ? mesh.uvs[i] : glm::vec2(0);
     vertices[i].curvature = i < mesh.curvatures.size() ? mesh.curvatures[i] : glm::vec3(0.0f);
     vertices[i].tile_scale = i < mesh.tile_scales.size() && mesh.tile_scales[i] > 0.0f ? mesh.tile_scales[i] : 1.0f;
+    vertices[i].model_uv = i < model_uvs.size() ? model_uvs[i] : vertices[i].uv;
   }
   index_count_ = int(mesh.indices.size());
   glCreateBuffers(1, &vertex_buffer_);
@@ -49,6 +58,7 @@ GpuMesh::GpuMesh(const geometry::TriangleMesh& mesh) : bounds_(mesh.bounds()) {
   attribute(MT_ATTRIB_UV, 2, offsetof(Vertex, uv));
   attribute(MT_ATTRIB_CURVATURE, 3, offsetof(Vertex, curvature));
   attribute(MT_ATTRIB_TILE_SCALE, 1, offsetof(Vertex, tile_scale));
+  attribute(MT_ATTRIB_MODEL_UV, 2, offsetof(Vertex, model_uv));
 }
 
 GpuMesh::~GpuMesh() {

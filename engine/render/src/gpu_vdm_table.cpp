@@ -13,10 +13,8 @@
 
 namespace mesotile::render {
 
-// Mip levels kept: the gutter of MT_ATLAS_GUTTER texels halves with each level, so beyond
-// log2(gutter) levels neighbouring patches would bleed into each other. Farther away the
-// material fades to normal mapping.
-static constexpr int kMaxMipLevel = 1;
+// Mip levels kept: MT_ATLAS_MAX_MIP_LEVEL (atlas_layout.h says why).
+static constexpr int kMaxMipLevel = MT_ATLAS_MAX_MIP_LEVEL;
 
 GpuViewDependentTable::GpuViewDependentTable(const vdm::ViewDependentTable& table) {
   const auto& d = table.dims;
@@ -55,11 +53,15 @@ GpuViewDependentTable::GpuViewDependentTable(const vdm::ViewDependentTable& tabl
   const auto& d = table.dims;
   MESOTILE_ASSERT(d.nx > 0 && d.ny > 0 && d.n_theta > 0 && d.n_phi > 0 && d.n_c > 0, "empty table");
   MESOTILE_ASSERT(ct.rows == d.rows() && ct.columns == d.columns() && ct.rank > 0, "compressed table of another table");
-  const int n_neg = (d.n_c - 1) / 2, convex = d.n_c - 1 - n_neg;
+  const int n_neg = (d.n_c - 1) / 2;
+  // Channels: W_0 .. W_{rank-1}, [8-bit: a constant 1], theta_max / (pi/2) of the convex slices.
+  const vdm::GpuTableLayout layout = vdm::gpu_table_layout(d, ct);
+  MESOTILE_ASSERT(layout.layers <= MT_VDM_MAX_W_LAYERS, "compressed table: too many W layers for the lookup");
+  const bool eight = ct.weight_bytes == 1;
   rank_ = ct.rank;
-  const int channels = ct.rank + convex;
-  layers_ = (channels + 3) / 4;
-  const int width = MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi), height = MT_ATLAS_PATCH_HEIGHT(d.ny);
+  const int channels = layout.channels, first_theta_max = ct.rank + (eight ? 1 : 0);
+  layers_ = layout.layers;
+  const int width = layout.width, height = layout.height;
   std::vector<float> w(std::size_t(width) * height * layers_ * 4, 0.0f);
   for (int phi = 0; phi < d.n_phi; ++phi)
     for (int j = -MT_ATLAS_GUTTER; j < d.ny + MT_ATLAS_GUTTER; ++j)
@@ -68,15 +70,21 @@ GpuViewDependentTable::GpuViewDependentTable(const vdm::ViewDependentTable& tabl
         const std::size_t row = table.row(x, y, phi);
         const std::size_t texel = std::size_t(MT_ATLAS_ROW(j, 0, d.ny)) * width + MT_ATLAS_COLUMN(i, phi, d.nx);
         for (int ch = 0; ch < channels; ++ch) {
-          const float value = ch < ct.rank ? ct.weights[std::size_t(ch) * ct.rows + row]
-                                           : float(table.theta_max[table.theta_max_index(x, y, phi, n_neg + 1 + ch - ct.rank)] /
-                                                   (std::numbers::pi / 2));
+          float value = 1.0f;  // the constant channel
+          if (ch < ct.rank) {
+            value = ct.weights[std::size_t(ch) * ct.rows + row];
+            // 8-bit: q / 255 exactly (the upload converts it back to q without rounding).
+            if (eight) value = vdm::round_to_unorm8((value - ct.weight_offset[std::size_t(ch)]) / (255.0f * ct.weight_scale[std::size_t(ch)]));
+          } else if (ch >= first_theta_max) {
+            value = float(table.theta_max[table.theta_max_index(x, y, phi, n_neg + 1 + ch - first_theta_max)] / (std::numbers::pi / 2));
+            value = eight ? vdm::round_to_unorm8(value) : value;
+          }
           w[((std::size_t(ch / 4) * height * width) + texel) * 4 + std::size_t(ch % 4)] = value;
         }
       }
   TextureDesc wd;
   wd.kind = TextureKind::Array2D;
-  wd.format = TextureFormat::RGBA16F;
+  wd.format = eight ? TextureFormat::RGBA8 : TextureFormat::RGBA16F;
   wd.width = width;
   wd.height = height;
   wd.depth = layers_;
@@ -85,12 +93,21 @@ GpuViewDependentTable::GpuViewDependentTable(const vdm::ViewDependentTable& tabl
   atlas_ = std::make_unique<Texture>(wd, w.data(), 4);
   glTextureParameteri(atlas_->id(), GL_TEXTURE_MAX_LEVEL, kMaxMipLevel);
 
+  // 8-bit: d = sum_k (o_k + s_k q_k) E_k = sum_k (q_k / 255) (255 s_k E_k) + 1 (sum_k o_k E_k), the last
+  // term on the constant channel. The lookup sees rank + 1 components with the same interpolation.
   std::vector<float> e(std::size_t(d.n_theta) * d.n_c * layers_ * 4, 0.0f);
+  auto e_at = [&](int k, int c, int t) -> float& { return e[((std::size_t(k / 4) * d.n_c + c) * d.n_theta + t) * 4 + std::size_t(k % 4)]; };
   for (int k = 0; k < ct.rank; ++k)
     for (int c = 0; c < d.n_c; ++c)
-      for (int t = 0; t < d.n_theta; ++t)
-        e[((std::size_t(k / 4) * d.n_c + c) * d.n_theta + t) * 4 + std::size_t(k % 4)] =
-            ct.components[std::size_t(k) * ct.columns + table.column(t, c)];
+      for (int t = 0; t < d.n_theta; ++t) {
+        const float component = ct.components[std::size_t(k) * ct.columns + table.column(t, c)];
+        if (!eight) {
+          e_at(k, c, t) = component;
+          continue;
+        }
+        e_at(k, c, t) = 255.0f * ct.weight_scale[std::size_t(k)] * component;
+        e_at(layout.constant_channel, c, t) += ct.weight_offset[std::size_t(k)] * component;
+      }
   TextureDesc ed;
   ed.kind = TextureKind::Array2D;
   ed.format = TextureFormat::RGBA32F;
@@ -102,7 +119,7 @@ GpuViewDependentTable::GpuViewDependentTable(const vdm::ViewDependentTable& tabl
 
   base_.dims = {float(d.nx), float(d.ny), float(d.n_theta), float(d.n_phi)};
   base_.sampling = {float(d.n_c), float(table.max_polar_angle), float(table.curvature_max), float(table.aspect)};
-  base_.atlas = {float(width), float(height), float(kMaxMipLevel), float(ct.rank)};
+  base_.atlas = {float(width), float(height), float(kMaxMipLevel), float(first_theta_max)};  // components the lookup sums
 }
 
 int GpuViewDependentTable::fetches_per_lookup() const { return compressed() ? 3 * layers_ : 8; }
@@ -121,13 +138,8 @@ void GpuViewDependentTable::bind() const {
 }
 
 std::size_t GpuViewDependentTable::gpu_bytes() const {
-  // Levels 0..kMaxMipLevel only.
-  std::size_t total = 0;
-  int w = atlas_->desc().width, h = atlas_->desc().height;
-  for (int level = 0; level <= kMaxMipLevel; ++level, w = std::max(1, w / 2), h = std::max(1, h / 2))
-    total += std::size_t(w) * h * atlas_->desc().depth * (compressed() ? 8 : 4);
-  if (components_) total += std::size_t(components_->desc().width) * components_->desc().height * layers_ * 16;
-  return total;
+  // Every allocated level (the lookup samples 0..kMaxMipLevel; the storage holds the full chain).
+  return atlas_->gpu_bytes() + (components_ ? components_->gpu_bytes() : 0);
 }
 
 }  // namespace mesotile::render

@@ -7,6 +7,7 @@
 #include <mesotile/vdm/height_field.h>
 
 #include <cmath>
+#include <string>
 
 namespace mesotile::render {
 namespace {
@@ -23,7 +24,25 @@ double mean_edge_uv_length(const geometry::TriangleMesh& mesh) {
   return count ? sum / double(count) : 0.0;
 }
 
+// True when tile positions a and b differ by whole tiles (x by an integer, y by a multiple of the
+// tile's aspect): the periodic height map has the same value at both.
+bool congruent(glm::dvec2 a, glm::dvec2 b, double aspect) {
+  const glm::dvec2 d = (a - b) / glm::dvec2(1.0, aspect);
+  constexpr double kTolerance = 1e-5;  // tiles; UVs are floats
+  return std::abs(d.x - std::round(d.x)) < kTolerance && std::abs(d.y - std::round(d.y)) < kTolerance;
+}
+
 }  // namespace
+
+ReferenceParams ReferenceParams::finer() const {
+  ReferenceParams p = *this;
+  p.edge_pixels *= 0.5f;
+  p.edge_texels *= 0.5f;
+  p.texels_per_edge *= 0.5;  // one more base level, also where the cap stopped it
+  p.max_triangles *= 4;
+  if (p.level >= 0) ++p.level;
+  return p;
+}
 
 int reference_level(const geometry::TriangleMesh& base, const vdm::HeightField& field, const ReferenceParams& params) {
   if (base.uvs.empty()) throw Error(ErrorId::MeshInvalid, base.name, "the reference needs UVs", "a mesh with TEXCOORD_0");
@@ -40,57 +59,61 @@ int reference_level(const geometry::TriangleMesh& base, const vdm::HeightField& 
   return level;
 }
 
-geometry::TriangleMesh displaced_reference(const geometry::TriangleMesh& base, const vdm::HeightField& field,
-                                           const ReferenceParams& params) {
-  const int level = params.level >= 0 ? params.level : reference_level(base, field, params);
-  geometry::TriangleMesh mesh = level > 0 ? geometry::subdivide(base, level) : base;
-  mesh.name = base.name + " (reference, level " + std::to_string(level) + ")";
+ReferenceMesh build_reference(const geometry::TriangleMesh& base, const vdm::HeightField& field, const ReferenceParams& params) {
+  ReferenceMesh out;
+  out.level = params.level >= 0 ? params.level : reference_level(base, field, params);
+  geometry::TriangleMesh& mesh = out.mesh;
+  mesh = out.level > 0 ? geometry::subdivide(base, out.level) : base;
+  mesh.name = base.name + " (reference, level " + std::to_string(out.level) + ")";
   if (mesh.uvs.size() != mesh.vertex_count() || mesh.normals.size() != mesh.vertex_count())
     throw Error(ErrorId::MeshInvalid, base.name, "the refined mesh lacks UVs or normals", "a mesh with UVs and normals");
   // The tile scale comes through the refinement from the base mesh (continuous, the s the vdm
   // mode interpolates); computed afresh only for a base mesh without one.
   if (mesh.tile_scales.size() != mesh.vertex_count()) geometry::compute_tile_scales(mesh);
+  if (mesh.tangents.size() != mesh.vertex_count()) geometry::generate_tangents(mesh);
+  mesh.curvatures.clear();  // the reference has no use for them (the GPU vertex holds directions there)
   const geometry::Topology topology = geometry::weld(mesh);
 
-  // Displacement per welded vertex: the mean over its split copies of delta(uv) s along the
-  // welded (mean) normal.
+  // Per welded vertex: mean normal, mean s, mean displacement, and whether the copies' tile
+  // coordinates disagree (a chart seam).
   const std::size_t welded = topology.welded_positions.size();
-  std::vector<double> offset(welded, 0.0);
-  std::vector<glm::vec3> normal(welded, glm::vec3(0.0f));
+  const double aspect = field.aspect();
+  std::vector<glm::dvec3> normal(welded, glm::dvec3(0.0));
+  std::vector<double> scale(welded, 0.0), offset(welded, 0.0);
   std::vector<int> copies(welded, 0);
+  std::vector<std::uint8_t> seam(welded, 0);
+  std::vector<glm::dvec2> first_tile(welded);
   for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
     const std::uint32_t w = topology.welded_index[i];
     const glm::dvec2 tile = glm::dvec2(mesh.uvs[i]) * params.repeat;
-    const double delta = params.depth * (1.0 - field.sample(tile.x, tile.y));
     const double s = double(mesh.tile_scales[i]) / params.repeat;  // metres per tile
-    offset[w] += delta * s;
-    normal[w] += mesh.normals[i];
+    if (copies[w] == 0)
+      first_tile[w] = tile;
+    else if (!congruent(tile, first_tile[w], aspect))
+      seam[w] = 1;
+    offset[w] += params.depth * (1.0 - field.sample(tile.x, tile.y)) * s;
+    scale[w] += s;
+    normal[w] += glm::dvec3(mesh.normals[i]);
     ++copies[w];
   }
-  std::vector<glm::vec3> displaced(welded);
-  for (std::size_t w = 0; w < welded; ++w) {
-    if (!copies[w]) continue;
-    const glm::vec3 n = glm::normalize(normal[w]);
-    displaced[w] = topology.welded_positions[w] - n * float(offset[w] / copies[w]);
-  }
-  // Normals of the displaced surface, area-weighted over the welded triangles.
-  std::vector<glm::vec3> displaced_normal(welded, glm::vec3(0.0f));
-  for (std::size_t t = 0; t + 2 < topology.triangles.size(); t += 3) {
-    const std::uint32_t a = topology.triangles[t], b = topology.triangles[t + 1], c = topology.triangles[t + 2];
-    const glm::vec3 area_normal = glm::cross(displaced[b] - displaced[a], displaced[c] - displaced[a]);
-    displaced_normal[a] += area_normal;
-    displaced_normal[b] += area_normal;
-    displaced_normal[c] += area_normal;
-  }
-  for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
+  const std::size_t n = mesh.vertex_count();
+  out.directions.resize(n);
+  out.scales.resize(n);
+  out.offsets.resize(n);
+  out.seam.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t w = topology.welded_index[i];
-    mesh.positions[i] = displaced[w];
-    const float len = glm::length(displaced_normal[w]);
-    mesh.normals[i] = len > 0.0f ? displaced_normal[w] / len : mesh.normals[i];
+    const double len = glm::length(normal[w]);
+    out.directions[i] = len > 0.0 ? glm::vec3(normal[w] / len) : mesh.normals[i];
+    out.scales[i] = float(scale[w] / copies[w]);
+    out.offsets[i] = float(offset[w] / copies[w]);
+    out.seam[i] = float(seam[w]);
+    // Split copies of one point must be bit-identical, as the GPU interpolates them on both sides.
+    mesh.positions[i] = topology.welded_positions[w];
   }
-  geometry::generate_tangents(mesh);
-  log::debug(mesh.name, ": ", mesh.triangle_count(), " triangles");
-  return mesh;
+  for (std::size_t w = 0; w < welded; ++w) out.seam_vertices += seam[w];
+  log::debug(mesh.name, ": ", mesh.triangle_count(), " triangles, ", out.seam_vertices, " seam vertices");
+  return out;
 }
 
 }  // namespace mesotile::render

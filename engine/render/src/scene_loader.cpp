@@ -125,6 +125,8 @@ LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& mate
       // World space first: tile_size is in world metres and `up` is the world's.
       instance.mesh.transform(object.transform);
       std::vector<glm::vec3> cones;
+      std::shared_ptr<const ModelLook> look;
+      std::vector<glm::vec2> model_uvs;
       geometry::warn_if_not_closed_manifold(instance.surface.topology, object.gltf.string() + ": " + instance.element);
       if (file) {
         gpu = material_for(loaded, *file, atlas_dir);
@@ -132,11 +134,14 @@ LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& mate
         if (tile_size) config.tiling.options.tile_size = *tile_size;
         ObjectTiling record = apply_tiling(instance.mesh, config, object.tiling, instance.tiling_hint,
                                            instance.surface, object.gltf.string() + ": " + instance.element, atlas_dir, cones);
+        // textures = "model": the model's own textures through its own UVs, carried past the tiling.
+        look = load_model_look(config, gltf, instance.material, object.gltf.string() + ": " + instance.element);
+        if (look) model_uvs = carried_uvs(record.source, instance.mesh);
         record.object = name;
         record.object_index = loaded.renderer->object_count();
         loaded.tilings.push_back(std::move(record));
       }
-      loaded.renderer->add({name, std::move(instance.mesh), gpu, glm::mat4(1.0f), std::move(cones)});
+      loaded.renderer->add({name, std::move(instance.mesh), gpu, glm::mat4(1.0f), std::move(cones), std::move(look), std::move(model_uvs)});
     }
   }
   if (loaded.renderer->object_count() == 0)

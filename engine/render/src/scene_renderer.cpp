@@ -6,13 +6,14 @@
 #include <epoxy/gl.h>
 
 #include <charconv>
+#include <chrono>
 
 namespace mesotile::render {
 
 struct SceneRenderer::Entry {
   SceneObject object;
   std::unique_ptr<GpuMesh> base;
-  std::unique_ptr<GpuMesh> reference;  // built on first use of the reference mode
+  std::unique_ptr<GpuReferenceMesh> reference;  // built on first use of the reference mode
 };
 
 std::string RenderMode::name() const {
@@ -85,7 +86,7 @@ void warn_about_cones(const SceneObject& object) {
 
 void SceneRenderer::add(SceneObject object) {
   auto entry = std::make_unique<Entry>();
-  entry->base = std::make_unique<GpuMesh>(object.mesh);
+  entry->base = std::make_unique<GpuMesh>(object.mesh, object.model_uvs);
   bounds_.extend(world_bounds(object));
   shadow_valid_ = false;
   warn_about_cones(object);
@@ -97,7 +98,15 @@ void SceneRenderer::set_mesh(std::size_t index, geometry::TriangleMesh mesh, std
   MESOTILE_ASSERT(index < objects_.size(), "object index");
   Entry& entry = *objects_[index];
   // Upload first: should it throw, the object keeps drawing its old mesh.
-  entry.base = std::make_unique<GpuMesh>(mesh);
+  // The model's own UVs follow the new vertex stream when it was tiled from the same source.
+  std::vector<glm::vec2> model_uvs;
+  if (entry.object.model_look && !entry.object.model_uvs.empty()) {
+    geometry::TriangleMesh source = entry.object.mesh;
+    source.uvs = entry.object.model_uvs;
+    model_uvs = carried_uvs(source, mesh);
+  }
+  entry.base = std::make_unique<GpuMesh>(mesh, model_uvs);
+  entry.object.model_uvs = std::move(model_uvs);
   entry.object.mesh = std::move(mesh);
   entry.object.cones = std::move(cones);
   entry.reference.reset();  // displaced from the old coordinates
@@ -125,18 +134,39 @@ void SceneRenderer::invalidate_references() {
   for (auto& e : objects_) e->reference.reset();
 }
 
-const GpuMesh& SceneRenderer::mesh_for(Entry& entry, SurfaceMode mode) {
-  if (mode != SurfaceMode::Reference || !entry.object.material) return *entry.base;
+const GpuReferenceMesh* SceneRenderer::reference_for(Entry& entry, SurfaceMode mode) {
+  if (mode != SurfaceMode::Reference || !entry.object.material) return nullptr;
   if (!entry.reference) {
+    const auto start = std::chrono::steady_clock::now();
     const GpuMaterial& m = *entry.object.material;
     ReferenceParams params = reference_params_;
     params.depth = m.params().depth;
     params.repeat = m.params().repeat;
-    const auto displaced = displaced_reference(entry.object.mesh, m.height_field(), params);
-    log::info("reference: ", displaced.name, ", ", displaced.triangle_count(), " triangles");
-    entry.reference = std::make_unique<GpuMesh>(displaced);
+    const ReferenceMesh refined = build_reference(entry.object.mesh, m.height_field(), params);
+    entry.reference = std::make_unique<GpuReferenceMesh>(refined);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    reference_stats_.base_triangles += entry.reference->triangle_count();
+    reference_stats_.level = std::max(reference_stats_.level, refined.level);
+    reference_stats_.build_seconds += seconds;
+    log::info("reference: ", refined.mesh.name, ", ", entry.reference->triangle_count(), " triangles to tessellate, built in ",
+              int(seconds * 1000.0), " ms");
   }
-  return *entry.reference;
+  return entry.reference.get();
+}
+
+void SceneRenderer::draw_entry(Entry& e, const RenderMode& mode, const FrameUniforms& camera_frame, const SurfaceMaps& maps,
+                               const SurfaceParams& params, SurfaceRenderer::Pass pass) {
+  const SurfaceMode surface = e.object.material ? mode.surface : SurfaceMode::Normal;
+  const DebugView debug = pass == SurfaceRenderer::Pass::Color ? mode.debug : DebugView::None;
+  if (const GpuReferenceMesh* reference = reference_for(e, surface)) {
+    const ReferenceUniforms camera =
+        make_reference_uniforms(camera_frame.view_projection, camera_frame.projection, glm::vec3(camera_frame.camera_position),
+                                camera_frame.view_direction, camera_frame.viewport.y, reference_params_,
+                                e.object.material->height_field().width());
+    surfaces_.draw(*reference, camera, e.object.model, maps, params, debug, pass, e.object.cones);
+  } else {
+    surfaces_.draw(*e.base, e.object.model, maps, params, surface, debug, pass, e.object.cones);
+  }
 }
 
 SurfaceParams SceneRenderer::params_for(const Entry& entry, const RenderMode& mode) const {
@@ -146,20 +176,27 @@ SurfaceParams SceneRenderer::params_for(const Entry& entry, const RenderMode& mo
   return params;
 }
 
+SurfaceMaps SceneRenderer::maps_for(const Entry& entry, SurfaceParams& params) const {
+  SurfaceMaps maps = entry.object.material ? entry.object.material->maps() : SurfaceMaps{};
+  if (entry.object.material && entry.object.model_look) apply_model_look(*entry.object.model_look, maps, params);
+  return maps;
+}
+
 void SceneRenderer::render(const scene::Camera& camera, const scene::DirectionalLight& light, int width, int height,
                            const RenderMode& mode) {
-  // Objects without a material (plain geometry) are drawn as normal-mapped with neutral maps.
-  auto surface_mode = [&](const Entry& e) { return e.object.material ? mode.surface : SurfaceMode::Normal; };
+  // Objects without a material (plain geometry) are drawn as normal-mapped with neutral maps (draw_entry).
   FrameUniforms frame = make_frame_uniforms(camera, light, width, height);
   if (shadows_enabled_ && !bounds_.empty()) {
+    // The reference casts the triangles its camera's tessellation made, so it never reuses.
     const bool reuse = shadow_caching_ && shadow_valid_ && shadow_light_ == light.direction && shadow_mode_ == mode.surface &&
-                       shadow_pom_steps_ == mode.pom_steps;  // the POM caster marches pom_steps
+                       shadow_pom_steps_ == mode.pom_steps &&  // the POM caster marches pom_steps
+                       mode.surface != SurfaceMode::Reference;
     if (!reuse) {
       surfaces_.begin_frame(shadow_map_.begin(bounds_, light));
       for (auto& e : objects_) {
-        const SurfaceMaps maps = e->object.material ? e->object.material->maps() : SurfaceMaps{};
-        surfaces_.draw(mesh_for(*e, surface_mode(*e)), e->object.model, maps, params_for(*e, mode), surface_mode(*e),
-                       DebugView::None, SurfaceRenderer::Pass::Shadow);
+        SurfaceParams params = params_for(*e, mode);
+        const SurfaceMaps maps = maps_for(*e, params);
+        draw_entry(*e, mode, frame, maps, params, SurfaceRenderer::Pass::Shadow);
       }
       shadow_map_.end();
       shadow_valid_ = true;
@@ -174,9 +211,9 @@ void SceneRenderer::render(const scene::Camera& camera, const scene::Directional
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   for (auto& e : objects_) {
-    const SurfaceMaps maps = e->object.material ? e->object.material->maps() : SurfaceMaps{};
-    surfaces_.draw(mesh_for(*e, surface_mode(*e)), e->object.model, maps, params_for(*e, mode), surface_mode(*e),
-                   mode.debug, SurfaceRenderer::Pass::Color, e->object.cones);
+    SurfaceParams params = params_for(*e, mode);
+    const SurfaceMaps maps = maps_for(*e, params);
+    draw_entry(*e, mode, frame, maps, params, SurfaceRenderer::Pass::Color);
   }
 }
 

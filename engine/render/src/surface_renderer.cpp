@@ -18,6 +18,20 @@ std::unique_ptr<ShaderProgram> surface_program(const char* name, const char* fra
       name, {{ShaderStage::Vertex, "surface/surface.vert"}, {ShaderStage::Fragment, fragment}}, defines});
 }
 
+// Mode reference on a GpuReferenceMesh: the refined base tessellated on screen (reference.tesc,
+// reference.tese), shaded by reference.frag or, as a shadow caster, depth only.
+std::unique_ptr<ShaderProgram> reference_program(bool caster) {
+  std::vector<std::string> defines;
+  if (caster) defines.push_back("MT_SHADOW_PASS 1");
+  return std::make_unique<ShaderProgram>(ShaderProgramDesc{
+      caster ? "surface/reference, tessellated (shadow caster)" : "surface/reference, tessellated",
+      {{ShaderStage::Vertex, "surface/reference.vert"},
+       {ShaderStage::TessControl, "surface/reference.tesc"},
+       {ShaderStage::TessEvaluation, "surface/reference.tese"},
+       {ShaderStage::Fragment, caster ? "surface/depth.frag" : "surface/reference.frag"}},
+      defines});
+}
+
 Texture constant_texture(TextureFormat format, glm::vec4 value) {
   TextureDesc desc;
   desc.format = format;
@@ -77,11 +91,14 @@ SurfaceRenderer::SurfaceRenderer()
       pom_caster_(surface_program("surface/pom (shadow caster)", "surface/pom.frag", true)),
       vdm_caster_(surface_program("surface/vdm (shadow caster)", "surface/vdm.frag", true)),
       vdm_compressed_caster_(surface_program("surface/vdm-compressed (shadow caster)", "surface/vdm.frag", true, true)),
+      reference_tessellated_(reference_program(false)),
+      reference_tessellated_caster_(reference_program(true)),
       frame_ubo_(sizeof(FrameUniforms), MT_UBO_FRAME),
       object_ubo_(sizeof(ObjectUniforms), MT_UBO_OBJECT),
       surface_ubo_(sizeof(SurfaceUniforms), MT_UBO_SURFACE),
       vdm_ubo_(sizeof(VdmUniforms), MT_UBO_VDM),
       cone_ubo_(sizeof(ConeUniforms), MT_UBO_CONES),
+      reference_ubo_(sizeof(ReferenceUniforms), MT_UBO_REFERENCE),
       white_(constant_texture(TextureFormat::RGBA8, glm::vec4(1.0f))),
       flat_normal_(constant_texture(TextureFormat::RGBA8, glm::vec4(0.5f, 0.5f, 1.0f, 1.0f))),
       top_height_(constant_texture(TextureFormat::R8, glm::vec4(1.0f))) {
@@ -104,7 +121,8 @@ ShaderProgram& SurfaceRenderer::program(SurfaceMode mode, Pass pass) {
 bool SurfaceRenderer::reload_shaders() {
   bool ok = true;  // every program is tried, even after one fails
   for (ShaderProgram* p : {normal_.get(), pom_.get(), vdm_.get(), reference_.get(), vdm_compressed_.get(),
-                           depth_caster_.get(), pom_caster_.get(), vdm_caster_.get(), vdm_compressed_caster_.get()})
+                           depth_caster_.get(), pom_caster_.get(), vdm_caster_.get(), vdm_compressed_caster_.get(),
+                           reference_tessellated_.get(), reference_tessellated_caster_.get()})
     ok = p->reload() && ok;
   return ok;
 }
@@ -117,6 +135,23 @@ void SurfaceRenderer::begin_frame(const FrameUniforms& frame) { frame_ubo_.updat
 
 void SurfaceRenderer::draw(const GpuMesh& mesh, const glm::mat4& model, const SurfaceMaps& maps, const SurfaceParams& p,
                            SurfaceMode mode, DebugView debug, Pass pass, std::span<const glm::vec3> cones) {
+  draw_with([&] { mesh.draw(); }, program(mode, pass), model, maps, p, mode, debug, pass, cones);
+}
+
+void SurfaceRenderer::draw(const GpuReferenceMesh& mesh, const ReferenceUniforms& camera, const glm::mat4& model,
+                           const SurfaceMaps& maps, const SurfaceParams& p, DebugView debug, Pass pass,
+                           std::span<const glm::vec3> cones) {
+  ReferenceUniforms reference = camera;
+  reference.surface = {p.depth, p.repeat, p.tile_aspect, 0.0f};
+  if (pass == Pass::Shadow) reference.flags.x = 0.0f;  // every patch casts, seen by the camera or not
+  reference_ubo_.update(reference);
+  ShaderProgram& program = pass == Pass::Shadow ? *reference_tessellated_caster_ : *reference_tessellated_;
+  draw_with([&] { mesh.draw(); }, program, model, maps, p, SurfaceMode::Reference, debug, pass, cones);
+}
+
+void SurfaceRenderer::draw_with(const std::function<void()>& draw_call, ShaderProgram& shader, const glm::mat4& model,
+                                const SurfaceMaps& maps, const SurfaceParams& p, SurfaceMode mode, DebugView debug,
+                                Pass pass, std::span<const glm::vec3> cones) {
   ObjectUniforms object{};
   object.model = model;
   object.normal_matrix = glm::mat4(glm::transpose(glm::inverse(glm::mat3(model))));
@@ -127,7 +162,12 @@ void SurfaceRenderer::draw(const GpuMesh& mesh, const glm::mat4& model, const Su
   surface.shading = {p.ambient, p.specular, p.shininess, p.metallic_roughness ? 1.0f : 0.0f};
   surface.pbr = {p.metallic, p.roughness, p.normal_scale, float(p.self_shadows)};
   surface.albedo = glm::vec4(p.albedo_factor, 1.0f);
-  surface.debug = {float(int(debug)), p.shadow_bias, 0.0f, 0.0f};
+  surface.debug = {float(int(debug)), p.shadow_bias, float(p.refine_steps), 0.0f};
+  auto channel = [](int c, const Texture* map) { return map && c >= 0 ? float(c + 1) : 0.0f; };
+  surface.maps = {channel(p.occlusion_channel, maps.occlusion), channel(p.roughness_channel, maps.roughness),
+                  channel(p.metallic_channel, maps.metallic), p.occlusion_strength};
+  surface.model = {p.albedo_from_model ? 1.0f : 0.0f, p.normal_from_model && maps.model_normal ? 1.0f : 0.0f,
+                   p.orm_from_model ? 1.0f : 0.0f, p.normal_directx ? 1.0f : 0.0f};
   surface_ubo_.update(surface);
   if (debug == DebugView::Tile && pass == Pass::Color) {
     // World positions, as the shader compares them with world-space surface points.
@@ -140,6 +180,10 @@ void SurfaceRenderer::draw(const GpuMesh& mesh, const glm::mat4& model, const Su
   (maps.albedo ? *maps.albedo : white_).bind(MT_TEX_ALBEDO);
   (maps.normal ? *maps.normal : flat_normal_).bind(MT_TEX_NORMAL);
   (maps.height ? *maps.height : top_height_).bind(MT_TEX_HEIGHT);
+  (maps.occlusion ? *maps.occlusion : white_).bind(MT_TEX_OCCLUSION);
+  (maps.roughness ? *maps.roughness : white_).bind(MT_TEX_ROUGHNESS);
+  (maps.metallic ? *maps.metallic : white_).bind(MT_TEX_METALLIC);
+  (maps.model_normal ? *maps.model_normal : flat_normal_).bind(MT_TEX_MODEL_NORMAL);
   if (mode == SurfaceMode::Vdm) {
     MESOTILE_ASSERT(maps.vdm, "vdm mode without a baked table");
     vdm_ubo_.update(maps.vdm->uniforms(p.vdm));
@@ -156,8 +200,8 @@ void SurfaceRenderer::draw(const GpuMesh& mesh, const glm::mat4& model, const Su
   if (soft) glEnable(GL_SAMPLE_ALPHA_TO_COVERAGE);
   glEnable(GL_DEPTH_TEST);
   glEnable(GL_CULL_FACE);
-  program(mode, pass).use();
-  mesh.draw();
+  shader.use();
+  draw_call();
   if (soft) glDisable(GL_SAMPLE_ALPHA_TO_COVERAGE);
 }
 

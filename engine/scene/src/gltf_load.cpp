@@ -256,6 +256,12 @@ Material read_material(const Context& ctx, const tinygltf::Material& m, std::siz
   out.normal_texture = texture_ref(ctx, m.normalTexture.index, m.normalTexture.texCoord, m.normalTexture.extensions,
                                    element + ".normalTexture");
   out.normal_scale = to_float(m.normalTexture.scale);
+  out.metallic_roughness_texture =
+      texture_ref(ctx, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                  pbr.metallicRoughnessTexture.extensions, element + ".pbrMetallicRoughness.metallicRoughnessTexture");
+  out.occlusion_texture = texture_ref(ctx, m.occlusionTexture.index, m.occlusionTexture.texCoord, m.occlusionTexture.extensions,
+                                      element + ".occlusionTexture");
+  out.occlusion_strength = to_float(m.occlusionTexture.strength);
   out.double_sided = m.doubleSided;
   if (m.extras.IsObject() && m.extras.Has("mesotile_material") && m.extras.Get("mesotile_material").IsString())
     out.mesotile_material = m.extras.Get("mesotile_material").Get<std::string>();

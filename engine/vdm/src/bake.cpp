@@ -8,6 +8,8 @@
 #include <mesotile/core/error.h>
 #include <mesotile/vdm/bake.h>
 
+#include "theta_max_search.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -261,6 +263,7 @@ struct Slice {
   int search_end = -1;
   std::vector<float> sin_a, cos_a, vers_a;  // per sample: sin, cos and 1 - cos of alpha
   std::vector<double> bound_tan;            // per sample: tan(pi/2 - alpha/2), the most a point there can be seen under
+  std::vector<float> bound_tan_up;          // the same rounded up to float (the SIMD search)
   std::vector<std::vector<float>> search_rows;
   std::vector<int> search_apex;
   std::vector<double> search_tan;  // tan of the search rays' angles
@@ -308,6 +311,8 @@ Slice make_slice(const std::vector<double>& thetas, double c, double m, double d
       sl.cos_a.push_back(float(std::cos(a)));
       sl.vers_a.push_back(float(2.0 * h * h));
       sl.bound_tan.push_back(k == 0 ? kInf : 1.0 / std::tan(0.5 * a));
+      const float up = float(sl.bound_tan.back());
+      sl.bound_tan_up.push_back(double(up) < sl.bound_tan.back() ? std::nextafter(up, kFloatInf) : up);
     }
     for (int f = 0; f < Slice::kSearchRays; ++f) {
       const ArcRay ray(sl.theta_lo + (kHalfPi - sl.theta_lo) * f / Slice::kSearchRays, c);
@@ -326,6 +331,7 @@ struct WalkResult {
   std::vector<double> distance;  // per polar angle
   std::vector<char> hit;
   double theta_max = kHalfPi;
+  bool on_top = false;  // the texel sits on the field's highest point: every ray hits, theta_max pi/2
 };
 
 // Everything a walk reads.
@@ -371,23 +377,64 @@ struct Walker {
     return std::atan2((1.0 - sl.c * dl) * std::sin(a), 2.0 * h * h + sl.c * dl * std::cos(a));
   }
 
-  void walk(const Slice& sl, double x, double y, double cphi, double sphi, WalkResult& out) const {
+  // Where a walk starts and how it moves, in height-map pixels (float: what the samples use).
+  struct Line {
+    double px0 = 0, py0 = 0, cx = 0, cy = 0;  // start; pixels per tile unit of arc
+    float fx0 = 0, fy0 = 0, fcx = 0, fcy = 0;  // start; pixels per sample
+  };
+  Line line(double x, double y, double cphi, double sphi) const {
+    Line l;
+    l.px0 = x * pixels - 0.5, l.py0 = y * pixels - 0.5;
+    l.cx = cphi * pixels, l.cy = sphi * pixels;
+    l.fx0 = float(l.px0), l.fy0 = float(l.py0), l.fcx = float(l.cx * ds), l.fcy = float(l.cy * ds);
+    return l;
+  }
+
+  // theta_max from the best sample of the search (k_best < 1: none above theta_lo, tan_best its
+  // tangent). Between samples (the peak may sit on a crest between two): the best of the quarter
+  // and half steps to either side, all true values of Theta (a fitted vertex overshoots at a
+  // crest's kink).
+  double finish_theta_max(const Slice& sl, const Line& l, double tan_best, int k_best) const {
+    double theta_best = std::atan(tan_best);
+    if (k_best >= 1) {
+      const double s0 = k_best * ds;
+      for (double f : {0.0, -0.5, -0.25, 0.25, 0.5}) {
+        const double s = s0 + f * ds;
+        theta_best = std::max(theta_best, seen_angle(sl, s, delta.sample(l.px0 + s * l.cx, l.py0 + s * l.cy)));
+      }
+    }
+    return theta_best;
+  }
+  // The tangent the walk's float arithmetic gives at sample k (the SIMD search keeps the float).
+  double seen_tan(const Slice& sl, const Line& l, int k) const {
+    const float dk = delta.sample(l.fx0 + float(k) * l.fcx, l.fy0 + float(k) * l.fcy);
+    const float cd = float(sl.c) * dk;
+    const std::size_t a = std::size_t(k);
+    return double((1.0f - cd) * sl.sin_a[a]) / double(sl.vers_a[a] + cd * sl.cos_a[a]);
+  }
+
+  // One walk. `search`: also the theta_max search of a convex slice (else the caller runs it
+  // across the row's texels, search_row).
+  void walk(const Slice& sl, double x, double y, double cphi, double sphi, WalkResult& out, bool search = true) const {
     const std::size_t n = sl.rays.size();
     out.distance.assign(n, 0.0);
     out.hit.assign(n, 0);
     out.theta_max = kHalfPi;
-    const double px0 = x * pixels - 0.5, py0 = y * pixels - 0.5;
-    const double cx = cphi * pixels, cy = sphi * pixels;  // pixels per tile unit of arc
+    out.on_top = false;
+    const Line l = line(x, y, cphi, sphi);
+    const double px0 = l.px0, py0 = l.py0, cx = l.cx, cy = l.cy;
     const double d0 = delta.sample(px0, py0);
     if (d0 <= 0.0) {  // on the highest point: every ray hits where it enters
       out.hit.assign(n, 1);
+      out.on_top = true;
       return;
     }
     std::size_t i = 0;
     for (; i < n && sl.rays[i].st == 0.0; ++i) out.distance[i] = d0, out.hit[i] = true;  // straight down
-    const float fx0 = float(px0), fy0 = float(py0), fcx = float(cx * ds), fcy = float(cy * ds);
+    const float fx0 = l.fx0, fy0 = l.fy0, fcx = l.fcx, fcy = l.fcy;
     const float slope_per_x = std::abs(fcx), slope_per_y = std::abs(fcy);  // pixels per sample along x and y
-    bool searching = sl.search;
+    const bool search_here = sl.search && search;
+    bool searching = search_here;
     // The best angle seen, in tangent form (an update is one division; atan once at the end).
     double tan_best = sl.search ? std::tan(sl.theta_lo) : 0.0;
     float tan_best_f = float(tan_best);
@@ -469,18 +516,7 @@ struct Walker {
       while (j < limit && row[j + 1] + slope * float(j + 1 - k) < dk) ++j;
       k = j;
     }
-    if (!sl.search) return;
-    // Between samples (the peak may sit on a crest between two): the best of the quarter and half
-    // steps to either side, all true values of Theta (a fitted vertex overshoots at a crest's kink).
-    double theta_best = std::atan(tan_best);
-    if (k_best >= 1) {
-      const double s0 = k_best * ds;
-      for (double f : {0.0, -0.5, -0.25, 0.25, 0.5}) {
-        const double s = s0 + f * ds;
-        theta_best = std::max(theta_best, seen_angle(sl, s, delta.sample(px0 + s * cx, py0 + s * cy)));
-      }
-    }
-    out.theta_max = theta_best;
+    if (search_here) out.theta_max = finish_theta_max(sl, l, tan_best, k_best);
   }
 };
 
@@ -540,9 +576,16 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
   std::condition_variable finished;
   int running = 0;
 
+  // The SIMD search needs power-of-two wraps (masks in the lanes); other maps search in the walk.
+  const bool simd_search = options.simd_theta_max_search && delta.wrap_x.pow2 && delta.wrap_y.pow2;
+  const detail::SearchField search_field{delta.v.data(), delta.stride, field.width() - 1, field.height() - 1};
   auto work = [&] {
     try {
       WalkResult r;
+      std::vector<Walker::Line> lines(std::size_t(dims.nx));
+      std::vector<float> x0(std::size_t(dims.nx)), y0(std::size_t(dims.nx)), best_tan(std::size_t(dims.nx));
+      std::vector<int> best_k(std::size_t(dims.nx));
+      std::vector<char> on_top(std::size_t(dims.nx));
       for (;;) {
         if (failed.load(std::memory_order_relaxed)) break;
         if (options.cancel && options.cancel->load(std::memory_order_relaxed)) break;
@@ -553,14 +596,33 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
         const int ci = int(item / (std::uint64_t(dims.ny) * dims.n_phi));
         const double cphi = std::cos(table.phi[std::size_t(pi)]), sphi = std::sin(table.phi[std::size_t(pi)]);
         const Slice& slice = slices[std::size_t(ci)];
+        // Convex slices: the theta_max search across the row's texels, one SIMD lane each.
+        const bool row_search = slice.search && simd_search;
         for (int x = 0; x < dims.nx; ++x) {
-          walker.walk(slice, table.texel_x(x), table.texel_y(y), cphi, sphi, r);
+          walker.walk(slice, table.texel_x(x), table.texel_y(y), cphi, sphi, r, !row_search);
           for (int ti = 0; ti < dims.n_theta; ++ti) {
             const std::size_t i = table.index(x, y, ti, pi, ci);
             table.distance[i] = float(r.distance[std::size_t(ti)]);
             table.coverage[i] = r.hit[std::size_t(ti)] ? 1 : 0;
           }
           table.theta_max[table.theta_max_index(x, y, pi, ci)] = float(r.theta_max);
+          on_top[std::size_t(x)] = r.on_top;
+        }
+        if (row_search) {
+          for (int x = 0; x < dims.nx; ++x) {
+            const Walker::Line l = walker.line(table.texel_x(x), table.texel_y(y), cphi, sphi);
+            lines[std::size_t(x)] = l, x0[std::size_t(x)] = l.fx0, y0[std::size_t(x)] = l.fy0;
+          }
+          const detail::SearchSlice ss{slice.sin_a.data(), slice.cos_a.data(), slice.vers_a.data(), slice.bound_tan_up.data(),
+                                       slice.search_end, float(slice.c), float(std::tan(slice.theta_lo))};
+          detail::search_theta_max(search_field, ss, x0.data(), y0.data(), lines[0].fcx, lines[0].fcy, dims.nx, best_tan.data(),
+                                   best_k.data());
+          for (int x = 0; x < dims.nx; ++x) {
+            if (on_top[std::size_t(x)]) continue;  // pi/2 already
+            const std::size_t xs = std::size_t(x);
+            const double tan_best = best_k[xs] >= 1 ? walker.seen_tan(slice, lines[xs], best_k[xs]) : std::tan(slice.theta_lo);
+            table.theta_max[table.theta_max_index(x, y, pi, ci)] = float(walker.finish_theta_max(slice, lines[xs], tan_best, best_k[xs]));
+          }
         }
         done.fetch_add(rays_per_item, std::memory_order_relaxed);
       }

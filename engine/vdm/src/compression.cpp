@@ -77,12 +77,78 @@ CompressedTable compress_table(const ViewDependentTable& table, const Compressio
     for (int c = 0; c < d.n_c; ++c)
       for (int t = 0; t < d.n_theta; ++t) w(Eigen::Index(table.column(t, c))) = std::cos(table.theta[std::size_t(t)]);
   CompressedTable out = factorise(table, std::min(options.rank, int(d.columns())), w);
-  if (options.half_weights) {
+  MESOTILE_ASSERT(options.weight_bits == 32 || options.weight_bits == 16 || options.weight_bits == 8, "weight bits: 32, 16 or 8");
+  if (options.weight_bits == 16) {
     for (float& v : out.weights) v = round_to_half(v);
     out.weight_bytes = 2;
+  } else if (options.weight_bits == 8) {
+    // Per component an affine map of its range onto 0..255: W = offset + scale q.
+    out.weight_bytes = 1;
+    for (int k = 0; k < out.rank; ++k) {
+      float* w = out.weights.data() + std::size_t(k) * out.rows;
+      const auto [lo, hi] = std::minmax_element(w, w + out.rows);
+      const float offset = *lo, scale = *hi > *lo ? (*hi - *lo) / 255.0f : 1.0f;
+      for (std::size_t r = 0; r < out.rows; ++r) {
+        const float q = std::clamp(std::nearbyint((w[r] - offset) / scale), 0.0f, 255.0f);
+        w[r] = offset + scale * q;
+      }
+      out.weight_offset.push_back(offset);
+      out.weight_scale.push_back(scale);
+    }
   }
   return out;
 }
+
+float round_to_unorm8(float value) { return std::nearbyint(std::clamp(value, 0.0f, 1.0f) * 255.0f) / 255.0f; }
+
+namespace {
+// Bytes of a 2D array of width x height x layers texels with its full mip chain (1 + floor(log2 of
+// the larger side) levels): what the renderer's textures allocate, though the lookup samples
+// levels 0..MT_ATLAS_MAX_MIP_LEVEL only (GL_TEXTURE_MAX_LEVEL does not free the rest).
+std::uint64_t mipped_bytes(int width, int height, int layers, int bytes_per_texel) {
+  const int levels = 1 + int(std::floor(std::log2(double(std::max(width, height)))));
+  std::uint64_t total = 0;
+  for (int level = 0; level < levels; ++level, width = std::max(1, width / 2), height = std::max(1, height / 2))
+    total += std::uint64_t(width) * std::uint64_t(height) * std::uint64_t(layers) * std::uint64_t(bytes_per_texel);
+  return total;
+}
+int convex_slices(int n_c) { return n_c - 1 - (n_c - 1) / 2; }
+}  // namespace
+
+CompressionOptions gpu_compression_options(const TableDimensions& d, int layers) {
+  CompressionOptions o;
+  o.weighting = ColumnWeighting::CosTheta;
+  o.weight_bits = 8;
+  o.rank = std::clamp(4 * layers - 1 - convex_slices(d.n_c), 1, int(d.columns()));
+  return o;
+}
+
+GpuTableLayout gpu_table_layout(const TableDimensions& d) {
+  GpuTableLayout g;
+  g.width = MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi);
+  g.height = MT_ATLAS_SLICE_HEIGHT(d.ny, d.n_theta);
+  g.layers = d.n_c;
+  g.bytes_per_texel = 4;
+  g.table_bytes = mipped_bytes(g.width, g.height, g.layers, g.bytes_per_texel);
+  return g;
+}
+
+GpuTableLayout gpu_table_layout(const TableDimensions& d, const CompressedTable& ct) {
+  GpuTableLayout g;
+  g.width = MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi);
+  g.height = MT_ATLAS_PATCH_HEIGHT(d.ny);
+  const bool eight = ct.weight_bytes == 1;
+  if (eight) g.constant_channel = ct.rank;
+  g.channels = ct.rank + (eight ? 1 : 0) + convex_slices(d.n_c);
+  g.layers = (g.channels + 3) / 4;
+  g.bytes_per_texel = eight ? 4 : 8;
+  g.table_bytes = mipped_bytes(g.width, g.height, g.layers, g.bytes_per_texel);
+  g.components_bytes = std::uint64_t(d.n_theta) * std::uint64_t(d.n_c) * std::uint64_t(g.layers) * 16;
+  return g;
+}
+
+std::uint64_t gpu_table_bytes(const TableDimensions& d) { return gpu_table_layout(d).total_bytes(); }
+std::uint64_t gpu_table_bytes(const TableDimensions& d, const CompressedTable& ct) { return gpu_table_layout(d, ct).total_bytes(); }
 
 float round_to_half(float value) {
   // IEEE 754 binary16: 1 sign, 5 exponent, 10 mantissa bits; round to nearest even.
@@ -108,6 +174,8 @@ CompressionReport measure_compression(const ViewDependentTable& table, const Com
   rep.theta_max_bytes = std::uint64_t(d.n_c) * MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi) * MT_ATLAS_PATCH_HEIGHT(d.ny) * 2;
   rep.compressed_bytes = std::uint64_t(compressed.rank) * MT_ATLAS_SLICE_WIDTH(d.nx, d.n_phi) * MT_ATLAS_PATCH_HEIGHT(d.ny) * std::uint64_t(compressed.weight_bytes) +
                          std::uint64_t(compressed.rank) * compressed.columns * 4;
+  rep.gpu_raw_bytes = gpu_table_bytes(d);
+  rep.gpu_compressed_bytes = gpu_table_bytes(d, compressed);
   double sum2 = 0, worst = 0;
   for (std::size_t c = 0; c < compressed.columns; ++c)
     for (std::size_t r = 0; r < compressed.rows; ++r) {

@@ -57,6 +57,45 @@ TEST(Fidelity, ShiftedMaskDistanceEqualsTheShift) {
   EXPECT_NEAR(f.mask_iou, 300.0 / 500.0, 1e-12);  // 15x20 overlap over a 25x20 union
 }
 
+// Interior and rim: two discs of radius 20, both filled with 0.5; render A adds an error of 0.2
+// on a 2 px band along its outline and of 0.1 in its core. The interior (farther than 3 px inside
+// both masks) sees only the core's error; the rim sees the band's, and the union's mean is their
+// pixel-weighted mean.
+TEST(Fidelity, InteriorAndRimSplitTheUnion) {
+  const Image m = disc_mask(96, 48, 48, 20);
+  Image a = colored(m, 0.5f);
+  const Image b = colored(m, 0.5f);
+  std::size_t band = 0, core = 0;
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) {
+      const double r = std::hypot(x + 0.5 - 48, y + 0.5 - 48);
+      if (r > 20) continue;
+      const float e = r > 18 ? 0.2f : r < 14 ? 0.1f : 0.0f;
+      band += r > 18;
+      core += r < 14;
+      for (int k = 0; k < 3; ++k) a.at(x, y, k) += e;
+    }
+  const auto f = measure_fidelity(a, b, m, m);
+  EXPECT_EQ(f.pixels_interior + f.pixels_rim, f.pixels_union);
+  // Interior: radius about 20 - 3 = 17 (pixel centres farther than 3 px from the nearest outside pixel).
+  EXPECT_NEAR(double(f.pixels_interior), 3.14159 * 17.0 * 17.0, 3.14159 * 2.0 * 17.0 * 1.0);
+  // The core (r < 14) lies inside the interior, the band (r > 18) inside the rim.
+  const double interior_expected = 0.1 * double(core) / double(f.pixels_interior);
+  const double rim_expected = 0.2 * double(band) / double(f.pixels_rim);
+  EXPECT_NEAR(f.interior_color_error, interior_expected, 1e-6);
+  EXPECT_NEAR(f.rim_color_error, rim_expected, 1e-6);
+  EXPECT_NEAR(f.mean_color_error, (0.1 * double(core) + 0.2 * double(band)) / double(f.pixels_union), 1e-6);
+  // A wider rim moves pixels from the interior to the rim.
+  const auto wide = measure_fidelity(a, b, m, m, 6.0);
+  EXPECT_LT(wide.pixels_interior, f.pixels_interior);
+  EXPECT_EQ(wide.pixels_interior + wide.pixels_rim, wide.pixels_union);
+  // Without masks every pixel is interior.
+  const auto unmasked = measure_fidelity(a, b, Image(), Image());
+  EXPECT_EQ(unmasked.pixels_interior, std::size_t(96 * 96));
+  EXPECT_EQ(unmasked.pixels_rim, 0u);
+  EXPECT_NEAR(unmasked.interior_color_error, unmasked.mean_color_error, 1e-12);
+}
+
 TEST(Fidelity, SizeMismatchIsAnError) {
   try {
     measure_fidelity(Image(4, 4, 3), Image(5, 4, 3), {}, {});

@@ -272,3 +272,32 @@ TEST(MaterialTiling, TheKeysDoNotChangeTheBakeCacheKey) {
   const vdm::HeightField field = vdm::load_height_field(plain.mesostructure.height_map, plain.mesostructure.height);
   EXPECT_EQ(vdm::bake_cache_key(field, plain.bake.parameters), vdm::bake_cache_key(field, tiled.bake.parameters));
 }
+
+// features.refine_steps (docs/VDM.md "Refinement"): default, explain, and its errors with file,
+// line and key.
+TEST(MaterialFeatures, RefineStepsDefaultsExplainsAndNamesItsErrors) {
+  const fs::path dir = test::material_scratch("refine");
+  EXPECT_EQ(load_material(test::write_text(dir / "a.toml", kHeader)).features.refine_steps, 2);
+  const Material m = load_material(test::write_text(dir / "b.toml", kHeader + "[features]\nrefine_steps = 0\n"));
+  EXPECT_EQ(m.features.refine_steps, 0) << "0: the table alone (the paper's method)";
+  EXPECT_NE(explain_material(m).find("refine_steps = 0"), std::string::npos) << explain_material(m);
+  const std::string t = kHeader + "[features]\n";  // the key under test is on line 4
+  const struct {
+    std::string body;
+    ErrorId id;
+    std::string needle;
+  } cases[] = {
+      {"refine_steps = 17\n", ErrorId::ConfigRange, "features.refine_steps = 17 is out of range"},
+      {"refine_steps = -1\n", ErrorId::ConfigRange, "[0, 16]"},
+      {"refine_steps = 2.5\n", ErrorId::ConfigType, "features.refine_steps is a number"},
+      {"refine_steps = \"4\"\n", ErrorId::ConfigType, "features.refine_steps is a string"},
+      {"refine_step = 4\n", ErrorId::ConfigUnknownKey, "features.refine_step"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.body);
+    const Failure f = fail(t + c.body);
+    EXPECT_EQ(f.id, c.id) << f.text;
+    EXPECT_EQ(f.line, 4) << f.text;
+    EXPECT_NE(f.text.find(c.needle), std::string::npos) << f.text;
+  }
+}

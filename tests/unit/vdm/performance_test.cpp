@@ -114,7 +114,7 @@ TEST(Compression, CosThetaWeightingBoundsTheHitDepthErrorAndKeepsTheStructure) {
   };
   CompressionOptions weighted;
   weighted.rank = 4;
-  weighted.half_weights = false;
+  weighted.weight_bits = 32;
   const CompressedTable w = compress_table(t, weighted);
   const CompressedTable plain = compress_table(t, 4);
   EXPECT_LT(hit_depth_rms(w), hit_depth_rms(plain));  // the weighted SVD is optimal for d cos(theta)
@@ -124,7 +124,7 @@ TEST(Compression, CosThetaWeightingBoundsTheHitDepthErrorAndKeepsTheStructure) {
   // Half weights halve W's bytes and add little error.
   weighted.rank = 6;
   const CompressionReport f32 = measure_compression(t, compress_table(t, weighted));
-  weighted.half_weights = true;
+  weighted.weight_bits = 16;
   const CompressionReport f16 = measure_compression(t, compress_table(t, weighted));
   EXPECT_LT(f16.compressed_bytes, f32.compressed_bytes);
   EXPECT_NEAR(f16.rms_fraction, f32.rms_fraction, 2e-3);
@@ -138,4 +138,27 @@ TEST(Compression, RoundToHalfIsIeeeBinary16) {
   EXPECT_EQ(round_to_half(65504.0f), 65504.0f);
   EXPECT_TRUE(std::isinf(round_to_half(1e6f)));
   EXPECT_EQ(round_to_half(std::ldexp(1.0f, -24)), std::ldexp(1.0f, -24));  // smallest subnormal
+}
+
+TEST(FastBake, SimdThetaMaxSearchGivesTheScalarWalksResult) {
+  // The search across a row's texels in SIMD lanes (theta_max_search.cpp) does the scalar walk's
+  // float arithmetic in the same order (no fused multiply-add) and ends on a bound rounded up, so
+  // it finds the same best sample: the tables are the same bytes. Convex slices of the rough field,
+  // with a row length (nx = 20) that leaves a partly filled vector.
+  const HeightField field = rough_field(64);
+  const BakeParameters p = test::table_params({.texels = 20, .polar_angles = 6, .azimuths = 8, .curvatures = 7, .curvature_max = 2.0});
+  BakeOptions scalar = test::threads(2);
+  scalar.simd_theta_max_search = false;
+  const ViewDependentTable a = bake_table(field, p, scalar);
+  const ViewDependentTable b = bake_table(field, p, test::threads(2));
+  ASSERT_EQ(a.theta_max.size(), b.theta_max.size());
+  std::size_t differ = 0, below_half_pi = 0;
+  for (std::size_t i = 0; i < a.theta_max.size(); ++i) {
+    differ += a.theta_max[i] != b.theta_max[i];
+    below_half_pi += a.theta_max[i] < float(kHalfPi);
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(below_half_pi, a.theta_max.size() / 3);  // the convex slices (3 of 7) were searched
+  EXPECT_EQ(a.distance, b.distance);
+  EXPECT_EQ(a.coverage, b.coverage);
 }

@@ -16,6 +16,16 @@
 namespace mesotile::material {
 
 enum class ShadingModel { BlinnPhong, MetallicRoughness };
+// Green channel of a tangent-space normal map: OpenGL / glTF (+Y up) or DirectX (+Y down).
+enum class NormalConvention { OpenGL, DirectX };
+
+// One scalar input read from one channel of an image (textures.roughness_map and the like).
+struct PbrMap {
+  std::optional<fs::path> file;  // resolved; none: the input's scalar alone
+  std::string as_written;
+  int channel = 0;               // 0 r, 1 g, 2 b, 3 a (grey images: their one channel)
+  bool present() const { return file.has_value(); }
+};
 
 struct Material {
   fs::path file;          // the material file; relative paths in it are relative to its folder
@@ -32,9 +42,26 @@ struct Material {
     std::optional<fs::path> albedo;      // resolved; none: base_color only
     std::optional<fs::path> normal_map;  // resolved; none: derived from the height map by the bake
     std::string albedo_as_written, normal_map_as_written;
-    std::array<double, 3> base_color{0.8, 0.8, 0.8};  // linear, multiplies the albedo
+    // `albedo = "model"`, `normal_map = "model"`, `orm_map = "model"`: taken from the glTF model's
+    // own material through the model's own UVs (TEXCOORD_0), while the relief, silhouettes and
+    // self-shadows still come from the tiled height field (docs/MATERIALS.md "The model's own look").
+    // The model's normal map is the base the tiled normal detail (derived from the height) bends.
+    bool albedo_from_model = false, normal_from_model = false, orm_from_model = false;
+    NormalConvention normal_convention = NormalConvention::OpenGL;  // of normal_map (a file)
+    // Per-input maps (glTF metallic-roughness inputs): one channel of an image each.
+    PbrMap occlusion_map, roughness_map, metallic_map;
+    // A packed map, glTF order by default: orm_channels names the channel of occlusion, roughness
+    // and metallic in turn ("rgb"), "-" for an input the map does not hold ("-gb": glTF's
+    // metallicRoughnessTexture). An input given both here and by its own map is an error.
+    std::optional<fs::path> orm_map;
+    std::string orm_map_as_written;
+    std::string orm_channels = "rgb";
+    std::array<double, 3> base_color{0.8, 0.8, 0.8};  // linear, multiplies the albedo ([1, 1, 1] for "model")
+    // Multiply their maps as glTF's factors do; without a map they are the value itself. Default
+    // 0.6 and 0.0 without a map, 1.0 with one (the map alone).
     double roughness = 0.6;
     double metallic = 0.0;
+    double occlusion_strength = 1.0;  // glTF occlusionTexture.strength: ambient *= 1 + strength (ao - 1)
   } textures;
 
   // How a surface gets its tile coordinates (DESIGN 6, docs/MATERIALS.md). None of these keys
@@ -71,6 +98,9 @@ struct Material {
     bool interpolation = true;
     double lod_fade_distance = 30.0;  // metres; 0 = never fade to normal mapping
     double shadow_bias = 0.002;       // tile units
+    // Steps refining the table's hit on the full-resolution height map (view and light ray; 0: the
+    // table alone, the paper's method; docs/VDM.md "Refinement").
+    int refine_steps = 2;  // the knee of error against cost (docs/VDM.md)
   } features;
 
   // Line of each key in the file ("bake.texels" -> 12), for errors found after parsing.
@@ -94,5 +124,11 @@ std::string explain_material(const Material& material);
 
 const char* shading_model_name(ShadingModel model);
 const char* channel_name(vdm::HeightChannel channel);
+const char* normal_convention_name(NormalConvention convention);
+
+// Which image and channel feed occlusion, roughness and metallic: the input's own map, else the
+// packed orm_map's channel for it; none: the scalar alone (or the model's, orm_from_model).
+enum class PbrInput { Occlusion = 0, Roughness = 1, Metallic = 2 };
+PbrMap pbr_map(const Material& material, PbrInput input);
 
 }  // namespace mesotile::material

@@ -1,9 +1,11 @@
-// Fidelity cases (issue 5, DESIGN 8): one mesh with one material seen from one view, rendered in
-// `reference`, `vdm`, `pom` (32 steps) and `normal`, each measured against the reference with the
-// metrics of image/fidelity.h, plus a contact sheet (reference | vdm | pom | normal | vdm error).
+// Fidelity cases (issues 5 and 13, DESIGN 8): one mesh with one material seen from one view,
+// rendered in `reference`, `vdm`, `pom` (32 steps) and `normal`, each measured against the
+// reference with the metrics of image/fidelity.h (whole union, interior and rim), plus a contact
+// sheet (reference | vdm | pom | normal | vdm error).
 #pragma once
 
 #include <mesotile/image/fidelity.h>
+#include <mesotile/render/reference_mesh.h>
 #include <mesotile/render/scene_renderer.h>
 #include <mesotile/tiling/tiling.h>
 
@@ -20,8 +22,12 @@ struct FidelityCase {
   fs::path material;    // a material file
   float azimuth = 30.0f, elevation = 20.0f;
   float distance = 2.6f;  // in bounding-sphere radii
+  // > 0: a close-up instead: the camera looks, from the (azimuth, elevation) side, at the
+  // surface point nearest to the orbit camera that faces it, from where one tile there spans
+  // `tile_pixels` pixels (unforeshortened, at the image centre).
+  float tile_pixels = 0.0f;
   float light_azimuth = 45.0f, light_elevation = 45.0f;
-  int width = 320, height = 240;
+  int width = 640, height = 480;
   int samples = 4;      // MSAA: silhouettes are compared anti-aliased
   // Tile coordinates: unset, as the scene loader decides (the generated meshes keep their UVs,
   // other models get engine-made coordinates); `tile_size` overrides the material's (metres).
@@ -33,19 +39,32 @@ struct FidelityResult {
   FidelityCase fidelity_case;
   FidelityMetrics vdm, pom, normal;  // each against the reference
   Image sheet;                       // PNG values (sRGB), 5 panels side by side
-  double reference_convergence = 0;  // mean colour change from one more refinement level (0 if not measured)
+  // The reference's convergence (when measured): the finer reference (ReferenceParams::finer:
+  // one more base level, half the target edges) against the reference.
+  std::optional<FidelityMetrics> convergence;
+  // The reference's cost on this machine: CPU build (build_reference and upload), one frame
+  // (shadow and colour passes), the refined base's triangles and those the tessellation made.
+  double reference_build_seconds = 0.0, reference_frame_seconds = 0.0;
+  std::size_t reference_base_triangles = 0, reference_tessellated_triangles = 0;
+  int reference_level = 0;  // the base's OpenSubdiv level
 };
 
-// The shipped cases: each material on a generated closed mesh, at a front view and at a grazing
-// view where silhouettes matter (the project's own assets only, so a fresh clone runs them).
+// The shipped cases: each material on a generated closed mesh, at a front view, at a grazing
+// view where silhouettes matter, and in a close-up where one tile spans 128 pixels (the project's
+// own assets only, so a fresh clone runs them).
 std::vector<FidelityCase> default_fidelity_cases();
 
 // Cases on third-party models with engine-made tile coordinates (Spot, the torus knot of
 // ../shared/assets/models); empty when the shared assets are absent.
 std::vector<FidelityCase> shared_fidelity_cases();
 
+// One case per shared real-texture material (materials/shared: bricks102, ground054, facade,
+// crate) on a generated mesh; empty when ../shared/assets is absent.
+std::vector<FidelityCase> shared_material_fidelity_cases();
+
 // Renders and measures one case (needs a current GL context). `atlas_dir` is the bake cache.
+// `reference` sets the reference's parameters (depth and repeat come from the material).
 FidelityResult run_fidelity_case(const FidelityCase& fidelity_case, const fs::path& atlas_dir,
-                                 bool measure_convergence = false);
+                                 bool measure_convergence = false, const ReferenceParams& reference = {});
 
 }  // namespace mesotile::render

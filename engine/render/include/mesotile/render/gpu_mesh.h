@@ -3,11 +3,21 @@
 
 #include <mesotile/geometry/mesh.h>
 
+#include <span>
+#include <vector>
+
 namespace mesotile::render {
+
+// The source mesh's UVs carried onto the mesh tiling::apply made from it (which keeps its corners
+// in order and splits vertices only): per vertex of `tiled`, the UV of the source vertex it came
+// from. Empty when the source has no UVs or the meshes are not source and copy.
+std::vector<glm::vec2> carried_uvs(const geometry::TriangleMesh& source, const geometry::TriangleMesh& tiled);
 
 class GpuMesh {
  public:
-  explicit GpuMesh(const geometry::TriangleMesh& mesh);
+  // `model_uvs`: the model's own TEXCOORD_0 per vertex (MT_ATTRIB_MODEL_UV, textures = "model"),
+  // kept beside the tile coordinates in mesh.uvs; empty: mesh.uvs (the same, in uv mode).
+  explicit GpuMesh(const geometry::TriangleMesh& mesh, std::span<const glm::vec2> model_uvs = {});
   ~GpuMesh();
   GpuMesh(const GpuMesh&) = delete;
   GpuMesh& operator=(const GpuMesh&) = delete;

@@ -21,7 +21,7 @@ namespace mesotile::render {
 struct VdmUniforms {  // std140, block "ViewDependentTable", binding MT_UBO_VDM (shaders/surface/vdm_lookup.glsl)
   glm::vec4 dims;      // nx, ny, n_theta, n_phi
   glm::vec4 sampling;  // n_c, theta_end (radians), c_max (tile units), tile aspect
-  glm::vec4 atlas;     // slice width, slice height (texels), max mip level, compressed: rank (0 raw)
+  glm::vec4 atlas;     // slice width, slice height (texels), max mip level, compressed: components summed (0 raw)
   glm::vec4 options;   // silhouettes (0 off, 1 hard, 2 soft), curvature on, LOD fade distance (m), fade band (m)
 };
 static_assert(sizeof(VdmUniforms) == 64, "VdmUniforms must match the std140 block ViewDependentTable");
@@ -37,10 +37,11 @@ class Texture;
 
 // Raw: the atlas above. Compressed (DESIGN 4, mode vdm-compressed): d = sum_k W_k(x, y, phi)
 // E_k(theta, c), with
-// * W: a 2D array texture RGBA16F, one layer per 4 channels; each layer is one row of n_phi
-//   patches (atlas_layout.h with n_theta = 1, gutters, mips as the raw atlas). The channels are
-//   W_0 .. W_{rank-1}, then theta_max / (pi/2) of each convex curvature slice (c > 0; the others
-//   are pi/2: every ray hits), so silhouettes cost no extra fetch;
+// * W: a 2D array texture RGBA16F (RGBA8 for 8-bit weights), one layer per 4 channels; each layer
+//   is one row of n_phi patches (atlas_layout.h with n_theta = 1, gutters, mips as the raw atlas).
+//   The channels are W_0 .. W_{rank-1}, for 8-bit weights a constant 1 (its E is
+//   sum_k offset_k E_k, and E_k carries 255 scale_k), then theta_max / (pi/2) of each convex
+//   curvature slice (c > 0; the others are pi/2: every ray hits), so silhouettes cost no extra fetch;
 // * E: a 2D array texture RGBA32F of n_theta x n_c texels, one layer per 4 channels (zero for
 //   the theta_max channels), bilinear: one fetch interpolates theta and c.
 // A lookup fetches W at the two azimuths and E once per layer: 3 x ceil((rank + convex slices) / 4).
@@ -54,6 +55,7 @@ class GpuViewDependentTable {
 
   VdmUniforms uniforms(const VdmOptions& options) const;
   void bind() const;
+  // From the textures made; equals vdm::gpu_table_bytes of the same table (tested).
   std::size_t gpu_bytes() const;
   bool compressed() const { return components_ != nullptr; }
   int rank() const { return rank_; }

@@ -38,6 +38,10 @@ struct SceneObject {
   // The tile view marks the first 64 (MT_MAX_CONES); add() warns about the rest. `{}` keeps
   // aggregate initialisers that stop at `model` free of -Wmissing-field-initializers.
   std::vector<glm::vec3> cones{};  // world positions of tiling cones, shown by the tile view
+  // The model's own look (textures = "model" in the material, gpu_material.h) and its own UVs
+  // per vertex of `mesh` (render::carried_uvs; empty: mesh.uvs).
+  std::shared_ptr<const ModelLook> model_look{};
+  std::vector<glm::vec2> model_uvs{};
 };
 
 class SceneRenderer {
@@ -66,6 +70,15 @@ class SceneRenderer {
   void set_shadow_caching(bool on) { shadow_caching_ = on; }
   void invalidate_shadows() { shadow_valid_ = false; }
   void set_reference_params(const ReferenceParams& params) { reference_params_ = params; }
+  const ReferenceParams& reference_params() const { return reference_params_; }
+  // The reference meshes built so far (on first use of the mode): refined triangles, the highest
+  // base level, and the CPU time of the builds (render::build_reference and the upload).
+  struct ReferenceStats {
+    std::size_t base_triangles = 0;
+    int level = 0;
+    double build_seconds = 0.0;
+  };
+  const ReferenceStats& reference_stats() const { return reference_stats_; }
 
   // Clears the bound framebuffer (alpha 0, so alpha is the coverage mask) and draws every object.
   void render(const scene::Camera& camera, const scene::DirectionalLight& light, int width, int height,
@@ -73,8 +86,12 @@ class SceneRenderer {
 
  private:
   struct Entry;
-  const GpuMesh& mesh_for(Entry& entry, SurfaceMode mode);
+  const GpuReferenceMesh* reference_for(Entry& entry, SurfaceMode mode);  // null unless mode reference with a material
+  // Draws with its reference mesh in mode reference, else with its base mesh.
+  void draw_entry(Entry& entry, const RenderMode& mode, const FrameUniforms& camera_frame, const SurfaceMaps& maps,
+                  const SurfaceParams& params, SurfaceRenderer::Pass pass);
   SurfaceParams params_for(const Entry& entry, const RenderMode& mode) const;
+  SurfaceMaps maps_for(const Entry& entry, SurfaceParams& params) const;  // with the model's look
 
   SurfaceRenderer surfaces_;
   ShadowMap shadow_map_;
@@ -88,6 +105,7 @@ class SceneRenderer {
   SurfaceMode shadow_mode_ = SurfaceMode::Normal;
   int shadow_pom_steps_ = 0;
   ReferenceParams reference_params_;
+  ReferenceStats reference_stats_;
 };
 
 }  // namespace mesotile::render

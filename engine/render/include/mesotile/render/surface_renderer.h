@@ -3,12 +3,14 @@
 #pragma once
 
 #include <mesotile/render/gpu_mesh.h>
+#include <mesotile/render/gpu_reference_mesh.h>
 #include <mesotile/render/gpu_vdm_table.h>
 #include <mesotile/render/shader_program.h>
 #include <mesotile/render/texture.h>
 #include <mesotile/render/uniforms.h>
 #include <mesotile/scene/camera.h>
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -16,7 +18,9 @@
 
 namespace mesotile::render {
 
-// Reference: draw the mesh made by displaced_reference() (reference_mesh.h) with this mode.
+// Reference: real displaced geometry, drawn from a GpuReferenceMesh (reference_mesh.h) by the
+// draw() that takes one; a plain GpuMesh in this mode is shaded as the reference shades (no
+// displacement).
 // VdmCompressed: vdm with the SVD-compressed table (GpuViewDependentTable, compressed form).
 enum class SurfaceMode { Normal, Pom, Vdm, Reference, VdmCompressed };
 const char* surface_mode_name(SurfaceMode mode);
@@ -40,6 +44,12 @@ struct SurfaceMaps {
   const Texture* height = nullptr;  // R8 / R16F / R32F, H in [0, 1]
   const GpuViewDependentTable* vdm = nullptr;  // required by SurfaceMode::Vdm
   const GpuViewDependentTable* vdm_compressed = nullptr;  // required by SurfaceMode::VdmCompressed
+  // The metallic-roughness inputs (one channel each, SurfaceParams::*_channel) and the model's
+  // own normal map (SurfaceParams::normal_from_model); none: the scalars, no occlusion.
+  const Texture* occlusion = nullptr;
+  const Texture* roughness = nullptr;
+  const Texture* metallic = nullptr;
+  const Texture* model_normal = nullptr;
 };
 
 struct SurfaceParams {
@@ -52,8 +62,15 @@ struct SurfaceParams {
   float metallic = 0.0f, roughness = 0.6f, normal_scale = 1.0f;
   int self_shadows = 1;      // 0 off, 1 hard, 2 soft
   float shadow_bias = 0.0f;  // tile units
+  int refine_steps = 0;      // vdm: steps refining the table's hit on the height map (0: the table alone)
   glm::vec3 albedo_factor{1.0f};
   VdmOptions vdm;
+  // Maps (docs/MATERIALS.md): the channel (0 r .. 3 a; -1 none) each input reads from its texture,
+  // glTF's occlusion strength; which maps are read through the model's own UVs; DirectX normals.
+  int occlusion_channel = -1, roughness_channel = -1, metallic_channel = -1;
+  float occlusion_strength = 1.0f;
+  bool albedo_from_model = false, normal_from_model = false, orm_from_model = false;
+  bool normal_directx = false;
 };
 
 class SurfaceRenderer {
@@ -70,14 +87,25 @@ class SurfaceRenderer {
   void draw(const GpuMesh& mesh, const glm::mat4& model, const SurfaceMaps& maps, const SurfaceParams& params,
             SurfaceMode mode, DebugView debug = DebugView::None, Pass pass = Pass::Color,
             std::span<const glm::vec3> cones = {});
+  // Mode reference: the refined base tessellated for `camera` (make_reference_uniforms: the
+  // camera's, in the shadow pass too, so that the shadow map holds the same displaced triangles).
+  void draw(const GpuReferenceMesh& mesh, const ReferenceUniforms& camera, const glm::mat4& model, const SurfaceMaps& maps,
+            const SurfaceParams& params, DebugView debug = DebugView::None, Pass pass = Pass::Color,
+            std::span<const glm::vec3> cones = {});
   // Rebuilds every program from disk; failed ones keep their last good version.
   bool reload_shaders();
   ShaderProgram& program(SurfaceMode mode, Pass pass = Pass::Color);
 
  private:
+  // Sets the blocks and maps of one draw, then runs `draw_call` with `shader`.
+  void draw_with(const std::function<void()>& draw_call, ShaderProgram& shader, const glm::mat4& model,
+                 const SurfaceMaps& maps, const SurfaceParams& params, SurfaceMode mode, DebugView debug, Pass pass,
+                 std::span<const glm::vec3> cones);
+
   std::unique_ptr<ShaderProgram> normal_, pom_, vdm_, reference_, vdm_compressed_;
   std::unique_ptr<ShaderProgram> depth_caster_, pom_caster_, vdm_caster_, vdm_compressed_caster_;
-  UniformBuffer frame_ubo_, object_ubo_, surface_ubo_, vdm_ubo_, cone_ubo_;
+  std::unique_ptr<ShaderProgram> reference_tessellated_, reference_tessellated_caster_;
+  UniformBuffer frame_ubo_, object_ubo_, surface_ubo_, vdm_ubo_, cone_ubo_, reference_ubo_;
   Texture white_, flat_normal_, top_height_;
 };
 

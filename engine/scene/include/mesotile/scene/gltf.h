@@ -3,7 +3,8 @@
 // What is read: the node hierarchy (TRS and matrix), every mesh primitive (triangles; strips and
 // fans converted; points and lines skipped with a warning), every index and attribute component
 // type the spec allows (normalized integers included, KHR_mesh_quantization), sparse accessors,
-// materials (name, base colour, normal texture with scale, KHR_texture_transform, and the VDM
+// materials (name, base colour, normal texture with scale, metallic-roughness and occlusion
+// textures, KHR_texture_transform, and the VDM
 // binding `extras: {"mesotile_material": "bricks"}`), the tiling hint `extras:
 // {"mesotile_tiling": "uv"}` of a mesh (else of the asset: every mesh), cameras and
 // KHR_lights_punctual lights.
@@ -60,6 +61,9 @@ struct Material {
   TextureRef normal_texture;
   float normal_scale = 1.0f;
   float metallic = 1.0f, roughness = 1.0f;
+  TextureRef metallic_roughness_texture;  // glTF: roughness in G, metallic in B
+  TextureRef occlusion_texture;           // glTF: occlusion in R
+  float occlusion_strength = 1.0f;
   bool double_sided = false;
   std::string mesotile_material;  // extras.mesotile_material: the VDM material bound by name
 };

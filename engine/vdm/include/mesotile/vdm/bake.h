@@ -43,6 +43,9 @@ struct BakeOptions {
   std::function<void(const BakeProgress&)> progress;
   // When it becomes true the bake stops and throws Error(Cancelled); nothing is returned.
   const std::atomic<bool>* cancel = nullptr;
+  // The theta_max search of convex slices across a row's texels in SIMD lanes (Highway); false:
+  // inside each texel's walk (the scalar path; the tests compare the two). Same result either way.
+  bool simd_theta_max_search = true;
 };
 
 // The table. The bytes are the same for any thread count. Throws Error(MemoryBudget) before

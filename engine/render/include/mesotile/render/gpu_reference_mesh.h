@@ -1,0 +1,51 @@
+// The reference's refined base (reference_mesh.h) in GL buffers, drawn as triangle patches for
+// the tessellation stages of shaders/surface/reference.vert/.tesc/.tese. Attribute locations are
+// those of shaders/common/bindings.h; MT_ATTRIB_CURVATURE holds the displacement direction and
+// MT_ATTRIB_REFERENCE (welded scale, welded offset, seam flag).
+#pragma once
+
+#include <mesotile/geometry/mesh.h>
+#include <mesotile/render/reference_mesh.h>
+
+#include <glm/glm.hpp>
+
+namespace mesotile::render {
+
+// The tessellation stages' block "Reference" (binding MT_UBO_REFERENCE), std140. The camera is
+// the one whose pixels set the tessellation, also in the shadow pass (whose Frame block holds the
+// light's), so the shadow map sees exactly the displaced triangles the camera sees.
+struct ReferenceUniforms {
+  glm::mat4 camera_view_projection;
+  glm::vec4 camera_eye;     // xyz: eye (world), w: 1 if orthographic
+  glm::vec4 camera_view;    // xyz: view direction (orthographic), w: pixels per metre at unit distance (perspective) or per metre (orthographic)
+  glm::vec4 tessellation;   // x: edge pixels, y: edge texels, z: max tessellation, w: height-map width (texels per tile)
+  glm::vec4 flags;          // x: cull patches (colour pass), y: pixels of the displacement's prefilter (0: the full-resolution map)
+  glm::vec4 surface;        // x: depth (tile units), y: repeat (tiles per UV unit), z: tile aspect (height / width)
+};
+static_assert(sizeof(ReferenceUniforms) == 144, "ReferenceUniforms must match the std140 block Reference");
+
+// What the tessellation stages need from the camera and the parameters (begin of frame).
+ReferenceUniforms make_reference_uniforms(const glm::mat4& view_projection, const glm::mat4& projection, const glm::vec3& eye,
+                                          const glm::vec4& view_direction, float viewport_height,
+                                          const ReferenceParams& params, int height_map_width);
+
+class GpuReferenceMesh {
+ public:
+  explicit GpuReferenceMesh(const ReferenceMesh& reference);
+  ~GpuReferenceMesh();
+  GpuReferenceMesh(const GpuReferenceMesh&) = delete;
+  GpuReferenceMesh& operator=(const GpuReferenceMesh&) = delete;
+
+  void draw() const;  // GL_PATCHES of 3 vertices
+  const geometry::Bounds& bounds() const { return bounds_; }
+  std::size_t triangle_count() const { return std::size_t(index_count_) / 3; }
+  int level() const { return level_; }
+
+ private:
+  unsigned vao_ = 0, vertex_buffer_ = 0, index_buffer_ = 0;
+  int index_count_ = 0;
+  int level_ = 0;
+  geometry::Bounds bounds_;
+};
+
+}  // namespace mesotile::render

@@ -1,0 +1,82 @@
+#include <mesotile/core/error.h>
+#include <mesotile/render/gpu_reference_mesh.h>
+
+#include <common/bindings.h>
+#include <epoxy/gl.h>
+
+#include <cstddef>
+
+namespace mesotile::render {
+namespace {
+struct Vertex {
+  glm::vec3 position;
+  glm::vec3 normal;     // shading frame (per corner)
+  glm::vec4 tangent;
+  glm::vec2 uv;
+  glm::vec3 direction;  // displacement direction (welded)
+  float tile_scale;     // metres per UV unit (per corner, for the tile view)
+  glm::vec3 reference;  // welded s (metres per tile), welded offset (metres), seam flag
+};
+}  // namespace
+
+ReferenceUniforms make_reference_uniforms(const glm::mat4& view_projection, const glm::mat4& projection, const glm::vec3& eye,
+                                          const glm::vec4& view_direction, float viewport_height,
+                                          const ReferenceParams& params, int height_map_width) {
+  ReferenceUniforms u{};
+  u.camera_view_projection = view_projection;
+  const bool orthographic = view_direction.w > 0.5f;
+  u.camera_eye = glm::vec4(eye, orthographic ? 1.0f : 0.0f);
+  // projection[1][1] = cot(fov / 2) (perspective) or 2 / height in metres (orthographic): either
+  // way pixels per metre is that times half the viewport (at unit distance for a perspective).
+  u.camera_view = glm::vec4(glm::vec3(view_direction), projection[1][1] * viewport_height * 0.5f);
+  u.tessellation = {params.edge_pixels, params.edge_texels, float(params.max_tessellation), float(height_map_width)};
+  u.flags = {params.cull ? 1.0f : 0.0f, params.filter_pixels, 0.0f, 0.0f};
+  return u;
+}
+
+GpuReferenceMesh::GpuReferenceMesh(const ReferenceMesh& reference) : level_(reference.level) {
+  const geometry::TriangleMesh& mesh = reference.mesh;
+  bounds_ = mesh.bounds();
+  const std::size_t n = mesh.vertex_count();
+  MESOTILE_ASSERT(mesh.normals.size() == n && mesh.uvs.size() == n && mesh.tangents.size() == n &&
+                      mesh.tile_scales.size() == n && reference.directions.size() == n,
+                  "reference mesh without its per-vertex data");
+  std::vector<Vertex> vertices(n);
+  for (std::size_t i = 0; i < n; ++i)
+    vertices[i] = {mesh.positions[i], mesh.normals[i], mesh.tangents[i], mesh.uvs[i], reference.directions[i],
+                   mesh.tile_scales[i], {reference.scales[i], reference.offsets[i], reference.seam[i]}};
+  index_count_ = int(mesh.indices.size());
+  glCreateBuffers(1, &vertex_buffer_);
+  glNamedBufferStorage(vertex_buffer_, GLsizeiptr(vertices.size() * sizeof(Vertex)), vertices.data(), 0);
+  glCreateBuffers(1, &index_buffer_);
+  glNamedBufferStorage(index_buffer_, GLsizeiptr(mesh.indices.size() * sizeof(std::uint32_t)), mesh.indices.data(), 0);
+  glCreateVertexArrays(1, &vao_);
+  glVertexArrayVertexBuffer(vao_, 0, vertex_buffer_, 0, sizeof(Vertex));
+  glVertexArrayElementBuffer(vao_, index_buffer_);
+  auto attribute = [&](GLuint location, GLint size, std::size_t offset) {
+    glEnableVertexArrayAttrib(vao_, location);
+    glVertexArrayAttribFormat(vao_, location, size, GL_FLOAT, GL_FALSE, GLuint(offset));
+    glVertexArrayAttribBinding(vao_, location, 0);
+  };
+  attribute(MT_ATTRIB_POSITION, 3, offsetof(Vertex, position));
+  attribute(MT_ATTRIB_NORMAL, 3, offsetof(Vertex, normal));
+  attribute(MT_ATTRIB_TANGENT, 4, offsetof(Vertex, tangent));
+  attribute(MT_ATTRIB_UV, 2, offsetof(Vertex, uv));
+  attribute(MT_ATTRIB_CURVATURE, 3, offsetof(Vertex, direction));
+  attribute(MT_ATTRIB_TILE_SCALE, 1, offsetof(Vertex, tile_scale));
+  attribute(MT_ATTRIB_REFERENCE, 3, offsetof(Vertex, reference));
+}
+
+GpuReferenceMesh::~GpuReferenceMesh() {
+  glDeleteVertexArrays(1, &vao_);
+  glDeleteBuffers(1, &vertex_buffer_);
+  glDeleteBuffers(1, &index_buffer_);
+}
+
+void GpuReferenceMesh::draw() const {
+  glBindVertexArray(vao_);
+  glPatchParameteri(GL_PATCH_VERTICES, 3);
+  glDrawElements(GL_PATCHES, index_count_, GL_UNSIGNED_INT, nullptr);
+}
+
+}  // namespace mesotile::render

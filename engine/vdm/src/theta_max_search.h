@@ -1,0 +1,36 @@
+// The theta_max search of the bake's convex slices (engine/vdm/src/bake.cpp, docs/VDM.md "Bake"),
+// across the texels of a row: one SIMD lane per texel (Highway, dynamic dispatch to the widest
+// vector unit the CPU has), every sample of each line in lock step. Internal to engine/vdm.
+#pragma once
+
+namespace mesotile::vdm::detail {
+
+// delta = depth (1 - H) of a map whose width and height are powers of two, with one wrapped
+// column and row appended (bake.cpp's DeltaField): value (i, j) at values[j * stride + i].
+struct SearchField {
+  const float* values = nullptr;
+  int stride = 0;
+  int mask_x = 0, mask_y = 0;  // width - 1, height - 1
+};
+
+// One convex slice, per sample k = 0 .. search_end: sin, cos and 1 - cos of alpha = k ds / R, and
+// tan(pi/2 - alpha/2) (the most any point there can be seen under) rounded up to float.
+struct SearchSlice {
+  const float* sin_a = nullptr;
+  const float* cos_a = nullptr;
+  const float* vers_a = nullptr;
+  const float* bound_tan = nullptr;
+  int search_end = 0;
+  float c = 0;       // curvature
+  float tan_lo = 0;  // tan of the angle below which every ray surely hits (the search's start)
+};
+
+// For each of `count` walks starting at pixel (x0[i], y0[i]) and moving (step_x, step_y) pixels a
+// sample: the largest tan Theta = (1 - c delta) sin(alpha) / (1 - cos(alpha) + c delta cos(alpha))
+// over samples k = 1 .. until bound_tan[k] <= the best so far, in float, exactly as the scalar
+// walk computes it (same operations, no fused multiply-add), and the sample where it is reached
+// (-1: nothing above tan_lo). The walk is in `best_tan[i]`, `best_k[i]`.
+void search_theta_max(const SearchField& field, const SearchSlice& slice, const float* x0, const float* y0, float step_x,
+                      float step_y, int count, float* best_tan, int* best_k);
+
+}  // namespace mesotile::vdm::detail

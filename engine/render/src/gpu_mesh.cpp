@@ -1,6 +1,8 @@
 #include <mesotile/core/error.h>
 #include <mesotile/render/gpu_mesh.h>
 
+#include "vertex_array.h"
+
 #include <common/bindings.h>
 #include <epoxy/gl.h>
 
@@ -39,33 +41,20 @@ GpuMesh::GpuMesh(const geometry::TriangleMesh& mesh, std::span<const glm::vec2> 
     vertices[i].model_uv = i < model_uvs.size() ? model_uvs[i] : vertices[i].uv;
   }
   index_count_ = int(mesh.indices.size());
-  glCreateBuffers(1, &vertex_buffer_);
-  glNamedBufferStorage(vertex_buffer_, GLsizeiptr(vertices.size() * sizeof(Vertex)), vertices.data(), 0);
-  glCreateBuffers(1, &index_buffer_);
-  glNamedBufferStorage(index_buffer_, GLsizeiptr(mesh.indices.size() * sizeof(std::uint32_t)), mesh.indices.data(), 0);
-
-  glCreateVertexArrays(1, &vao_);
-  glVertexArrayVertexBuffer(vao_, 0, vertex_buffer_, 0, sizeof(Vertex));
-  glVertexArrayElementBuffer(vao_, index_buffer_);
-  auto attribute = [&](GLuint location, GLint size, std::size_t offset) {
-    glEnableVertexArrayAttrib(vao_, location);
-    glVertexArrayAttribFormat(vao_, location, size, GL_FLOAT, GL_FALSE, GLuint(offset));
-    glVertexArrayAttribBinding(vao_, location, 0);
-  };
-  attribute(MT_ATTRIB_POSITION, 3, offsetof(Vertex, position));
-  attribute(MT_ATTRIB_NORMAL, 3, offsetof(Vertex, normal));
-  attribute(MT_ATTRIB_TANGENT, 4, offsetof(Vertex, tangent));
-  attribute(MT_ATTRIB_UV, 2, offsetof(Vertex, uv));
-  attribute(MT_ATTRIB_CURVATURE, 3, offsetof(Vertex, curvature));
-  attribute(MT_ATTRIB_TILE_SCALE, 1, offsetof(Vertex, tile_scale));
-  attribute(MT_ATTRIB_MODEL_UV, 2, offsetof(Vertex, model_uv));
+  const VertexArrayNames names = create_vertex_array(vertices, mesh.indices,
+                                                     {{MT_ATTRIB_POSITION, 3, offsetof(Vertex, position)},
+                                                      {MT_ATTRIB_NORMAL, 3, offsetof(Vertex, normal)},
+                                                      {MT_ATTRIB_TANGENT, 4, offsetof(Vertex, tangent)},
+                                                      {MT_ATTRIB_UV, 2, offsetof(Vertex, uv)},
+                                                      {MT_ATTRIB_CURVATURE, 3, offsetof(Vertex, curvature)},
+                                                      {MT_ATTRIB_TILE_SCALE, 1, offsetof(Vertex, tile_scale)},
+                                                      {MT_ATTRIB_MODEL_UV, 2, offsetof(Vertex, model_uv)}});
+  vao_ = names.vao;
+  vertex_buffer_ = names.vertex_buffer;
+  index_buffer_ = names.index_buffer;
 }
 
-GpuMesh::~GpuMesh() {
-  glDeleteVertexArrays(1, &vao_);
-  glDeleteBuffers(1, &vertex_buffer_);
-  glDeleteBuffers(1, &index_buffer_);
-}
+GpuMesh::~GpuMesh() { delete_vertex_array(vao_, vertex_buffer_, index_buffer_); }
 
 void GpuMesh::draw() const {
   glBindVertexArray(vao_);

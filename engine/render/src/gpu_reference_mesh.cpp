@@ -1,6 +1,8 @@
 #include <mesotile/core/error.h>
 #include <mesotile/render/gpu_reference_mesh.h>
 
+#include "vertex_array.h"
+
 #include <common/bindings.h>
 #include <epoxy/gl.h>
 
@@ -46,32 +48,20 @@ GpuReferenceMesh::GpuReferenceMesh(const ReferenceMesh& reference) : level_(refe
     vertices[i] = {mesh.positions[i], mesh.normals[i], mesh.tangents[i], mesh.uvs[i], reference.directions[i],
                    mesh.tile_scales[i], {reference.scales[i], reference.offsets[i], reference.seam[i]}};
   index_count_ = int(mesh.indices.size());
-  glCreateBuffers(1, &vertex_buffer_);
-  glNamedBufferStorage(vertex_buffer_, GLsizeiptr(vertices.size() * sizeof(Vertex)), vertices.data(), 0);
-  glCreateBuffers(1, &index_buffer_);
-  glNamedBufferStorage(index_buffer_, GLsizeiptr(mesh.indices.size() * sizeof(std::uint32_t)), mesh.indices.data(), 0);
-  glCreateVertexArrays(1, &vao_);
-  glVertexArrayVertexBuffer(vao_, 0, vertex_buffer_, 0, sizeof(Vertex));
-  glVertexArrayElementBuffer(vao_, index_buffer_);
-  auto attribute = [&](GLuint location, GLint size, std::size_t offset) {
-    glEnableVertexArrayAttrib(vao_, location);
-    glVertexArrayAttribFormat(vao_, location, size, GL_FLOAT, GL_FALSE, GLuint(offset));
-    glVertexArrayAttribBinding(vao_, location, 0);
-  };
-  attribute(MT_ATTRIB_POSITION, 3, offsetof(Vertex, position));
-  attribute(MT_ATTRIB_NORMAL, 3, offsetof(Vertex, normal));
-  attribute(MT_ATTRIB_TANGENT, 4, offsetof(Vertex, tangent));
-  attribute(MT_ATTRIB_UV, 2, offsetof(Vertex, uv));
-  attribute(MT_ATTRIB_CURVATURE, 3, offsetof(Vertex, direction));
-  attribute(MT_ATTRIB_TILE_SCALE, 1, offsetof(Vertex, tile_scale));
-  attribute(MT_ATTRIB_REFERENCE, 3, offsetof(Vertex, reference));
+  const VertexArrayNames names = create_vertex_array(vertices, mesh.indices,
+                                                     {{MT_ATTRIB_POSITION, 3, offsetof(Vertex, position)},
+                                                      {MT_ATTRIB_NORMAL, 3, offsetof(Vertex, normal)},
+                                                      {MT_ATTRIB_TANGENT, 4, offsetof(Vertex, tangent)},
+                                                      {MT_ATTRIB_UV, 2, offsetof(Vertex, uv)},
+                                                      {MT_ATTRIB_CURVATURE, 3, offsetof(Vertex, direction)},
+                                                      {MT_ATTRIB_TILE_SCALE, 1, offsetof(Vertex, tile_scale)},
+                                                      {MT_ATTRIB_REFERENCE, 3, offsetof(Vertex, reference)}});
+  vao_ = names.vao;
+  vertex_buffer_ = names.vertex_buffer;
+  index_buffer_ = names.index_buffer;
 }
 
-GpuReferenceMesh::~GpuReferenceMesh() {
-  glDeleteVertexArrays(1, &vao_);
-  glDeleteBuffers(1, &vertex_buffer_);
-  glDeleteBuffers(1, &index_buffer_);
-}
+GpuReferenceMesh::~GpuReferenceMesh() { delete_vertex_array(vao_, vertex_buffer_, index_buffer_); }
 
 void GpuReferenceMesh::draw() const {
   glBindVertexArray(vao_);

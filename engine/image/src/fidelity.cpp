@@ -1,6 +1,8 @@
 #include <mesotile/core/error.h>
 #include <mesotile/image/fidelity.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -143,15 +145,20 @@ FidelityMetrics measure_fidelity(const Image& a, const Image& b, const Image& ma
 }
 
 std::string FidelityMetrics::to_json() const {
-  std::ostringstream out;
-  out.precision(6);
-  out << "{\"mask_iou\": " << mask_iou << ", \"mean_color_error\": " << mean_color_error
-      << ", \"silhouette_distance_p99\": " << silhouette_distance_p99
-      << ", \"interior_color_error\": " << interior_color_error << ", \"rim_color_error\": " << rim_color_error
-      << ", \"silhouette_distance_max\": " << silhouette_distance_max << ", \"pixels_a\": " << pixels_a
-      << ", \"pixels_b\": " << pixels_b << ", \"pixels_union\": " << pixels_union
-      << ", \"pixels_interior\": " << pixels_interior << ", \"pixels_rim\": " << pixels_rim << "}";
-  return out.str();
+  // Through nlohmann-json: a metric with no pixels to measure (NaN) is written as null, never as
+  // an invalid bare nan.
+  const nlohmann::ordered_json j = {{"mask_iou", mask_iou},
+                                    {"mean_color_error", mean_color_error},
+                                    {"silhouette_distance_p99", silhouette_distance_p99},
+                                    {"interior_color_error", interior_color_error},
+                                    {"rim_color_error", rim_color_error},
+                                    {"silhouette_distance_max", silhouette_distance_max},
+                                    {"pixels_a", pixels_a},
+                                    {"pixels_b", pixels_b},
+                                    {"pixels_union", pixels_union},
+                                    {"pixels_interior", pixels_interior},
+                                    {"pixels_rim", pixels_rim}};
+  return j.dump();
 }
 
 Image error_map(const Image& a, const Image& b, float gain) {

@@ -2,6 +2,7 @@
 #include <mesotile/image/fidelity.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 
@@ -29,6 +30,20 @@ TEST(Fidelity, IdenticalRendersAreExact) {
   EXPECT_EQ(f.mask_iou, 1.0);
   EXPECT_EQ(f.mean_color_error, 0.0);
   EXPECT_EQ(f.silhouette_distance_p99, 0.0);
+}
+
+// mesotile-compare --json prints to_json: valid JSON whose numbers are the metrics', and a metric
+// with nothing to measure (NaN) is null, not a bare nan no parser accepts.
+TEST(Fidelity, JsonParsesBackToTheMetricsAndNanIsNull) {
+  const Image a = disc_mask(128, 64, 64, 20), b = disc_mask(128, 64, 64, 18);
+  FidelityMetrics f = measure_fidelity(colored(a, 0.5f), colored(b, 0.25f), a, b);
+  const nlohmann::json j = nlohmann::json::parse(f.to_json());
+  EXPECT_DOUBLE_EQ(j.at("mask_iou").get<double>(), f.mask_iou);
+  EXPECT_DOUBLE_EQ(j.at("mean_color_error").get<double>(), f.mean_color_error);
+  EXPECT_DOUBLE_EQ(j.at("rim_color_error").get<double>(), f.rim_color_error);
+  EXPECT_EQ(j.at("pixels_union").get<double>(), double(f.pixels_union));
+  f.interior_color_error = std::nan("");
+  EXPECT_TRUE(nlohmann::json::parse(f.to_json()).at("interior_color_error").is_null());
 }
 
 // Concentric discs of radii 20 and 18: IoU = 18^2 / 20^2 = 0.81 up to pixelisation; every outline

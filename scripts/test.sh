@@ -62,7 +62,13 @@ if [[ $sanitize -eq 1 ]]; then
   # allocations show as leaks from an unknown module that no suppression can name. ASan's other
   # checks and UBSan stay on for them.
   (cd "$build" && ctest --output-on-failure -j "$(nproc)" -LE '^(gl|frame)$' "$@") || status=$?
-  (cd "$build" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -j "$(nproc)" -L '^(gl|frame)$' "$@") || status=$?
+  # Left to the gcc run: the cases that render the tessellated reference or bake and render
+  # every compression setting (millions of triangles, dozens of bakes). Under ASan one of them
+  # takes 5 to 10 minutes (ReferenceTest.SeamsOfEngineMadeCoordinatesNeverCrack: 4.8 s with gcc,
+  # 303 s here); the code they run is the code the smaller gl tests run under the sanitizers
+  # (PipelineTest renders every mode, reference included; VdmCompressedTest the compressed path).
+  heavy='ReferenceTest|SeamsTest\.EngineMade|ShippedCases/FidelityTest|ShippedCases/CompressionImageTest|PaperSizeCompression'
+  (cd "$build" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -j "$(nproc)" -L '^(gl|frame)$' -E "$heavy" "$@") || status=$?
 else
   (cd "$build" && ctest --output-on-failure -j "$(nproc)" "$@") || status=$?
 fi

@@ -27,6 +27,23 @@ void main() {
     z += layer;
     gap = mesostructure_depth(tile0 + slope * z, dx, dy) - z;
   }
+  // Bisection (u_surface_debug.w steps; 0 in the product mode, as engines ship POM) inside the
+  // layer that brackets the first crossing: the diagnostic "exact" of mesotile-fidelity (many
+  // layers and this finish: the first hit of the flat ray on the prefiltered height field).
+  int refine = int(u_surface_debug.w);
+  if (refine > 0 && gap <= 0.0 && prev_gap > 0.0) {
+    for (int i = 0; i < refine; ++i) {
+      float mid = 0.5 * (prev_z + z);
+      float g = mesostructure_depth(tile0 + slope * mid, dx, dy) - mid;
+      if (g > 0.0) {
+        prev_z = mid;
+        prev_gap = g;
+      } else {
+        z = mid;
+        gap = g;
+      }
+    }
+  }
   // Linear refinement between the last sample above and the first below the surface.
   float z_hit = gap > 0.0 ? z : (prev_gap > 0.0 ? mix(prev_z, z, prev_gap / (prev_gap - gap)) : z);
   vec2 hit = tile0 + slope * z_hit;
@@ -57,7 +74,18 @@ void main() {
 #ifdef MT_SHADOW_PASS
   return;  // casting into the shadow map: the displaced depth is all that counts
 #endif
-  lit *= shadow_visibility(world_hit);
+  // The shadow map at the hit, the receiver lifted to the casters' surface where that is
+  // shallower: the casters (this shader in the shadow pass) marched the height map at the shadow
+  // map's mip level, the hit at the camera's, and a receiver below the casters' sharper tops was
+  // shadowed by its own relief at random (as vdm.frag does, helper HA). docs/FIDELITY.md "The
+  // error floor": interior colour error of pom-32 against the reference, as committed -> lifted,
+  // bricks-uv_sphere-front 6.44 -> 5.32, pebbles-genus2-grazing 7.56 -> 7.29,
+  // bricks-torus_knot-front 7.52 -> 6.34, weave-torus-front 6.28 -> 5.25,
+  // bricks-uv_sphere-grazing 5.81 -> 5.52, rivets-rounded_box-front 4.68 -> 3.79 levels.
+  vec3 world_receiver = world_hit;
+  if (u_shadow.x > 0.5 && l.z > 0.0)
+    world_receiver += f.n * max(z_hit - shadow_caster_depth(hit, l.z, tile_length), 0.0) * tile_length;
+  lit *= shadow_visibility(world_receiver);
 
   vec3 v = -eye_to_fragment;
   if (MT_DEBUG_TILE_VIEW) {

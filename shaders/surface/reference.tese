@@ -18,7 +18,7 @@ out SurfaceVarying {
   vec3 normal;
   vec4 tangent;
   vec2 uv;
-  vec3 curvature;
+  vec3 curvature;  // the reference's: the base point (world) this point was displaced from (reference.frag's footprint)
   float tile_scale;
   vec2 model_uv;  // the reference refines the tile UVs only: the model's own UVs are those
 } v_out;
@@ -49,7 +49,7 @@ void main() {
   v_out.normal = mat3(u_normal_matrix) * INTERPOLATE(normal);
   v_out.tangent = vec4(mat3(u_model) * INTERPOLATE(tangent.xyz), v_in[0].tangent.w);
   v_out.uv = uv;
-  v_out.curvature = vec3(0.0);
+  v_out.curvature = (u_model * vec4(base, 1.0)).xyz;
   v_out.tile_scale = INTERPOLATE(tile_scale);
   v_out.model_uv = uv;
   gl_Position = u_view_projection * world;

@@ -9,7 +9,7 @@ layout(std140, binding = MT_UBO_SURFACE) uniform Surface {
   vec4 u_surface_shading;   // x: ambient, y: specular, z: shininess, w: model (0 Blinn-Phong, 1 metallic-roughness)
   vec4 u_surface_pbr;       // x: metallic, y: roughness, z: normal-map scale, w: self-shadows (0 off, 1 hard, 2 soft)
   vec4 u_surface_albedo;    // rgb: factor on the albedo map
-  vec4 u_surface_debug;     // x: debug view (render::DebugView: 0 shaded, 1 raw hit tile coordinates and depth, 6 the tile view), y: shadow bias (tile units)
+  vec4 u_surface_debug;     // x: debug view (render::DebugView: 0 shaded, 1 raw hit tile coordinates and depth, 6 the tile view), y: shadow bias (tile units), z: vdm refine steps, w: pom bisection steps
   vec4 u_surface_maps;      // xyz: channel + 1 (0: none) of the occlusion, roughness, metallic maps; w: occlusion strength
   vec4 u_surface_model;     // 1 where taken from the model through its own UVs: x albedo, y normal map, z ORM; w: 1 = normal map green down (DirectX)
 };
@@ -106,6 +106,23 @@ TangentFrame surface_frame() {
   return f;
 }
 
+// The base surface's frame under a point `offset` tile units from the fragment (a displaced hit),
+// tile_length metres per tile: the normal turned by the curvature tensor (v_in.curvature, DESIGN
+// 2: (k11, k12, k22) in (T, B), 1/m, positive convex), dn = K a for the offset a in metres along
+// T and B, so that a hit is shaded with the base normal under it, as the reference's displaced
+// point is. For the modes that have curvature (vdm); pom, as engines ship it, keeps the
+// fragment's frame. Measured (docs/FIDELITY.md "The error floor"): with constant albedo and no
+// normal map or shadows, bricks-uv_sphere-front's interior error 2.39 -> 0.42 levels.
+TangentFrame base_frame_at(TangentFrame f, vec2 offset, float tile_length) {
+  vec2 a = vec2(offset.x, -offset.y) * tile_length;  // tile y runs along -B
+  vec3 k = v_in.curvature;
+  vec3 n = normalize(f.n + (k.x * a.x + k.y * a.y) * f.t + (k.y * a.x + k.z * a.y) * f.b);
+  f.t = normalize(f.t - n * dot(n, f.t));
+  f.b = cross(n, f.t) * (v_in.tangent.w < 0.0 ? -1.0 : 1.0);
+  f.n = n;
+  return f;
+}
+
 // A world direction in tile space: (along tile x, along tile y, along N).
 vec3 to_tile_space(TangentFrame f, vec3 d) { return vec3(dot(d, f.t), -dot(d, f.b), dot(d, f.n)); }
 
@@ -116,6 +133,18 @@ vec2 tile_to_texture(vec2 tile) { return vec2(tile.x, tile.y / TILE_ASPECT); }
 // unwrapped tile coordinates so that mip selection never sees the wrap.
 float mesostructure_depth(vec2 tile, vec2 dx, vec2 dy) {
   return DEPTH * (1.0 - textureGrad(u_height_map, tile_to_texture(tile), tile_to_texture(dx), tile_to_texture(dy)).r);
+}
+
+// delta(tile) as the shadow pass's casters see it (vdm and pom cast their displaced hits): at the
+// mip level of one shadow-map texel on the surface (u_shadow.z: a texel in [0, 1] light units;
+// the light's orthographic scale from u_light_view_projection's first row), stretched by 1 / cos
+// of the light's polar angle (cos_l), as the caster's screen derivatives are; tile_length metres
+// per tile. vdm.frag and pom.frag lift their shadow-map receivers to it (docs/VDM.md "Refinement").
+float shadow_caster_depth(vec2 tile, float cos_l, float tile_length) {
+  vec3 row = vec3(u_light_view_projection[0][0], u_light_view_projection[1][0], u_light_view_projection[2][0]);
+  float texel = 2.0 * u_shadow.z / length(row) / (max(cos_l, 0.05) * tile_length);  // tile units
+  float lod = log2(max(texel * float(textureSize(u_height_map, 0).x), 1e-6));
+  return DEPTH * (1.0 - textureLod(u_height_map, tile_to_texture(tile), lod).r);
 }
 
 // GGX / Trowbridge-Reitz with Smith-Schlick visibility and Schlick Fresnel: the glTF 2.0

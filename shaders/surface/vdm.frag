@@ -15,6 +15,10 @@ layout(depth_greater) out float gl_FragDepth;
 // d +- (MT_REFINE_WINDOW d + MT_REFINE_WINDOW_DEPTH depth / cos(theta)) along the ray: the
 // relative part covers the polar-angle interpolation (21% worst case at 8 angles, docs/VDM.md
 // "Sampling"), the depth part the texel interpolation across the mesostructure's edges.
+// Silhouette refinement: samples of the curved view ray through the shell where a miss is possible.
+#ifndef MT_SILHOUETTE_STEPS
+#define MT_SILHOUETTE_STEPS 8
+#endif
 #ifndef MT_REFINE_WINDOW
 #define MT_REFINE_WINDOW 0.25
 #endif
@@ -29,18 +33,19 @@ float vdm_height_lod(vec2 dx, vec2 dy) {
   return vdm_mip_level(tile_to_texture(dx), tile_to_texture(dy), vec2(textureSize(u_height_map, 0)));
 }
 
-// Gap of a ray at distance t from its entry point `tile` (tile units; polar angle theta, unit
-// azimuth vector `azimuth`, curvature c, the circle of DESIGN 3): the mesostructure's depth under
-// the ray (full-resolution height map, bilinear, at mip level lod) minus the ray's depth. > 0:
-// above the surface.
-float vdm_gap(vec2 tile, vec2 azimuth, float theta, float c, float t, float lod) {
-  vec2 p = vdm_ray_point(t, theta, c);
+// Gap of a ray at distance t from its entry point `tile` (tile units; polar angle theta given as
+// sc = (sin, cos), computed once per ray: the refinement loops call this with the same theta, and
+// llvmpipe hoists nothing out of a loop; unit azimuth vector `azimuth`, curvature c, the circle of
+// DESIGN 3): the mesostructure's depth under the ray (full-resolution height map, bilinear, at mip
+// level lod) minus the ray's depth. > 0: above the surface.
+float vdm_gap(vec2 tile, vec2 azimuth, vec2 sc, float c, float t, float lod) {
+  vec2 p = vdm_ray_point_sc(t, sc, c);
   return DEPTH * (1.0 - textureLod(u_height_map, tile_to_texture(tile + p.x * azimuth), lod).r) - p.y;
 }
 
 // The bracket [lo, hi] along the ray around the table's distance d.
-vec2 vdm_refine_window(float d, float theta) {
-  float w = MT_REFINE_WINDOW * d + MT_REFINE_WINDOW_DEPTH * DEPTH / max(cos(theta), 0.05);
+vec2 vdm_refine_window(float d, vec2 sc) {
+  float w = MT_REFINE_WINDOW * d + MT_REFINE_WINDOW_DEPTH * DEPTH / max(sc.y, 0.05);
   return vec2(max(d - w, 0.0), d + w);
 }
 
@@ -48,15 +53,15 @@ vec2 vdm_refine_window(float d, float theta) {
 // steps + 1 samples, the first at or below the surface intersected linearly with the last above
 // (the secant step, as POM's last step: Tatarchuk 2006). Below the surface at the bracket's start
 // (the true hit is nearer): its start; above it throughout: the table's d.
-float vdm_refine_hit(vec2 tile, vec2 azimuth, float theta, float c, float d, int steps, float lod) {
-  vec2 w = vdm_refine_window(d, theta);
+float vdm_refine_hit(vec2 tile, vec2 azimuth, vec2 sc, float c, float d, int steps, float lod) {
+  vec2 w = vdm_refine_window(d, sc);
   float h = (w.y - w.x) / float(steps);
-  float t_prev = w.x, g_prev = vdm_gap(tile, azimuth, theta, c, w.x, lod);
+  float t_prev = w.x, g_prev = vdm_gap(tile, azimuth, sc, c, w.x, lod);
   bool found = g_prev <= 0.0;
   float t_hit = found ? w.x : d;
   for (int i = 1; i <= steps && !found; ++i) {
     float t = w.x + h * float(i);
-    float g = vdm_gap(tile, azimuth, theta, c, t, lod);
+    float g = vdm_gap(tile, azimuth, sc, c, t, lod);
     if (g <= 0.0) {
       t_hit = mix(t_prev, t, g_prev / (g_prev - g));
       found = true;
@@ -67,17 +72,39 @@ float vdm_refine_hit(vec2 tile, vec2 azimuth, float theta, float c, float d, int
   return t_hit;
 }
 
+// Silhouette refinement (docs/VDM.md "Refinement"): whether a convex ray (c > 0) hits the height
+// field before it leaves the shell at t = 2 cos(theta) / c (DESIGN 3's circle), from `steps`
+// samples of the gap at even spacing along it with the true c; the table clamps c to its
+// curvature_max and interpolates coverage across 8 polar angles, which put the capsule's and the
+// torus knot's outlines 2-3 px outside the reference's. x: 1 hit, 0 miss; y: the first crossing
+// (secant between the samples around it). A loop with a per-pixel trip count (0 where no miss is
+// possible): llvmpipe runs a loop only while one of its lanes needs it, so the cost is paid near
+// outlines only.
+vec2 vdm_refine_silhouette(vec2 tile, vec2 azimuth, vec2 sc, float c, int steps, float lod) {
+  float t_exit = 2.0 * sc.y / max(c, 1e-4);
+  float t_prev = 0.0, g_prev = 1.0;
+  vec2 result = vec2(0.0);
+  for (int i = 1; i <= steps && result.x == 0.0; ++i) {
+    float t = t_exit * float(i) / float(steps + 1);
+    float g = vdm_gap(tile, azimuth, sc, c, t, lod);
+    if (g <= 0.0) result = vec2(1.0, mix(t_prev, t, g_prev / max(g_prev - g, 1e-9)));
+    t_prev = t;
+    g_prev = g;
+  }
+  return result;
+}
+
 // The light ray's self-shadow on the height map: from its entry point, `steps` samples (midpoints)
 // of the bracket around the table's d_l, clipped to the path up to the relative bias before the
 // hit (the point lit itself must not shadow itself): the most the ray runs below the surface
 // there, less the material's absolute bias. > 0: blocked.
-float vdm_refine_shadow(vec2 entry, vec2 azimuth, float theta, float c, float d_l, float path, int steps, float lod) {
+float vdm_refine_shadow(vec2 entry, vec2 azimuth, vec2 sc, float c, float d_l, float path, int steps, float lod) {
   float end = path * (1.0 - MT_SHADOW_RELATIVE_BIAS);
-  vec2 w = min(vdm_refine_window(min(d_l, end), theta), vec2(end));
+  vec2 w = min(vdm_refine_window(min(d_l, end), sc), vec2(end));
   float h = (w.y - w.x) / float(steps);
   float worst = -1e9;
   for (int i = 0; i < steps; ++i)
-    worst = max(worst, -vdm_gap(entry, azimuth, theta, c, w.x + h * (float(i) + 0.5), lod));
+    worst = max(worst, -vdm_gap(entry, azimuth, sc, c, w.x + h * (float(i) + 0.5), lod));
   return worst - u_surface_debug.y;
 }
 
@@ -92,9 +119,14 @@ void main() {
 
   // 1. The view ray in tile space.
   vec3 r = to_tile_space(f, eye_to_fragment);
-  float theta = acos(clamp(-r.z, -1.0, 1.0));
+  float cos_theta = clamp(-r.z, -1.0, 1.0);
+  float theta = acos(cos_theta);
+  vec2 sc = vec2(sqrt(1.0 - cos_theta * cos_theta), cos_theta);  // (sin, cos) of theta
   float phi = atan(r.y, r.x);
-  float c = u_vdm_options.y > 0.5 ? normal_curvature(v_in.curvature, phi) * tile_length : 0.0;
+  // (cos, sin) of phi without the trigonometry (phi = 0 straight down, as atan(0, 0) gives).
+  float r_xy = length(r.xy);
+  vec2 azimuth = r_xy > 1e-7 ? r.xy / r_xy : vec2(1.0, 0.0);
+  float c = u_vdm_options.y > 0.5 ? normal_curvature_along(v_in.curvature, azimuth) * tile_length : 0.0;
 
   // Minification (DESIGN 5.8): where a tile covers few pixels along either screen axis its
   // mesostructure is sub-pixel and the lookups alias, so VDM fades to (mipmapped) normal mapping:
@@ -115,17 +147,29 @@ void main() {
   // 2. Lookup; 3. silhouette.
   VdmSample hit = vdm_lookup(tile0, theta, phi, c, dx, dy);
   if (flat_lod) hit = VdmSample(0.0, 1.0);
+  int refine_steps = int(u_surface_debug.z);
+  float height_lod = vdm_height_lod(dx, dy);
+  // 3a. Where a miss is possible, the silhouette from the curved ray on the height map (with
+  // refinement on): coverage 1 or 0, and a hit the table called a miss starts from its crossing.
+  int silhouette_steps = refine_steps > 0 && may_miss && !flat_lod ? MT_SILHOUETTE_STEPS : 0;
+#ifdef MT_SHADOW_PASS
+  // The casters keep the table's coverage: the march decides outlines as the camera sees them,
+  // and in the shadow pass it cost 10% of vdm's frame (vdm / pom-16 1.20 -> 1.08, docs/VDM.md).
+  silhouette_steps = 0;
+#endif
+  vec2 outline = vdm_refine_silhouette(tile0, azimuth, sc, c, silhouette_steps, height_lod);
+  if (silhouette_steps > 0) {
+    if (outline.x > 0.5 && hit.coverage < 0.5) hit.d = outline.y;
+    hit.coverage = outline.x;
+  }
   float alpha = 1.0;
   if (u_vdm_options.x > 0.5) {
     if (hit.coverage < 0.5) discard;
     if (u_vdm_options.x > 1.5) alpha = clamp(hit.coverage * 2.0 - 0.5, 0.0, 1.0);
   }
   // 3b. Refinement on the full-resolution height map from the table's hit (0 steps: the table
-  // alone, the paper's method). Silhouettes stay the table's coverage.
-  int refine_steps = int(u_surface_debug.z);
-  vec2 azimuth = vec2(cos(phi), sin(phi));
-  float height_lod = vdm_height_lod(dx, dy);
-  if (refine_steps > 0 && !flat_lod) hit.d = vdm_refine_hit(tile0, azimuth, theta, c, hit.d, refine_steps, height_lod);
+  // alone, the paper's method).
+  if (refine_steps > 0 && !flat_lod) hit.d = vdm_refine_hit(tile0, azimuth, sc, c, hit.d, refine_steps, height_lod);
 
   // 7. Depth of the hit: P + r d s (d is the straight distance along the ray, flat or curved).
   vec3 world_hit = v_in.world_position + eye_to_fragment * hit.d * tile_length;
@@ -136,7 +180,7 @@ void main() {
 #endif
 
   // 4. The hit point: arc position and depth along the circle of curvature c.
-  vec2 along = vdm_ray_point(hit.d, theta, c);
+  vec2 along = vdm_ray_point_sc(hit.d, sc, c);
   vec2 tile_hit = tile0 + along.x * azimuth;
   float depth_hit = along.y;
 
@@ -148,11 +192,13 @@ void main() {
     lit = flat_lod ? 1.0 : 0.0;  // faded pixels are normal-mapped: their light term decides alone
   } else if (u_surface_pbr.w > 0.5 && depth_hit > 0.0) {
     float theta_l = acos(clamp(l.z, -1.0, 1.0));
+    vec2 sc_l = vec2(sqrt(max(1.0 - l.z * l.z, 0.0)), l.z);  // (sin, cos) of theta_l
     float phi_l = atan(-l.y, -l.x);  // direction of travel of the light ray
-    float c_l = u_vdm_options.y > 0.5 ? normal_curvature(v_in.curvature, phi_l) * tile_length : 0.0;
-    vec2 azimuth_l = vec2(cos(phi_l), sin(phi_l));
-    vec2 entry = tile_hit - depth_hit * tan(theta_l) * azimuth_l;
-    float path = depth_hit / max(cos(theta_l), 1e-3);
+    float l_xy = length(l.xy);
+    vec2 azimuth_l = l_xy > 1e-7 ? -l.xy / l_xy : vec2(1.0, 0.0);
+    float c_l = u_vdm_options.y > 0.5 ? normal_curvature_along(v_in.curvature, azimuth_l) * tile_length : 0.0;
+    vec2 entry = tile_hit - depth_hit * sc_l.x / sc_l.y * azimuth_l;
+    float path = depth_hit / max(sc_l.y, 1e-3);
     float d_l = vdm_lookup(entry, theta_l, phi_l, c_l, dx, dy).d;
     // The light ray grazes the surface it lights, so d_l ~ path wherever the point is lit, and the
     // table's interpolation error (relative, largest toward grazing) would flip the test at
@@ -161,7 +207,7 @@ void main() {
     float blocked = path - d_l - bias;
     float soft = bias + 0.02 * DEPTH;
     if (refine_steps > 0) {  // refined: how far the light ray runs below the height map (a depth)
-      blocked = vdm_refine_shadow(entry, azimuth_l, theta_l, c_l, d_l, path, refine_steps, height_lod);
+      blocked = vdm_refine_shadow(entry, azimuth_l, sc_l, c_l, d_l, path, refine_steps, height_lod);
       soft = u_surface_debug.y + 0.02 * DEPTH;
     }
     lit = u_surface_pbr.w > 1.5 ? 1.0 - smoothstep(0.0, soft, blocked) : (blocked > 0.0 ? 0.0 : 1.0);
@@ -174,7 +220,17 @@ void main() {
     return;
   }
 
-  float visibility = shadow_visibility(world_hit);
+  // The shadow map at the hit. Its casters (MT_SHADOW_PASS) refined their depth on the height map
+  // at the light's footprint, this hit at the camera's: prefiltered differently, the two surfaces
+  // part by up to the relief's depth within a shadow texel, and a receiver on the camera's blurred
+  // field below the caster's sharper tops darkened isolated pixels when minified (speckles,
+  // docs/VDM.md "Refinement"). So the receiver is lifted to the caster's surface where that is
+  // shallower (one fetch at the light's level); the self-shadow test above handles the relief's
+  // own occlusion.
+  vec3 world_receiver = world_hit;
+  if (refine_steps > 0 && !flat_lod && u_shadow.x > 0.5 && l.z > 0.0)
+    world_receiver += f.n * max(depth_hit - shadow_caster_depth(tile_hit, l.z, tile_length), 0.0) * tile_length;
+  float visibility = shadow_visibility(world_receiver);
 
   if (u_surface_debug.x > 0.5 && !flat_lod) {
     // Debug views: 1 hit tile coordinates and depth, 2 coverage, 3 d, 4 curvature along the view, 5 theta.
@@ -191,6 +247,10 @@ void main() {
   // fades the shadow map's shadow of the displaced hit too (at grazing angles it darkens the
   // silhouette band: the frame goldens' rims); fully faded pixels take it at the reference point.
   float light = flat_lod ? visibility : mix(lit * visibility, 1.0, fade);
-  vec3 color = shade_surface(f, mix(tile_hit, tile0, fade), dx, dy, v, light);
+  // Shaded in the base surface's frame under the hit (base_frame_at: the normal turned by the
+  // curvature tensor over the offset), as the reference shades its displaced point (docs/FIDELITY.md
+  // "The error floor").
+  vec2 tile_shade = mix(tile_hit, tile0, fade);
+  vec3 color = shade_surface(base_frame_at(f, tile_shade - tile0, tile_length), tile_shade, dx, dy, v, light);
   o_color = vec4(color, alpha);
 }

@@ -2,8 +2,8 @@
 // - watertight: on a closed mesh with engine-made coordinates (charts meeting at seams, where the
 //   two sides' tile coordinates differ) no background shows through the displaced surface;
 // - converged: the finer reference (one more base level, half the target edges) changes the
-//   mask by under 0.001 IoU (issue 13's acceptance) and the image by little (the acceptance's
-//   0.5 levels is missed by a little: see the test).
+//   mask by under 0.001 IoU and the image by under 0.5 levels (issue 13's acceptance) on the
+//   case tested here (docs/FIDELITY.md: not yet on every case).
 #include "gl_test.h"
 
 #include <mesotile/core/paths.h>
@@ -80,9 +80,9 @@ TEST_F(ReferenceTest, OneMoreLevelBarelyChangesTheImage) {
     ASSERT_TRUE(r.convergence);
     std::printf("%s: finer reference changes colour by %.3f levels, 1 - IoU %.5f\n", c.name.c_str(),
                 r.convergence->mean_color_error * 255.0, 1.0 - r.convergence->mask_iou);
-    // Issue 13 asks for under 0.5; measured 0.52 here (docs/FIDELITY.md: 0.43 to 0.82 over the
-    // cases), so the bound is the measurement plus 0.1 until the reference converges further.
-    EXPECT_LT(r.convergence->mean_color_error * 255.0, 0.62);
+    // Issue 13's bound. Measured 0.44 here with the reference shaded per sample with the base
+    // surface's footprint (0.52 shaded per triangle at the centroid with the facets' footprint).
+    EXPECT_LT(r.convergence->mean_color_error * 255.0, 0.5);
     EXPECT_GT(r.convergence->mask_iou, 0.999);
     EXPECT_GT(r.reference_tessellated_triangles, r.reference_base_triangles) << "the tessellation refines the base";
     return;

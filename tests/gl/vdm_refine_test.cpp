@@ -3,8 +3,10 @@
 // deliberately wrong (scaled) or coarse, so that what the refinement gains is measurable.
 #include "gl_test.h"
 
+#include <mesotile/core/paths.h>
 #include <mesotile/geometry/procedural.h>
 #include <mesotile/render/capture.h>
+#include <mesotile/render/scene_loader.h>
 #include <mesotile/render/surface_renderer.h>
 #include <mesotile/vdm/bake.h>
 #include <mesotile/vdm/compression.h>
@@ -93,12 +95,58 @@ double plane_hit_error(const Frame& f, const scene::Camera& camera, double delta
   return worst;
 }
 
+// High-frequency statistics of an object's image, in 8-bit sRGB levels of luminance (Rec. 709
+// weights), over the pixels whose 5x5 neighbourhood the object covers entirely (the outline's
+// step left out): the mean of |Y - the mean of its 8 neighbours| and the fraction of pixels where
+// that exceeds 40 levels (isolated bright or dark pixels: speckles).
+struct HighFrequency {
+  double mean = 0, speckles = 0;
+  int pixels = 0;
+};
+HighFrequency high_frequency(const Image& linear) {
+  const Image v = render::png_values(linear);
+  auto y = [&](int x, int yy) { return 255.0 * (0.2126 * v.at(x, yy, 0) + 0.7152 * v.at(x, yy, 1) + 0.0722 * v.at(x, yy, 2)); };
+  auto covered = [&](int x, int yy) {
+    for (int j = -2; j <= 2; ++j)
+      for (int i = -2; i <= 2; ++i)
+        if (linear.at(x + i, yy + j, 3) <= 0.0f) return false;
+    return true;
+  };
+  HighFrequency h;
+  int speckles = 0;
+  for (int yy = 2; yy < linear.height - 2; ++yy)
+    for (int x = 2; x < linear.width - 2; ++x) {
+      if (!covered(x, yy)) continue;
+      double around = 0;
+      for (int j = -1; j <= 1; ++j)
+        for (int i = -1; i <= 1; ++i)
+          if (i || j) around += y(x + i, yy + j);
+      const double d = std::abs(y(x, yy) - around / 8.0);
+      h.mean += d;
+      speckles += d > 40.0;
+      ++h.pixels;
+    }
+  if (h.pixels) {
+    h.mean /= h.pixels;
+    h.speckles = double(speckles) / h.pixels;
+  }
+  return h;
+}
+
 scene::Camera plane_camera() {
   scene::Camera camera;
   camera.eye = {0.3f, 1.2f, 2.0f};  // polar angles from about 30 to 80 degrees
   camera.near_plane = 0.1f;
   camera.far_plane = 20.0f;
   return camera;
+}
+
+// The unit sphere with its exact curvature tensor (k = 1/r in both directions) and 1 m tiles.
+geometry::TriangleMesh unit_sphere() {
+  auto mesh = geometry::make_uv_sphere(1.0f, 128, 64);
+  mesh.curvatures.assign(mesh.vertex_count(), glm::vec3(1.0f, 0.0f, 1.0f));  // k = 1/r
+  mesh.tile_scales.assign(mesh.vertex_count(), 1.0f);
+  return mesh;
 }
 
 }  // namespace
@@ -151,10 +199,7 @@ TEST_F(VdmRefineTest, RefinementLandsOnTheConstantDepthPlaneThatAWrongTableMisse
 // puts hits below delta; refined along the circle of curvature c they come back to depth delta.
 TEST_F(VdmRefineTest, RefinedHitsOnAConstantDepthSphereLieAtDepthDelta) {
   render::SurfaceRenderer renderer;
-  auto mesh = geometry::make_uv_sphere(1.0f, 128, 64);
-  mesh.curvatures.assign(mesh.vertex_count(), glm::vec3(1.0f, 0.0f, 1.0f));  // k = 1/r
-  mesh.tile_scales.assign(mesh.vertex_count(), 1.0f);
-  render::GpuMesh sphere(mesh);
+  const render::GpuMesh sphere(unit_sphere());
   const double depth = 0.2, delta = 0.1;
   render::SurfaceParams params;
   params.depth = float(depth);
@@ -313,4 +358,87 @@ TEST_F(VdmRefineTest, CompressedAndRawAgreeOnceRefined) {
   std::printf("raw vs compressed, mean hit difference (tile units): tables %.5f, refined %.5f\n", tables, refined);
   EXPECT_LT(refined, 0.5 * tables);
   EXPECT_LT(refined, 2e-3);
+}
+
+// Minified refinement must not speckle (docs/VDM.md "Refinement"): pebbles on the sphere at
+// 200x150 (the frame goldens' size; a pixel covers about 6 height texels, so the refined hit lies
+// on the height map prefiltered to the pixel) with the shadow map on. The shadow map's casters
+// refine at the light's footprint (finer here), so a receiver on the camera's blurred height field
+// sat below the caster's pebble tops: isolated dark pixels. Measured before the receiver was
+// lifted to the caster's surface (vdm.frag): mean 19.9-22.4 levels and 12-15% of the pixels past
+// 40 levels refined, against the table alone's 13.8-15.0 and 4.4-6.2%; after: 11.1-12.6 and
+// 2.5-3.7%. The refined image must stay within a bound of the table alone's.
+TEST_F(VdmRefineTest, MinifiedRefinedPebblesAreAsSmoothAsTheTableAlone) {
+  auto loaded = render::load_scene(paths::asset_dir() / "scenes" / "pebbles-uv_sphere.toml");
+  ASSERT_EQ(loaded.materials.size(), 1u);
+  render::GpuMaterial& material = *loaded.materials.begin()->second;
+  const render::SurfaceParams shipped = material.params();
+  ASSERT_GT(shipped.refine_steps, 0);
+  const int w = 200, h = 150;
+  for (const char* view : {"front", "top", "grazing"}) {
+    const scene::Camera camera = loaded.camera(view);
+    auto frame = [&](int steps) {
+      material.params().refine_steps = steps;
+      loaded.renderer->invalidate_shadows();
+      return render::capture_offscreen({w, h, 1}, [&] {
+        loaded.renderer->render(camera, loaded.description.light, w, h, *render::parse_render_mode("vdm"));
+      }).color;
+    };
+    const HighFrequency alone = high_frequency(frame(0)), refined = high_frequency(frame(shipped.refine_steps));
+    material.params() = shipped;
+    std::printf("%s: high frequency (levels) table alone %.2f, %.4f speckled; refined %.2f, %.4f speckled (%d pixels)\n", view,
+                alone.mean, alone.speckles, refined.mean, refined.speckles, refined.pixels);
+    EXPECT_GT(refined.pixels, 3000) << view;
+    EXPECT_LT(refined.mean, 1.1 * alone.mean) << view;
+    EXPECT_LT(refined.speckles, std::max(1.5 * alone.speckles, 0.002)) << view;
+  }
+}
+
+// Silhouette refinement (docs/VDM.md "Refinement"): a sphere of constant depth delta has its
+// outline at radius r - delta s (DESIGN 8). A table that never misses (every coverage 1, as a
+// table clamps a curvature beyond its curvature_max flatter than it is) puts it at r; with
+// refinement the curved ray on the height map decides where a miss is possible, and the outline
+// comes back to r - delta s.
+TEST_F(VdmRefineTest, RefinedSilhouetteOfAConstantDepthSphereIsTheInnerSphere) {
+  render::SurfaceRenderer renderer;
+  const render::GpuMesh sphere(unit_sphere());
+  const double depth = 0.2, delta = 0.15;
+  render::SurfaceParams params;
+  params.depth = float(depth);
+  params.repeat = 2.0f;  // s = 0.5 m per tile, c = k s = 0.5 tile units
+  const float inner = float(1.0 - delta * 0.5);
+  const render::Texture height = height_texture(4, [&](double, double) { return float(1.0 - delta / depth); });
+  const render::GpuViewDependentTable table(uniform_table(depth, 16, 5, 0.1, [&](double theta, double) { return delta / std::cos(theta); }));
+  const render::SurfaceMaps maps{nullptr, nullptr, &height, &table};
+  scene::Camera camera;
+  camera.eye = {0, 0, 4};
+  camera.near_plane = 1.0f;
+  camera.far_plane = 10.0f;
+  const int w = 200, h = 200;
+  auto hits = [&](const glm::vec3& dir, float radius) {  // the ray from the eye meets the sphere of this radius
+    const float b = glm::dot(camera.eye, dir), q = glm::dot(camera.eye, camera.eye) - radius * radius;
+    return b * b - q >= 0.0f;
+  };
+  int ring = 0;
+  auto wrong = [&](int steps) {
+    params.refine_steps = steps;
+    const Frame f = render_plane(renderer, sphere, camera, maps, params, render::SurfaceMode::Vdm, render::DebugView::TileCoordinates, w, h);
+    int n = 0;
+    ring = 0;
+    for (int py = 0; py < h; ++py)
+      for (int px = 0; px < w; ++px) {
+        const glm::vec3 dir = test::pixel_ray(camera, px, py, w, h);
+        const bool expected = hits(dir, inner), covered = f.color.at(px, py, 3) > 0.0f;
+        ring += hits(dir, 1.0f) && !expected;
+        n += covered != expected;
+      }
+    return n;
+  };
+  const int table_alone = wrong(0), refined = wrong(4);
+  std::printf("constant-depth sphere outline: wrong pixels, table alone %d, refined %d (ring between r - delta s and r: %d)\n",
+              table_alone, refined, ring);
+  EXPECT_GT(ring, 300);
+  EXPECT_GT(table_alone, ring / 2);  // the table alone covers the ring
+  // Refined: the outline pixels whose centre lies within the 8 samples' spacing of the tangent ray.
+  EXPECT_LT(refined, ring / 8);
 }

@@ -24,8 +24,14 @@ struct Shot {
 
 Shot shoot(SceneRenderer& renderer, const FidelityCase& c, const scene::Camera& camera, const scene::DirectionalLight& light,
            const RenderMode& mode) {
-  const auto frame = capture_offscreen({c.width, c.height, c.samples},
-                                       [&] { renderer.render(camera, light, c.width, c.height, mode); });
+  const auto frame = capture_offscreen({c.width, c.height, c.samples}, [&] {
+    if (c.diagnostics.sample_shading) {  // FidelityDiagnostics::sample_shading: one invocation per sample
+      glEnable(GL_SAMPLE_SHADING);
+      glMinSampleShading(1.0f);
+    }
+    renderer.render(camera, light, c.width, c.height, mode);
+    glDisable(GL_SAMPLE_SHADING);
+  });
   Shot shot{png_values(frame.color), Image(c.width, c.height, 1)};
   for (int y = 0; y < c.height; ++y)
     for (int x = 0; x < c.width; ++x) shot.mask.at(x, y, 0) = frame.color.at(x, y, 3) > 0.5f ? 1.0f : 0.0f;
@@ -149,12 +155,25 @@ std::vector<FidelityCase> shared_fidelity_cases() {
 
 FidelityResult run_fidelity_case(const FidelityCase& c, const fs::path& atlas_dir, bool measure_convergence,
                                  const ReferenceParams& reference_params) {
+  // The diagnostic modes, checked before anything is loaded or drawn.
+  std::vector<std::pair<std::string, RenderMode>> extra_modes;
+  for (const std::string& name : c.diagnostics.modes) {
+    const auto mode = name == "exact" ? std::optional<RenderMode>(RenderMode{SurfaceMode::Pom, kExactLayers}) : parse_render_mode(name);
+    if (!mode)
+      throw Error(ErrorId::CommandLine, "", "unknown fidelity mode '" + name + "'", std::string("exact or ") + render_mode_names());
+    extra_modes.emplace_back(name, *mode);
+  }
   scene::GltfOptions gltf_options;
   gltf_options.surface.warn = false;  // apply_tiling warns about what the chosen mode uses
   scene::Scene loaded = scene::load_gltf(c.gltf, gltf_options);
   material::Material material = material::load_material(c.material);
   if (c.tile_size) material.tiling.options.tile_size = *c.tile_size;
+  const FidelityDiagnostics& diagnostics = c.diagnostics;
+  if (diagnostics.constant_albedo) material.textures.albedo.reset();  // the base colour alone
   const auto gpu_material = GpuMaterial::load(material, atlas_dir);
+  if (!diagnostics.normal_map) gpu_material->params().normal_scale = 0.0f;
+  gpu_material->params().depth *= diagnostics.depth_scale;
+  if (!diagnostics.shadows || !diagnostics.own_shadow_tests) gpu_material->params().self_shadows = 0;
   // Tile coordinates as the scene loader gives them: the reference displaces with the same ones.
   struct Tiled {
     std::string name;
@@ -171,6 +190,7 @@ FidelityResult run_fidelity_case(const FidelityCase& c, const fs::path& atlas_di
     auto renderer = std::make_unique<SceneRenderer>();
     for (const auto& instance : tiled) renderer->add({instance.name, instance.mesh, gpu_material.get(), glm::mat4(1.0f)});
     renderer->set_reference_params(params);
+    renderer->set_shadows(diagnostics.shadows);
     return renderer;
   };
   auto renderer = make_renderer(reference_params);
@@ -209,6 +229,14 @@ FidelityResult run_fidelity_case(const FidelityCase& c, const fs::path& atlas_di
   result.pom = measure_fidelity(pom.color, reference.color, pom.mask, reference.mask);
   result.normal = measure_fidelity(normal.color, reference.color, normal.mask, reference.mask);
   result.sheet = contact_sheet({reference.color, vdm.color, pom.color, normal.color, error_map(vdm.color, reference.color)});
+  result.reference_color = reference.color;
+  result.reference_mask = reference.mask;
+  for (const auto& [name, mode] : extra_modes) {
+    if (name == "exact") gpu_material->params().pom_refine_steps = kExactBisections;
+    const Shot shot = shoot(*renderer, c, camera, light, mode);
+    gpu_material->params().pom_refine_steps = 0;
+    result.extra.push_back({name, measure_fidelity(shot.color, reference.color, shot.mask, reference.mask), shot.color, shot.mask});
+  }
   if (measure_convergence) {
     auto finer = make_renderer(reference_params.finer());
     const Shot finer_reference = shoot(*finer, c, camera, light, *parse_render_mode("reference"));

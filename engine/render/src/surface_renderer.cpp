@@ -162,7 +162,7 @@ void SurfaceRenderer::draw_with(const std::function<void()>& draw_call, ShaderPr
   surface.shading = {p.ambient, p.specular, p.shininess, p.metallic_roughness ? 1.0f : 0.0f};
   surface.pbr = {p.metallic, p.roughness, p.normal_scale, float(p.self_shadows)};
   surface.albedo = glm::vec4(p.albedo_factor, 1.0f);
-  surface.debug = {float(int(debug)), p.shadow_bias, float(p.refine_steps), 0.0f};
+  surface.debug = {float(int(debug)), p.shadow_bias, float(p.refine_steps), float(p.pom_refine_steps)};
   auto channel = [](int c, const Texture* map) { return map && c >= 0 ? float(c + 1) : 0.0f; };
   surface.maps = {channel(p.occlusion_channel, maps.occlusion), channel(p.roughness_channel, maps.roughness),
                   channel(p.metallic_channel, maps.metallic), p.occlusion_strength};

@@ -16,6 +16,22 @@
 
 namespace mesotile::render {
 
+// Diagnostics (mesotile-fidelity --mode, --no-shadows, ...; docs/FIDELITY.md "The error floor"):
+// more modes measured against the reference, and terms of the shading switched off in every mode
+// (the reference's included), to take the colour error apart. The defaults change nothing.
+struct FidelityDiagnostics {
+  // Render mode names (parse_render_mode), or "exact": POM with kExactLayers layers and
+  // kExactBisections bisection steps, the first hit of the flat ray on the prefiltered height field.
+  std::vector<std::string> modes;
+  bool shadows = true;             // false: no shadow map (the reference's self-shadows) and no own light-ray tests
+  bool own_shadow_tests = true;    // false: vdm's and pom's light-ray tests off (the shadow map stays)
+  bool constant_albedo = false;    // the material's base colour instead of its albedo map
+  bool normal_map = true;          // false: normal-map scale 0, the base surface's normal
+  bool sample_shading = false;     // every mode shaded once per MSAA sample (glMinSampleShading(1))
+  float depth_scale = 1.0f;        // times the material's depth, in every mode (0: the base surfaces alone)
+};
+inline constexpr int kExactLayers = 512, kExactBisections = 8;
+
 struct FidelityCase {
   std::string name;
   fs::path gltf;        // the mesh (every primitive gets the material)
@@ -33,12 +49,22 @@ struct FidelityCase {
   // other models get engine-made coordinates); `tile_size` overrides the material's (metres).
   std::optional<tiling::TilingMode> tiling;
   std::optional<double> tile_size;
+  FidelityDiagnostics diagnostics{};
+};
+
+// One mode of FidelityDiagnostics::modes: its metrics, its image (sRGB values) and mask.
+struct FidelityModeResult {
+  std::string mode;
+  FidelityMetrics metrics;
+  Image color, mask;
 };
 
 struct FidelityResult {
   FidelityCase fidelity_case;
   FidelityMetrics vdm, pom, normal;  // each against the reference
   Image sheet;                       // PNG values (sRGB), 5 panels side by side
+  Image reference_color, reference_mask;        // the reference's image and mask
+  std::vector<FidelityModeResult> extra;        // FidelityDiagnostics::modes, in order
   // The reference's convergence (when measured): the finer reference (ReferenceParams::finer:
   // one more base level, half the target edges) against the reference.
   std::optional<FidelityMetrics> convergence;

@@ -63,6 +63,7 @@ struct SurfaceParams {
   int self_shadows = 1;      // 0 off, 1 hard, 2 soft
   float shadow_bias = 0.0f;  // tile units
   int refine_steps = 0;      // vdm: steps refining the table's hit on the height map (0: the table alone)
+  int pom_refine_steps = 0;  // pom: bisection steps after the march (0: as engines ship it; mesotile-fidelity's "exact")
   glm::vec3 albedo_factor{1.0f};
   VdmOptions vdm;
   // Maps (docs/MATERIALS.md): the channel (0 r .. 3 a; -1 none) each input reads from its texture,

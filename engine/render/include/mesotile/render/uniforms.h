@@ -38,7 +38,7 @@ struct SurfaceUniforms {  // std140, block "Surface", binding MT_UBO_SURFACE (sh
   glm::vec4 shading;   // ambient, specular, shininess, model (0 Blinn-Phong, 1 metallic-roughness)
   glm::vec4 pbr;       // metallic, roughness, normal-map scale, self-shadows (0 off, 1 hard, 2 soft)
   glm::vec4 albedo;    // rgb factor
-  glm::vec4 debug;     // debug view (DebugView: 0 shaded, 1 raw hit tile coordinates and depth, 6 tile view), shadow bias (tile units), vdm refine steps
+  glm::vec4 debug;     // debug view (DebugView: 0 shaded, 1 raw hit tile coordinates and depth, 6 tile view), shadow bias (tile units), vdm refine steps, pom bisection steps
   // Zero reproduces a material without maps exactly (docs/MATERIALS.md):
   glm::vec4 maps;      // channel + 1 (0: no map) of occlusion, roughness, metallic; occlusion strength
   glm::vec4 model;     // 1 where from the model's own UVs: albedo, normal map (model's, under the tiled one), ORM; 1: normal map green down (DirectX)

@@ -1,6 +1,6 @@
 # The VDM bake, its compression and the atlas file (DESIGN sections 3 and 4). No GL.
 mesotile_add_module(vdm
-  SOURCES src/height_field.cpp src/sampling.cpp src/bake.cpp src/theta_max_search.cpp src/compression.cpp src/atlas_file.cpp
+  SOURCES src/height_field.cpp src/sampling.cpp src/bake.cpp src/crossing.cpp src/theta_max_search.cpp src/compression.cpp src/atlas_file.cpp
   PUBLIC_DEPS mesotile::image
   PRIVATE_DEPS Eigen3::Eigen PkgConfig::HWY)
 # The SIMD lanes must round like the scalar walk: no fused multiply-add on the targets that have it.

@@ -4,22 +4,29 @@
 //   azimuth, sampling the height field every `march_step` pixels of arc, resolves all polar angles
 //   at once (their hits are ordered by theta) and, on convex slices, finds the largest angle that
 //   hits as the largest angle under which the texel sees the surface; empty space is skipped with
-//   exact max-height bounds over 4- and 16-pixel cells. The comment above ArcRay derives it.
+//   exact max-height bounds over 4- and 16-pixel cells; the crossing between two samples is solved
+//   in closed form per bilinear cell (crossing.h). The comment above `using detail::ArcRay` derives it.
 #include <mesotile/core/error.h>
 #include <mesotile/vdm/bake.h>
 
+#include "crossing.h"
 #include "theta_max_search.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdint>
 #include <exception>
 #include <limits>
 #include <mutex>
 #include <numbers>
 #include <sstream>
 #include <thread>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace mesotile::vdm {
 
@@ -127,36 +134,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // dD/dtheta has the sign of -sin(alpha): at every s a larger angle is shallower. So the first hits
 // are ordered by theta, and one walk along the line, sampling the height field every `march_step`
 // pixels of arc, resolves the polar angles in increasing order, each at the first sample where
-// delta(s) <= D_theta(s); the crossing is then refined on the exact formulas. A convex ray leaves
+// delta(s) <= D_theta(s); the crossing is then solved per bilinear cell (crossing.h). A convex ray leaves
 // the shell at alpha = pi - 2 theta (a miss); the largest angle that still hits is the largest
 // angle Theta(s) under which the entry point sees a surface point (arc s, depth delta(s)):
 //   tan Theta = rho sin(alpha) / (1 - rho cos(alpha)),  rho = 1 - c delta(s)   (convex),
 // at most pi/2 - alpha/2 (delta = 0), which ends the search.
-struct ArcRay {
-  double theta = 0, c = 0, R = 0, st = 0, ct = 0;
-  ArcRay(double theta_, double c_)
-      : theta(theta_), c(c_), R(c_ == 0.0 ? 0.0 : 1.0 / std::abs(c_)), st(std::sin(theta_)), ct(std::cos(theta_)) {}
-  // -inf once a convex ray has left the shell, +inf past a concave ray's asymptote.
-  double depth(double s) const {
-    if (c == 0.0) return s * ct / st;
-    const double a = s / R;
-    if (c > 0.0) return a >= std::numbers::pi - 2.0 * theta ? -kInf : R * (1.0 - st / std::sin(theta + a));
-    return a >= theta ? kInf : R * (st / std::sin(theta - a) - 1.0);
-  }
-  double distance(double s) const {
-    if (c == 0.0) return s / st;
-    const double a = s / R;
-    return R * std::sin(a) / std::sin(c > 0.0 ? theta + a : theta - a);
-  }
-};
+using detail::ArcRay;
 
-// A periodic pixel index over n pixels: a mask where n is a power of two, else a modulo.
-struct Wrap {
-  int n = 1;
-  bool pow2 = true;
-  explicit Wrap(int n_) : n(n_), pow2((n_ & (n_ - 1)) == 0) {}
-  int operator()(long long i) const { return pow2 ? int(i & (n - 1)) : int(((i % n) + n) % n); }
-};
+using detail::Wrap;
 
 // Empty-space skipping: per cell of `cell` pixels, the highest height over the cell and its 8
 // neighbours (periodic). Every point within reach_pixels() of a point in the cell has its bilinear
@@ -166,11 +151,12 @@ struct Wrap {
 // the same 9 cells bound the bilinear field's slope there (a bilinear derivative is a convex
 // combination of neighbour differences), which gives the Lipschitz skip of the walk.
 struct SkipGrid {
-  int cell = 8, gw = 0, gh = 0;
+  int cell = 8, shift = 3, gw = 0, gh = 0;  // cell = 1 << shift pixels
   Wrap wrap_x, wrap_y;
   std::vector<float> min_delta;         // depth * (1 - max H) over the 3x3 cells, rounded down to float
   std::vector<float> slope_x, slope_y;  // depth per pixel, rounded up
-  SkipGrid(const HeightField& f, double depth, int cell_pixels) : cell(cell_pixels), wrap_x(f.width()), wrap_y(f.height()) {
+  SkipGrid(const HeightField& f, double depth, int cell_shift)
+      : cell(1 << cell_shift), shift(cell_shift), wrap_x(f.width()), wrap_y(f.height()) {
     gw = (f.width() + cell - 1) / cell;
     gh = (f.height() + cell - 1) / cell;
     const std::size_t cells = std::size_t(gw) * gh;
@@ -206,11 +192,11 @@ struct SkipGrid {
   std::size_t at_pixel(float px, float py) const {
     const float qx = px + 0.5f, qy = py + 0.5f;
     const int i = int(qx) - (qx < 0.0f), j = int(qy) - (qy < 0.0f);
-    return std::size_t(wrap_y(j) / cell) * gw + std::size_t(wrap_x(i) / cell);
+    return std::size_t(wrap_y(j) >> shift) * gw + std::size_t(wrap_x(i) >> shift);  // a shift: the walk's hottest index
   }
 };
 
-// The walk's view of the height field: delta = depth (1 - H) in float, with one wrapped column and
+// The walk's view of the height field: delta = depth (1 - H) in float, with wrapped columns and one
 // row appended so the second texel of a bilinear sample never wraps, and power-of-two masks
 // instead of a modulo where the map allows. Coordinates are in pixels (p = x * width - 0.5, the
 // HeightField::sample convention). The profile of the first fast bake showed HeightField::sample
@@ -219,10 +205,16 @@ struct DeltaField {
   int stride = 0;
   Wrap wrap_x, wrap_y;
   std::vector<float> v;
-  DeltaField(const HeightField& f, double depth) : stride(f.width() + 1), wrap_x(f.width()), wrap_y(f.height()) {
+  // kExtraColumns wrapped columns appended, not one: the SIMD theta_max search reads a row's span
+  // of pixels with two or four vector loads from the first lane's wrapped column (up to four
+  // AVX-512 vectors, 64 floats), so a span across the map's edge needs no gather
+  // (theta_max_search.h).
+  static constexpr int kExtraColumns = 65;
+  DeltaField(const HeightField& f, double depth)
+      : stride(f.width() + kExtraColumns), wrap_x(f.width()), wrap_y(f.height()) {
     v.resize(std::size_t(stride) * (f.height() + 1));
     for (int j = 0; j <= f.height(); ++j)
-      for (int i = 0; i <= f.width(); ++i) v[std::size_t(j) * stride + i] = float(depth * (1.0 - double(f.at(i, j))));
+      for (int i = 0; i < stride; ++i) v[std::size_t(j) * stride + i] = float(depth * (1.0 - double(f.at(i, j))));
   }
   float sample(float px, float py) const {
     // floor without libm: truncation, minus one below zero (at a negative whole number this picks
@@ -235,9 +227,10 @@ struct DeltaField {
     const float bottom = r1[0] + ax * (r1[1] - r1[0]);
     return top + ay * (bottom - top);
   }
-  // The same in double (the refinement of a crossing).
+  // The same in double (theta_max's finish).
   double sample(double px, double py) const {
-    const double fx = std::floor(px), fy = std::floor(py);
+    auto floor = [](double v) { return double((long long)v) - (v < double((long long)v) ? 1.0 : 0.0); };  // no libm
+    const double fx = floor(px), fy = floor(py);
     const double ax = px - fx, ay = py - fy;
     const float* r0 = v.data() + std::size_t(wrap_y((long long)fy)) * stride + std::size_t(wrap_x((long long)fx));
     const float* r1 = r0 + stride;
@@ -260,6 +253,7 @@ struct Slice {
   static constexpr int kSearchRays = 64;
   bool search = false;
   double theta_lo = kHalfPi;
+  double tan_lo = 0;  // tan(theta_lo)
   int search_end = -1;
   std::vector<float> sin_a, cos_a, vers_a;  // per sample: sin, cos and 1 - cos of alpha
   std::vector<double> bound_tan;            // per sample: tan(pi/2 - alpha/2), the most a point there can be seen under
@@ -268,6 +262,8 @@ struct Slice {
   std::vector<int> search_apex;
   std::vector<double> search_tan;  // tan of the search rays' angles
   std::vector<double> ray_tan;     // tan of the polar angles
+  std::vector<double> deep;        // per polar angle: the arc where D reaches m (crossing.h)
+  detail::ArcAngles angles;        // sin and cos of alpha at every sample (curved slices)
   int last(std::size_t i) const { return int(depth[i].size()) - 1; }
   // The largest search ray whose angle is at most atan(tan_theta).
   std::size_t search_index(double tan_theta, std::size_t from) const {
@@ -300,10 +296,12 @@ Slice make_slice(const std::vector<double>& thetas, double c, double m, double d
     if (d.empty()) d.push_back(kFloatInf);  // theta = 0: the hit is straight below the entry
     sl.apex.push_back(int(std::max_element(d.begin(), d.end()) - d.begin()));
     sl.depth.push_back(std::move(d));
+    sl.deep.push_back(ray.st > 0.0 ? ray.deep_arc(m) : 0.0);
   }
   if (c > 0.0 && m > 0.0) {
     sl.search = true;
     sl.theta_lo = std::asin(std::max(0.0, 1.0 - m * c));
+    sl.tan_lo = std::tan(sl.theta_lo);
     sl.search_end = int(std::min<double>(kMaxSamples - 1, std::ceil(sl.R * (std::numbers::pi - 2.0 * sl.theta_lo) / ds)));
     for (int k = 0; k <= sl.search_end; ++k) {
       const double a = k * ds / sl.R, h = std::sin(0.5 * a);
@@ -323,6 +321,11 @@ Slice make_slice(const std::vector<double>& thetas, double c, double m, double d
       sl.search_rows.push_back(std::move(d));
     }
   }
+  if (c != 0.0) {
+    std::size_t samples = std::size_t(std::max(0, sl.search_end)) + 2;
+    for (const auto& d : sl.depth) samples = std::max(samples, d.size() + 2);
+    sl.angles = detail::ArcAngles(sl.R, ds, int(samples));
+  }
   return sl;
 }
 
@@ -339,42 +342,19 @@ struct Walker {
   const DeltaField& delta;
   const SkipGrid& fine;
   const SkipGrid& coarse;
+  detail::CellField cells;  // the same values as `delta`, for crossing.h
   double ds = 0;        // tile units of arc per sample
   double pixels = 0;    // height-map pixels per tile unit
   int fine_reach = 0;   // samples a fine / coarse cell check covers
   int coarse_reach = 0;
 
-  // The first s in (a, b] with D(s) >= delta(s), by Illinois regula falsi on the exact formulas
-  // (g(a) < 0 <= g(b); exact for a linear crossing such as constant depth).
-  double refine(const ArcRay& ray, double a, double b, double px0, double py0, double cx, double cy) const {
-    auto g = [&](double s) { return ray.depth(s) - delta.sample(px0 + s * cx, py0 + s * cy); };
-    double ga = g(a), gb = g(b);
-    if (!(ga < 0.0)) return a;
-    if (!(gb > 0.0)) return b;  // on b, or below it by rounding (a sure hit, the float test)
-    int side = 0;
-    for (int it = 0; it < 24 && b - a > 1e-10; ++it) {
-      double s = b - gb * (b - a) / (gb - ga);
-      if (!(s > a && s < b)) s = 0.5 * (a + b);  // gb = +inf past a concave asymptote: bisect
-      const double gs = g(s);
-      if (std::abs(gs) <= 1e-14) return s;
-      if (gs < 0.0) {
-        a = s, ga = gs;
-        if (side == -1) gb *= 0.5;
-        side = -1;
-      } else {
-        b = s, gb = gs;
-        if (side == 1) ga *= 0.5;
-        side = 1;
-      }
-    }
-    return b;
-  }
-
-  // Theta of a convex slice's surface point at arc s and field depth dl; 1 - rho cos(alpha) is
-  // written 2 sin^2(alpha / 2) + c dl cos(alpha) to keep its precision near grazing.
-  static double seen_angle(const Slice& sl, double s, double dl) {
-    const double a = s / sl.R, h = std::sin(0.5 * a);
-    return std::atan2((1.0 - sl.c * dl) * std::sin(a), 2.0 * h * h + sl.c * dl * std::cos(a));
+  // The distance to the first s in (a, b] with D(s) >= delta(s): the closed-form crossing per
+  // bilinear cell (crossing.h), on [a, min(b, where D reaches m)] (past that the float row is a
+  // sure hit, and D may not be finite). None in double (a tangent the float walk saw): the end.
+  double refine(const Slice& sl, std::size_t i, double a, double b, const detail::PixelLine& pl) const {
+    const double end = std::max(a, std::min(b, sl.deep[i]));
+    const detail::Crossing x = detail::first_crossing(sl.rays[i], sl.angles, cells, pl, a, end);
+    return x.s == x.s ? x.t : sl.rays[i].local(end, sl.angles).t;
   }
 
   // Where a walk starts and how it moves, in height-map pixels (float: what the samples use).
@@ -395,15 +375,27 @@ struct Walker {
   // and half steps to either side, all true values of Theta (a fitted vertex overshoots at a
   // crest's kink).
   double finish_theta_max(const Slice& sl, const Line& l, double tan_best, int k_best) const {
-    double theta_best = std::atan(tan_best);
+    // Theta of the surface point at arc s and field depth dl, in tangent form: 1 - rho cos(alpha)
+    // is written vers(alpha) + c dl cos(alpha), vers = sin^2 / (1 + cos) (its precision near
+    // grazing); one atan at the end (atan2 where the denominator is not positive, alpha >= pi/2).
+    double theta_other = 0.0;
     if (k_best >= 1) {
       const double s0 = k_best * ds;
       for (double f : {0.0, -0.5, -0.25, 0.25, 0.5}) {
         const double s = s0 + f * ds;
-        theta_best = std::max(theta_best, seen_angle(sl, s, delta.sample(l.px0 + s * l.cx, l.py0 + s * l.cy)));
+        const double dl = delta.sample(l.px0 + s * l.cx, l.py0 + s * l.cy);
+        double sa = 0, ca = 0;
+        sl.angles.at(s, sa, ca);
+        const double cd = sl.c * dl;
+        const double num = (1.0 - cd) * sa, den = sa * sa / (1.0 + ca) + cd * ca;
+        if (den > 0.0) {
+          if (num > tan_best * den) tan_best = num / den;
+        } else {
+          theta_other = std::max(theta_other, std::atan2(num, den));
+        }
       }
     }
-    return theta_best;
+    return std::max(std::atan(tan_best), theta_other);
   }
   // The tangent the walk's float arithmetic gives at sample k (the SIMD search keeps the float).
   double seen_tan(const Slice& sl, const Line& l, int k) const {
@@ -422,7 +414,8 @@ struct Walker {
     out.theta_max = kHalfPi;
     out.on_top = false;
     const Line l = line(x, y, cphi, sphi);
-    const double px0 = l.px0, py0 = l.py0, cx = l.cx, cy = l.cy;
+    const double px0 = l.px0, py0 = l.py0;
+    const detail::PixelLine pl{l.px0, l.py0, l.cx, l.cy};
     const double d0 = delta.sample(px0, py0);
     if (d0 <= 0.0) {  // on the highest point: every ray hits where it enters
       out.hit.assign(n, 1);
@@ -431,12 +424,21 @@ struct Walker {
     }
     std::size_t i = 0;
     for (; i < n && sl.rays[i].st == 0.0; ++i) out.distance[i] = d0, out.hit[i] = true;  // straight down
+    // The smallest unresolved angle's row of D and its last sample, in locals (the loop's tests
+    // read them every sample; through the vectors they were reloaded after each store).
+    const float* rows_i = nullptr;
+    int last_i = -1;
+    auto track = [&] {
+      rows_i = i < n ? sl.depth[i].data() : nullptr;
+      last_i = i < n ? sl.last(i) : -1;
+    };
+    track();
     const float fx0 = l.fx0, fy0 = l.fy0, fcx = l.fcx, fcy = l.fcy;
     const float slope_per_x = std::abs(fcx), slope_per_y = std::abs(fcy);  // pixels per sample along x and y
     const bool search_here = sl.search && search;
     bool searching = search_here;
     // The best angle seen, in tangent form (an update is one division; atan once at the end).
-    double tan_best = sl.search ? std::tan(sl.theta_lo) : 0.0;
+    double tan_best = sl.search ? sl.tan_lo : 0.0;
     float tan_best_f = float(tan_best);
     std::size_t search_f = 0;
     int k_best = -1;
@@ -462,8 +464,9 @@ struct Walker {
     int next_check = 0;
     for (int k = 1;; ++k) {
       // Angles whose rays left the shell before sample k missed, and every larger one with them.
-      if (i < n && k > sl.last(i)) {
+      if (rows_i && k > last_i) {
         for (; i < n; ++i) out.distance[i] = miss_fill(sl.rays[i].theta, sl.c), out.hit[i] = false;
+        track();
         pick_row();
       }
       if (searching && (k > sl.search_end || sl.bound_tan[std::size_t(k)] <= tan_best)) {
@@ -486,12 +489,11 @@ struct Walker {
       }
       const float dk = delta.sample(px, py);
       bool resolved = false;
-      while (i < n && k <= sl.last(i) && dk <= sl.depth[i][std::size_t(k)]) {
-        const ArcRay& ray = sl.rays[i];
-        const double s = refine(ray, (k - 1) * ds, k * ds, px0, py0, cx, cy);
-        out.distance[i] = ray.distance(s);
+      while (rows_i && k <= last_i && dk <= rows_i[std::size_t(k)]) {
+        out.distance[i] = refine(sl, i, (k - 1) * ds, k * ds, pl);
         out.hit[i] = true;
         ++i;
+        track();
         resolved = true;
       }
       if (searching) {
@@ -519,6 +521,20 @@ struct Walker {
     if (search_here) out.theta_max = finish_theta_max(sl, l, tan_best, k_best);
   }
 };
+
+// The table's arrays are hundreds of MB at paper size: ask for transparent huge pages (Linux,
+// where THP is "madvise") before they are first touched, so the zero-fill faults in 2 MB pages, not
+// 4 kB ones, and the walks' writes, 8 planes apart, miss the TLB less. Only a hint.
+template <typename T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+#if defined(__linux__)
+  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(v.data() + n)) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+}
 
 void validate(const BakeParameters& p, const HeightField& field) {
   auto fail = [](const std::string& what, const std::string& expected) {
@@ -551,15 +567,12 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
   table.theta = polar_angle_samples(dims.n_theta, table.max_polar_angle);
   table.phi = azimuth_samples(dims.n_phi);
   table.curvature = curvature_samples(dims.n_c, p.curvature_max);
-  table.distance.assign(dims.samples(), 0.0f);
-  table.coverage.assign(dims.samples(), 0);
-  table.theta_max.assign(dims.theta_max_samples(), float(kHalfPi));
 
   const double m = p.depth * (1.0 - field.min_value());
   const double pixel = 1.0 / field.width();
   const DeltaField delta(field, p.depth);
-  const SkipGrid fine(field, p.depth, 4), coarse(field, p.depth, 16);  // the best pair by instruction count (callgrind)
-  Walker walker{delta, fine, coarse};
+  const SkipGrid fine(field, p.depth, 2), coarse(field, p.depth, 4);  // 4 and 16 pixels: the best pair by instruction count (callgrind)
+  Walker walker{delta, fine, coarse, detail::CellField{delta.v.data(), delta.stride, delta.wrap_x, delta.wrap_y}};
   walker.ds = p.march_step * pixel;
   walker.pixels = field.width();
   walker.fine_reach = int(std::floor(fine.reach_pixels() / p.march_step));
@@ -575,12 +588,44 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
   std::mutex mutex;
   std::condition_variable finished;
   int running = 0;
+  // The table's arrays (hundreds of MB at paper size) are zero-filled by this thread while the
+  // workers already walk (the fill was a serial ~5% before them): until it is done they keep
+  // their rows aside. 0: filling, 1: ready, 2: the fill failed (rows dropped).
+  std::atomic<int> fill_state{0};
+  std::condition_variable filled;
 
   // The SIMD search needs power-of-two wraps (masks in the lanes); other maps search in the walk.
   const bool simd_search = options.simd_theta_max_search && delta.wrap_x.pow2 && delta.wrap_y.pow2;
   const detail::SearchField search_field{delta.v.data(), delta.stride, field.width() - 1, field.height() - 1};
+  const std::size_t row_rays = std::size_t(dims.nx) * std::size_t(dims.n_theta);
   auto work = [&] {
     try {
+      // One item's results, stored into the table once it is filled.
+      std::vector<float> row_distance(row_rays), row_theta_max(std::size_t(dims.nx));
+      std::vector<std::uint8_t> row_coverage(row_rays);
+      std::vector<std::uint64_t> kept_items;
+      std::vector<float> kept_distance, kept_theta_max;
+      std::vector<std::uint8_t> kept_coverage;
+      auto store = [&](std::uint64_t item, const float* d, const std::uint8_t* cov, const float* tm) {
+        const int y = int(item % dims.ny);
+        const int pi = int(item / dims.ny % dims.n_phi);
+        const int ci = int(item / (std::uint64_t(dims.ny) * dims.n_phi));
+        for (int x = 0; x < dims.nx; ++x) {
+          for (int ti = 0; ti < dims.n_theta; ++ti) {
+            const std::size_t i = table.index(x, y, ti, pi, ci), j = std::size_t(x) * std::size_t(dims.n_theta) + std::size_t(ti);
+            table.distance[i] = d[j];
+            table.coverage[i] = cov[j];
+          }
+          table.theta_max[table.theta_max_index(x, y, pi, ci)] = tm[std::size_t(x)];
+        }
+      };
+      auto store_kept = [&] {
+        if (fill_state.load(std::memory_order_acquire) == 1)
+          for (std::size_t k = 0; k < kept_items.size(); ++k)
+            store(kept_items[k], kept_distance.data() + k * row_rays, kept_coverage.data() + k * row_rays,
+                  kept_theta_max.data() + k * std::size_t(dims.nx));
+        kept_items.clear(), kept_distance.clear(), kept_coverage.clear(), kept_theta_max.clear();
+      };
       WalkResult r;
       std::vector<Walker::Line> lines(std::size_t(dims.nx));
       std::vector<float> x0(std::size_t(dims.nx)), y0(std::size_t(dims.nx)), best_tan(std::size_t(dims.nx));
@@ -601,11 +646,11 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
         for (int x = 0; x < dims.nx; ++x) {
           walker.walk(slice, table.texel_x(x), table.texel_y(y), cphi, sphi, r, !row_search);
           for (int ti = 0; ti < dims.n_theta; ++ti) {
-            const std::size_t i = table.index(x, y, ti, pi, ci);
-            table.distance[i] = float(r.distance[std::size_t(ti)]);
-            table.coverage[i] = r.hit[std::size_t(ti)] ? 1 : 0;
+            const std::size_t j = std::size_t(x) * std::size_t(dims.n_theta) + std::size_t(ti);
+            row_distance[j] = float(r.distance[std::size_t(ti)]);
+            row_coverage[j] = r.hit[std::size_t(ti)] ? 1 : 0;
           }
-          table.theta_max[table.theta_max_index(x, y, pi, ci)] = float(r.theta_max);
+          row_theta_max[std::size_t(x)] = float(r.theta_max);
           on_top[std::size_t(x)] = r.on_top;
         }
         if (row_search) {
@@ -614,17 +659,33 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
             lines[std::size_t(x)] = l, x0[std::size_t(x)] = l.fx0, y0[std::size_t(x)] = l.fy0;
           }
           const detail::SearchSlice ss{slice.sin_a.data(), slice.cos_a.data(), slice.vers_a.data(), slice.bound_tan_up.data(),
-                                       slice.search_end, float(slice.c), float(std::tan(slice.theta_lo))};
+                                       slice.search_end, float(slice.c), float(slice.tan_lo)};
           detail::search_theta_max(search_field, ss, x0.data(), y0.data(), lines[0].fcx, lines[0].fcy, dims.nx, best_tan.data(),
                                    best_k.data());
           for (int x = 0; x < dims.nx; ++x) {
             if (on_top[std::size_t(x)]) continue;  // pi/2 already
             const std::size_t xs = std::size_t(x);
-            const double tan_best = best_k[xs] >= 1 ? walker.seen_tan(slice, lines[xs], best_k[xs]) : std::tan(slice.theta_lo);
-            table.theta_max[table.theta_max_index(x, y, pi, ci)] = float(walker.finish_theta_max(slice, lines[xs], tan_best, best_k[xs]));
+            const double tan_best = best_k[xs] >= 1 ? walker.seen_tan(slice, lines[xs], best_k[xs]) : slice.tan_lo;
+            row_theta_max[xs] = float(walker.finish_theta_max(slice, lines[xs], tan_best, best_k[xs]));
           }
         }
+        if (fill_state.load(std::memory_order_acquire) == 0) {
+          kept_items.push_back(item);
+          kept_distance.insert(kept_distance.end(), row_distance.begin(), row_distance.end());
+          kept_coverage.insert(kept_coverage.end(), row_coverage.begin(), row_coverage.end());
+          kept_theta_max.insert(kept_theta_max.end(), row_theta_max.begin(), row_theta_max.end());
+        } else {
+          if (!kept_items.empty()) store_kept();
+          if (fill_state.load(std::memory_order_relaxed) == 1)
+            store(item, row_distance.data(), row_coverage.data(), row_theta_max.data());
+        }
         done.fetch_add(rays_per_item, std::memory_order_relaxed);
+      }
+      if (!kept_items.empty()) {
+        std::unique_lock lock(mutex);
+        filled.wait(lock, [&] { return fill_state.load() != 0; });
+        lock.unlock();
+        store_kept();
       }
     } catch (...) {
       std::lock_guard lock(mutex);
@@ -644,6 +705,24 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
     running = threads;
   }
   for (int i = 0; i < threads; ++i) pool.emplace_back(work);
+  {
+    int state = 2;
+    try {
+      reserve_huge(table.distance, dims.samples());
+      reserve_huge(table.coverage, dims.samples());
+      table.distance.assign(dims.samples(), 0.0f);
+      table.coverage.assign(dims.samples(), 0);
+      table.theta_max.assign(dims.theta_max_samples(), float(kHalfPi));
+      state = 1;
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
+    std::lock_guard lock(mutex);
+    fill_state.store(state, std::memory_order_release);
+    filled.notify_all();
+  }
   const std::uint64_t total = bake_ray_count(dims);
   auto report = [&] {
     if (!options.progress) return;

@@ -9,11 +9,29 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <cstddef>
 
 HWY_BEFORE_NAMESPACE();
 namespace mesotile::vdm::detail {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
+
+// Lane i of the two vectors (lo, hi) at offset o_i in [0, 2 lanes): a lookup in each and a blend
+// (Highway 1.0 has no two-table lookup; AVX-512's vpermt2ps in its place measured no faster).
+template <class DF, class VF, class VI>
+HWY_INLINE VF LookupTwo(DF df, VF lo, VF hi, VI o) {
+  const hn::RebindToSigned<DF> di;
+  const auto high = hn::Set(di, int(hn::Lanes(df)) - 1);
+  const auto index = hn::IndicesFromVec(df, hn::And(o, high));
+  return hn::IfThenElse(hn::RebindMask(df, hn::Gt(o, high)), hn::TableLookupLanes(hi, index), hn::TableLookupLanes(lo, index));
+}
+// The same over four vectors, o_i in [0, 4 lanes).
+template <class DF, class VF, class VI>
+HWY_INLINE VF LookupFour(DF df, VF v0, VF v1, VF v2, VF v3, VI o) {
+  const hn::RebindToSigned<DF> di;
+  const auto two = hn::Set(di, 2 * int(hn::Lanes(df)));
+  return hn::IfThenElse(hn::RebindMask(df, hn::Gt(two, o)), LookupTwo(df, v0, v1, o), LookupTwo(df, v2, v3, hn::Sub(o, two)));
+}
 
 void SearchThetaMax(const SearchField& f, const SearchSlice& s, const float* x0, const float* y0, float step_x, float step_y,
                     int count, float* best_tan, int* best_k) {
@@ -34,6 +52,11 @@ void SearchThetaMax(const SearchField& f, const SearchSlice& s, const float* x0,
       bx[i] = x0[src];
       by[i] = y0[src];
     }
+    // The row case (see the header): one y for all lanes, x non-decreasing across them, so lane 0
+    // and the last lane bound the pixels a step reads.
+    bool row = true;
+    for (int i = 1; i < lanes; ++i) row = row && by[i] == by[0] && bx[i] >= bx[i - 1];
+    const float row_x0 = bx[0], row_x1 = bx[lanes - 1], row_y = by[0];
     const auto vx0 = hn::Load(df, bx), vy0 = hn::Load(df, by);
     auto best = hn::Set(df, s.tan_lo);
     auto kbest = hn::Set(di, -1);
@@ -48,11 +71,47 @@ void SearchThetaMax(const SearchField& f, const SearchSlice& s, const float* x0,
       const auto ix = hn::Sub(hn::ConvertTo(di, px), hn::IfThenElseZero(hn::RebindMask(di, hn::Lt(px, zero)), ione));
       const auto iy = hn::Sub(hn::ConvertTo(di, py), hn::IfThenElseZero(hn::RebindMask(di, hn::Lt(py, zero)), ione));
       const auto ax = hn::Sub(px, hn::ConvertTo(df, ix)), ay = hn::Sub(py, hn::ConvertTo(df, iy));
-      const auto index = hn::Add(hn::Mul(hn::And(iy, mask_y), stride), hn::And(ix, mask_x));
-      const auto r00 = hn::GatherIndex(df, f.values, index);
-      const auto r01 = hn::GatherIndex(df, f.values + 1, index);
-      const auto r10 = hn::GatherIndex(df, f.values + f.stride, index);
-      const auto r11 = hn::GatherIndex(df, f.values + f.stride + 1, index);
+      auto r00 = zero, r01 = zero, r10 = zero, r11 = zero;
+      // The row case: the first and last lane's pixel, by the same float operations as the lanes'.
+      bool loaded = false;
+      if (row) {
+        const float pa = row_x0 + float(k) * step_x, pb = row_x1 + float(k) * step_x, pc = row_y + float(k) * step_y;
+        const int ia = int(pa) - (pa < 0.0f), ib = int(pb) - (pb < 0.0f), jc = int(pc) - (pc < 0.0f);
+        // Lane i reads columns ix_i and ix_i + 1, at offsets o_i = ix_i - ia <= ib + 1 - ia from the
+        // first lane's wrapped column (ia & mask_x): two vectors hold them, inside the row's
+        // appended wrapped columns.
+        const int column = ia & f.mask_x;
+        const int span = ib + 1 - ia;
+        const float* p0 = f.values + std::size_t(jc & f.mask_y) * std::size_t(f.stride) + std::size_t(column);
+        const float* p1 = p0 + f.stride;
+        const auto o0 = hn::Sub(ix, hn::Set(di, ia)), o1 = hn::Add(o0, ione);
+        if (span < 2 * lanes && column + 2 * lanes <= f.stride) {
+          const auto a0 = hn::LoadU(df, p0), a1 = hn::LoadU(df, p0 + lanes);
+          const auto b0 = hn::LoadU(df, p1), b1 = hn::LoadU(df, p1 + lanes);
+          r00 = LookupTwo(df, a0, a1, o0);
+          r01 = LookupTwo(df, a0, a1, o1);
+          r10 = LookupTwo(df, b0, b1, o0);
+          r11 = LookupTwo(df, b0, b1, o1);
+          loaded = true;
+        } else if (span < 4 * lanes && column + 4 * lanes <= f.stride) {  // texels 3-4 pixels apart
+          const auto a0 = hn::LoadU(df, p0), a1 = hn::LoadU(df, p0 + lanes), a2 = hn::LoadU(df, p0 + 2 * lanes),
+                     a3 = hn::LoadU(df, p0 + 3 * lanes);
+          const auto b0 = hn::LoadU(df, p1), b1 = hn::LoadU(df, p1 + lanes), b2 = hn::LoadU(df, p1 + 2 * lanes),
+                     b3 = hn::LoadU(df, p1 + 3 * lanes);
+          r00 = LookupFour(df, a0, a1, a2, a3, o0);
+          r01 = LookupFour(df, a0, a1, a2, a3, o1);
+          r10 = LookupFour(df, b0, b1, b2, b3, o0);
+          r11 = LookupFour(df, b0, b1, b2, b3, o1);
+          loaded = true;
+        }
+      }
+      if (!loaded) {
+        const auto index = hn::Add(hn::Mul(hn::And(iy, mask_y), stride), hn::And(ix, mask_x));
+        r00 = hn::GatherIndex(df, f.values, index);
+        r01 = hn::GatherIndex(df, f.values + 1, index);
+        r10 = hn::GatherIndex(df, f.values + f.stride, index);
+        r11 = hn::GatherIndex(df, f.values + f.stride + 1, index);
+      }
       const auto top = hn::Add(r00, hn::Mul(ax, hn::Sub(r01, r00)));
       const auto bottom = hn::Add(r10, hn::Mul(ax, hn::Sub(r11, r10)));
       const auto dk = hn::Add(top, hn::Mul(ay, hn::Sub(bottom, top)));
@@ -60,8 +119,12 @@ void SearchThetaMax(const SearchField& f, const SearchSlice& s, const float* x0,
       const auto num = hn::Mul(hn::Sub(one, cd), hn::Set(df, s.sin_a[k]));
       const auto den = hn::Add(hn::Set(df, s.vers_a[k]), hn::Mul(cd, hn::Set(df, s.cos_a[k])));
       const auto improve = hn::And(active, hn::Gt(num, hn::Mul(best, den)));
-      best = hn::IfThenElse(improve, hn::Div(num, den), best);
-      kbest = hn::IfThenElse(hn::RebindMask(di, improve), hn::Set(di, k), kbest);
+      // Improvements thin out along a line: divide only on the steps that have one (same lanes,
+      // same quotient).
+      if (!hn::AllFalse(df, improve)) {
+        best = hn::IfThenElse(improve, hn::Div(num, den), best);
+        kbest = hn::IfThenElse(hn::RebindMask(di, improve), hn::Set(di, k), kbest);
+      }
     }
     hn::Store(best, df, out_tan);
     hn::Store(kbest, di, out_k);

@@ -5,8 +5,9 @@
 
 namespace mesotile::vdm::detail {
 
-// delta = depth (1 - H) of a map whose width and height are powers of two, with one wrapped
-// column and row appended (bake.cpp's DeltaField): value (i, j) at values[j * stride + i].
+// delta = depth (1 - H) of a map whose width and height are powers of two, with wrapped columns
+// (stride - width >= 1 of them) and one wrapped row appended (bake.cpp's DeltaField): value (i, j)
+// at values[j * stride + i], i < stride, j <= height.
 struct SearchField {
   const float* values = nullptr;
   int stride = 0;
@@ -30,6 +31,10 @@ struct SearchSlice {
 // over samples k = 1 .. until bound_tan[k] <= the best so far, in float, exactly as the scalar
 // walk computes it (same operations, no fused multiply-add), and the sample where it is reached
 // (-1: nothing above tan_lo). The walk is in `best_tan[i]`, `best_k[i]`.
+// Where a vector's walks share y0 and x0 rises across them (a row's texels), a step whose lanes
+// span less than two (four) vectors' width of one pixel row, and whose two (four) vectors from the
+// first lane's wrapped column lie inside the stride, reads the four corners with 4 (8) vector
+// loads and lane permutes instead of 4 gathers: the same values, so the same result.
 void search_theta_max(const SearchField& field, const SearchSlice& slice, const float* x0, const float* y0, float step_x,
                       float step_y, int count, float* best_tan, int* best_k);
 

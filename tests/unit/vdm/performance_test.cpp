@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <utility>
 
 using namespace mesotile::vdm;
 
@@ -144,21 +146,28 @@ TEST(FastBake, SimdThetaMaxSearchGivesTheScalarWalksResult) {
   // The search across a row's texels in SIMD lanes (theta_max_search.cpp) does the scalar walk's
   // float arithmetic in the same order (no fused multiply-add) and ends on a bound rounded up, so
   // it finds the same best sample: the tables are the same bytes. Convex slices of the rough field,
-  // with a row length (nx = 20) that leaves a partly filled vector.
-  const HeightField field = rough_field(64);
-  const BakeParameters p = test::table_params({.texels = 20, .polar_angles = 6, .azimuths = 8, .curvatures = 7, .curvature_max = 2.0});
-  BakeOptions scalar = test::threads(2);
-  scalar.simd_theta_max_search = false;
-  const ViewDependentTable a = bake_table(field, p, scalar);
-  const ViewDependentTable b = bake_table(field, p, test::threads(2));
-  ASSERT_EQ(a.theta_max.size(), b.theta_max.size());
-  std::size_t differ = 0, below_half_pi = 0;
-  for (std::size_t i = 0; i < a.theta_max.size(); ++i) {
-    differ += a.theta_max[i] != b.theta_max[i];
-    below_half_pi += a.theta_max[i] < float(kHalfPi);
+  // rows whose vectors of texels span different widths of pixels: on a 256-pixel map 16 texels
+  // (16 pixels apart: more than four vectors of pixels, the gathers); on a 64-pixel map 20 (3.2
+  // apart, a partly filled vector: four row loads and permutes on AVX-512), 32 and 64 (2 and 1
+  // apart: two), across the map's edge too.
+  for (const auto& [size, texels] : {std::pair{256, 16}, std::pair{64, 20}, std::pair{64, 32}, std::pair{64, 64}}) {
+    SCOPED_TRACE("map " + std::to_string(size) + ", texels " + std::to_string(texels));
+    const HeightField field = rough_field(size);
+    const BakeParameters p =
+        test::table_params({.texels = texels, .polar_angles = 6, .azimuths = 8, .curvatures = 7, .curvature_max = 2.0});
+    BakeOptions scalar = test::threads(2);
+    scalar.simd_theta_max_search = false;
+    const ViewDependentTable a = bake_table(field, p, scalar);
+    const ViewDependentTable b = bake_table(field, p, test::threads(2));
+    ASSERT_EQ(a.theta_max.size(), b.theta_max.size());
+    std::size_t differ = 0, below_half_pi = 0;
+    for (std::size_t i = 0; i < a.theta_max.size(); ++i) {
+      differ += a.theta_max[i] != b.theta_max[i];
+      below_half_pi += a.theta_max[i] < float(kHalfPi);
+    }
+    EXPECT_EQ(differ, 0u);
+    EXPECT_GT(below_half_pi, a.theta_max.size() / 3);  // the convex slices (3 of 7) were searched
+    EXPECT_EQ(a.distance, b.distance);
+    EXPECT_EQ(a.coverage, b.coverage);
   }
-  EXPECT_EQ(differ, 0u);
-  EXPECT_GT(below_half_pi, a.theta_max.size() / 3);  // the convex slices (3 of 7) were searched
-  EXPECT_EQ(a.distance, b.distance);
-  EXPECT_EQ(a.coverage, b.coverage);
 }

@@ -16,7 +16,7 @@
 namespace mesotile::vdm {
 
 // Bumped whenever the bake's output for the same input changes (part of the cache key).
-inline constexpr int kBakerVersion = 2;
+inline constexpr int kBakerVersion = 3;  // 3: the closed-form crossing (crossing.h), 2026-12-20
 
 // Hash of the height field's content, every bake parameter and the baker version.
 std::uint64_t bake_cache_key(const HeightField& field, const BakeParameters& params);

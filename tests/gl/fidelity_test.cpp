@@ -4,14 +4,16 @@
 // The test runs a subset (one view of each mesh and material, the front, grazing and close views
 // taking turns) to keep CI short; mesotile-fidelity runs them all.
 //
-// Required on every case: vdm's silhouette-mask IoU beats pom's and normal mapping's, and its
-// colour error beats normal mapping's. Each case's thresholds are its measured values (llvmpipe,
+// Required on every case: vdm's silhouette-mask IoU beats pom's and normal mapping's and is at
+// least 0.985, and its colour error beats normal mapping's and pom-32's (whole and rim; inside
+// the outlines within 0.1 level). Each case's thresholds are its measured values (llvmpipe,
 // Mesa 22.3) plus a margin: 0.002 IoU, 0.4 levels (8-bit sRGB) on the whole union and the
 // interior, 1.0 on the rim (a few thousand pixels, where a sub-pixel shift of an outline moves
 // several levels), which absorbs rasterisation differences between LLVM versions; a regression
 // beyond that fails.
 #include "gl_test.h"
 
+#include <mesotile/core/error.h>
 #include <mesotile/core/paths.h>
 #include <mesotile/render/fidelity.h>
 
@@ -24,16 +26,15 @@ struct Measured {
   double iou, color, interior, rim;  // vdm's, as measured (colour in levels)
 };
 
-// mesotile-fidelity on this machine (docs/FIDELITY.md); to be measured again when issue 13's
-// vdm refinement (part 3) lands.
+// mesotile-fidelity on this machine (docs/FIDELITY.md, 2026-12-20: vdm refined with the
+// silhouette march, the per-sample reference).
 constexpr Measured kMeasured[] = {
-    // vdm changed between the table's run (5.78, 5.05, 20.18) and this one (issue 13 part 3 in progress).
-    {"bricks-uv_sphere-grazing", 0.9895, 6.23, 5.49, 20.72},
-    {"weave-torus-front", 0.9906, 6.19, 5.81, 11.00},
-    {"pebbles-genus2-grazing", 0.9900, 7.50, 7.21, 11.12},
-    {"rivets-capsule-close", 0.9728, 5.98, 4.93, 17.14},
-    {"rivets-rounded_box-close", 0.9904, 4.92, 4.32, 22.55},
-    {"bricks-torus_knot-front", 0.9807, 8.23, 7.55, 12.48},
+    {"bricks-uv_sphere-grazing", 0.9922, 5.17, 4.67, 15.41},
+    {"weave-torus-front", 0.9969, 4.52, 4.31, 7.44},
+    {"pebbles-genus2-grazing", 0.9933, 6.15, 5.86, 9.92},
+    {"rivets-capsule-close", 0.9955, 3.63, 3.29, 8.53},
+    {"rivets-rounded_box-close", 0.9935, 3.55, 3.16, 15.28},
+    {"bricks-torus_knot-front", 0.9900, 5.65, 5.32, 7.84},
 };
 
 std::vector<render::FidelityCase> test_cases() {
@@ -75,7 +76,12 @@ TEST_P(FidelityTest, VdmIsCloserToRealGeometryThanPomAndNormalMapping) {
     EXPECT_GT(r.vdm.mask_iou, r.normal.mask_iou) << c.name;
   }
   EXPECT_LT(r.vdm.mean_color_error, r.normal.mean_color_error) << c.name;
-  EXPECT_GE(r.vdm.mask_iou, 0.97) << c.name << ": the IoU target";
+  // Closer than POM over the whole union and on the rim (measured margins 0.3 to 1.3 and 2.2 to
+  // 7.6 levels), and at least as close inside the outlines (margins 0.08 to 0.57: within 0.1).
+  EXPECT_LT(r.vdm.mean_color_error, r.pom.mean_color_error) << c.name;
+  EXPECT_LT(r.vdm.rim_color_error, r.pom.rim_color_error) << c.name;
+  EXPECT_LE(r.vdm.interior_color_error * 255.0, r.pom.interior_color_error * 255.0 + 0.1) << c.name;
+  EXPECT_GE(r.vdm.mask_iou, 0.985) << c.name << ": issue 13's IoU target";
   EXPECT_GE(r.vdm.mask_iou, measured->iou - 0.002) << c.name;
   EXPECT_LE(r.vdm.mean_color_error * 255.0, measured->color + 0.4) << c.name;
   EXPECT_LE(r.vdm.interior_color_error * 255.0, measured->interior + 0.4) << c.name;
@@ -87,6 +93,19 @@ std::string case_name(const ::testing::TestParamInfo<render::FidelityCase>& info
   for (char& ch : name)
     if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
   return name;
+}
+
+// Diagnostic modes (FidelityDiagnostics::modes) are checked before anything is loaded or drawn.
+TEST(FidelityDiagnosticsTest, UnknownModeIsAnErrorNamingIt) {
+  render::FidelityCase c = render::default_fidelity_cases().front();
+  c.diagnostics.modes = {"exact", "pom-9999"};
+  try {
+    render::run_fidelity_case(c, paths::atlas_dir());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.id(), ErrorId::CommandLine);
+    EXPECT_NE(std::string(e.what()).find("pom-9999"), std::string::npos) << e.what();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedCases, FidelityTest, ::testing::ValuesIn(test_cases()), case_name);

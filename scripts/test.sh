@@ -67,7 +67,9 @@ if [[ $sanitize -eq 1 ]]; then
   # takes 5 to 10 minutes (ReferenceTest.SeamsOfEngineMadeCoordinatesNeverCrack: 4.8 s with gcc,
   # 303 s here); the code they run is the code the smaller gl tests run under the sanitizers
   # (PipelineTest renders every mode, reference included; VdmCompressedTest the compressed path).
-  heavy='ReferenceTest|SeamsTest\.EngineMade|ShippedCases/FidelityTest|ShippedCases/CompressionImageTest|PaperSizeCompression'
+  # IntersectionTest's sphere against a box draws the reference too (75 s here since the reference
+  # shades per sample, 2026-12-20).
+  heavy='ReferenceTest|SeamsTest\.EngineMade|ShippedCases/FidelityTest|ShippedCases/CompressionImageTest|PaperSizeCompression|IntersectionTest\.VdmSphereMeetsABoxWhereTheReferenceDoes'
   (cd "$build" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -j "$(nproc)" -L '^(gl|frame)$' -E "$heavy" "$@") || status=$?
 else
   (cd "$build" && ctest --output-on-failure -j "$(nproc)" "$@") || status=$?

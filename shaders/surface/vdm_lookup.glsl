@@ -156,11 +156,11 @@ float normal_curvature_along(vec3 k, vec2 azimuth) {  // azimuth = (cos(phi), si
   float c = azimuth.x, s = -azimuth.y;
   return k.x * c * c + 2.0 * k.y * c * s + k.z * s * s;
 }
-float normal_curvature(vec3 k, float phi) { return normal_curvature_along(k, vec2(cos(phi), sin(phi))); }
 
 // Where a ray is after travelling t (tile units) with polar angle theta over a reference surface
 // of curvature c: x = arc position along the azimuth, y = depth below the reference surface
 // (DESIGN 3: the circle of radius 1/|c| in the plane of N and the azimuth).
+// sin_cos_theta = (sin, cos) of theta, computed once per ray by the caller.
 vec2 vdm_ray_point_sc(float t, vec2 sin_cos_theta, float c) {
   float u = t * sin_cos_theta.x, w = t * sin_cos_theta.y;
   if (abs(c) < 1e-4) return vec2(u, w);
@@ -168,4 +168,3 @@ vec2 vdm_ray_point_sc(float t, vec2 sin_cos_theta, float c) {
   if (c > 0.0) return vec2(R * atan(u, R - w), R - sqrt(u * u + (R - w) * (R - w)));
   return vec2(R * atan(u, R + w), sqrt(u * u + (R + w) * (R + w)) - R);
 }
-vec2 vdm_ray_point(float t, float theta, float c) { return vdm_ray_point_sc(t, vec2(sin(theta), cos(theta)), c); }

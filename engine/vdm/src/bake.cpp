@@ -405,9 +405,17 @@ struct Walker {
     return double((1.0f - cd) * sl.sin_a[a]) / double(sl.vers_a[a] + cd * sl.cos_a[a]);
   }
 
+  // Samples of a walk's line taken already (by the SIMD theta_max search, the same float
+  // operations): delta of sample k at delta[k], k = 1 .. end.
+  struct Taken {
+    const float* delta = nullptr;
+    int end = 0;
+  };
   // One walk. `search`: also the theta_max search of a convex slice (else the caller runs it
-  // across the row's texels, search_row).
-  void walk(const Slice& sl, double x, double y, double cphi, double sphi, WalkResult& out, bool search = true) const {
+  // across the row's texels, theta_max_search.h). `taken_in`: samples to scan before sampling.
+  void walk(const Slice& sl, double x, double y, double cphi, double sphi, WalkResult& out, bool search = true,
+            const Taken* taken_in = nullptr) const {
+    const Taken taken = taken_in ? *taken_in : Taken{};
     const std::size_t n = sl.rays.size();
     out.distance.assign(n, 0.0);
     out.hit.assign(n, 0);
@@ -462,7 +470,37 @@ struct Walker {
       return row_apex >= a && row_apex <= b ? row[row_apex] : std::max(row[a], row[b]);
     };
     int next_check = 0;
-    for (int k = 1;; ++k) {
+    int k_start = 1;
+    if (!searching && taken.end >= 1) {
+      // The samples are taken already (a load each, no bilinear sample): a plain scan for the
+      // first sample where delta <= D of the smallest unresolved angle is cheaper than the skips,
+      // which prove what it reads. The same first samples, so the same crossings.
+      const float* const dl = taken.delta;
+      int k = 1;
+      while (i < n && k <= taken.end && k <= last_i) {
+        // Four samples at a time while none reaches the row (branch-free compares), then one by one.
+        const int stop = std::min(taken.end, last_i);
+        while (k + 3 <= stop && !((dl[k] <= rows_i[k]) | (dl[k + 1] <= rows_i[k + 1]) | (dl[k + 2] <= rows_i[k + 2]) |
+                                  (dl[k + 3] <= rows_i[k + 3])))
+          k += 4;
+        for (; k <= stop; ++k)
+          if (dl[k] <= rows_i[k]) break;
+        if (k > stop) break;
+        const float dk = dl[k];
+        while (dk <= rows_i[std::size_t(k)]) {  // angle i hits between samples k - 1 and k, maybe the next ones too
+          out.distance[i] = refine(sl, i, (k - 1) * ds, k * ds, pl);
+          out.hit[i] = true;
+          ++i;
+          track();
+          if (!rows_i || k > last_i) break;
+        }
+        ++k;
+      }
+      if (i == n) return;
+      k_start = k;
+      pick_row();
+    }
+    for (int k = k_start;; ++k) {
       // Angles whose rays left the shell before sample k missed, and every larger one with them.
       if (rows_i && k > last_i) {
         for (; i < n; ++i) out.distance[i] = miss_fill(sl.rays[i].theta, sl.c), out.hit[i] = false;
@@ -580,8 +618,10 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
   std::vector<Slice> slices;
   for (int ci = 0; ci < dims.n_c; ++ci) slices.push_back(make_slice(table.theta, table.curvature[std::size_t(ci)], m, walker.ds));
 
-  const std::uint64_t items = std::uint64_t(dims.n_c) * dims.n_phi * dims.ny;  // one texel row each
-  const std::uint64_t rays_per_item = std::uint64_t(dims.nx) * dims.n_theta;
+  // One item: a texel row of one azimuth, every curvature slice (issue 14: the slices' walks
+  // follow the same lines, so the convex slices' theta_max searches share each sample).
+  const std::uint64_t items = std::uint64_t(dims.n_phi) * dims.ny;
+  const std::uint64_t rays_per_item = std::uint64_t(dims.nx) * dims.n_theta * dims.n_c;
   std::atomic<std::uint64_t> next{0}, done{0};
   std::atomic<bool> failed{false};
   std::exception_ptr error;
@@ -597,76 +637,108 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
   // The SIMD search needs power-of-two wraps (masks in the lanes); other maps search in the walk.
   const bool simd_search = options.simd_theta_max_search && delta.wrap_x.pow2 && delta.wrap_y.pow2;
   const detail::SearchField search_field{delta.v.data(), delta.stride, field.width() - 1, field.height() - 1};
-  const std::size_t row_rays = std::size_t(dims.nx) * std::size_t(dims.n_theta);
+  std::vector<int> search_slices;  // the convex slices searched across a row's texels
+  std::vector<detail::SearchSlice> search_params;
+  for (int ci = 0; ci < dims.n_c; ++ci) {
+    const Slice& sl = slices[std::size_t(ci)];
+    if (!(sl.search && simd_search)) continue;
+    search_slices.push_back(ci);
+    search_params.push_back(detail::SearchSlice{sl.sin_a.data(), sl.cos_a.data(), sl.vers_a.data(), sl.bound_tan_up.data(),
+                                                sl.search_end, float(sl.c), float(sl.tan_lo)});
+  }
+  // The search's vectors: a group of texels per search, its samples kept for the walks.
+  const int lanes = detail::search_lanes();
+  const int group = search_slices.empty() ? dims.nx : lanes;
+  // The samples kept reach as far as the search's and the walks' rows both do (the walks read
+  // no further than their rows; the search may go much further on nearly flat convex slices).
+  int max_search_end = 0, max_row = 0;
+  for (const auto& sp : search_params) max_search_end = std::max(max_search_end, sp.search_end);
+  for (const Slice& sl : slices)
+    for (std::size_t i = 0; i < sl.depth.size(); ++i) max_row = std::max(max_row, sl.last(i));
+  const std::size_t kept_stride = std::size_t(std::min(max_search_end, max_row)) + 1;
+  const std::size_t nx = std::size_t(dims.nx), n_theta = std::size_t(dims.n_theta), n_c = std::size_t(dims.n_c);
+  // An item's results, plane by plane as the table holds them: distance and coverage
+  // [c][theta][x], theta_max [c][x] (each plane's nx values are consecutive in the table).
+  const std::size_t item_rays = n_c * n_theta * nx, item_texels = n_c * nx;
   auto work = [&] {
     try {
-      // One item's results, stored into the table once it is filled.
-      std::vector<float> row_distance(row_rays), row_theta_max(std::size_t(dims.nx));
-      std::vector<std::uint8_t> row_coverage(row_rays);
+      std::vector<float> row_distance(item_rays), row_theta_max(item_texels);
+      std::vector<std::uint8_t> row_coverage(item_rays);
       std::vector<std::uint64_t> kept_items;
       std::vector<float> kept_distance, kept_theta_max;
       std::vector<std::uint8_t> kept_coverage;
       auto store = [&](std::uint64_t item, const float* d, const std::uint8_t* cov, const float* tm) {
         const int y = int(item % dims.ny);
-        const int pi = int(item / dims.ny % dims.n_phi);
-        const int ci = int(item / (std::uint64_t(dims.ny) * dims.n_phi));
-        for (int x = 0; x < dims.nx; ++x) {
+        const int pi = int(item / dims.ny);
+        for (int ci = 0; ci < dims.n_c; ++ci) {
           for (int ti = 0; ti < dims.n_theta; ++ti) {
-            const std::size_t i = table.index(x, y, ti, pi, ci), j = std::size_t(x) * std::size_t(dims.n_theta) + std::size_t(ti);
-            table.distance[i] = d[j];
-            table.coverage[i] = cov[j];
+            const std::size_t i = table.index(0, y, ti, pi, ci), j = (std::size_t(ci) * n_theta + std::size_t(ti)) * nx;
+            std::copy(d + j, d + j + nx, table.distance.data() + i);
+            std::copy(cov + j, cov + j + nx, table.coverage.data() + i);
           }
-          table.theta_max[table.theta_max_index(x, y, pi, ci)] = tm[std::size_t(x)];
+          std::copy(tm + std::size_t(ci) * nx, tm + std::size_t(ci + 1) * nx, table.theta_max.data() + table.theta_max_index(0, y, pi, ci));
         }
       };
       auto store_kept = [&] {
         if (fill_state.load(std::memory_order_acquire) == 1)
           for (std::size_t k = 0; k < kept_items.size(); ++k)
-            store(kept_items[k], kept_distance.data() + k * row_rays, kept_coverage.data() + k * row_rays,
-                  kept_theta_max.data() + k * std::size_t(dims.nx));
+            store(kept_items[k], kept_distance.data() + k * item_rays, kept_coverage.data() + k * item_rays,
+                  kept_theta_max.data() + k * item_texels);
         kept_items.clear(), kept_distance.clear(), kept_coverage.clear(), kept_theta_max.clear();
       };
       WalkResult r;
-      std::vector<Walker::Line> lines(std::size_t(dims.nx));
-      std::vector<float> x0(std::size_t(dims.nx)), y0(std::size_t(dims.nx)), best_tan(std::size_t(dims.nx));
-      std::vector<int> best_k(std::size_t(dims.nx));
-      std::vector<char> on_top(std::size_t(dims.nx));
+      std::vector<Walker::Line> lines(nx);
+      std::vector<float> x0(nx), y0(nx), best_tan(search_slices.size() * nx);
+      std::vector<int> best_k(search_slices.size() * nx);
+      std::vector<char> on_top(nx);
+      std::vector<float> kept_delta(std::size_t(lanes) * kept_stride);
+      const detail::SearchSamples keep{kept_delta.data(), kept_stride};
       for (;;) {
         if (failed.load(std::memory_order_relaxed)) break;
         if (options.cancel && options.cancel->load(std::memory_order_relaxed)) break;
         const std::uint64_t item = next.fetch_add(1);
         if (item >= items) break;
         const int y = int(item % dims.ny);
-        const int pi = int(item / dims.ny % dims.n_phi);
-        const int ci = int(item / (std::uint64_t(dims.ny) * dims.n_phi));
+        const int pi = int(item / dims.ny);
         const double cphi = std::cos(table.phi[std::size_t(pi)]), sphi = std::sin(table.phi[std::size_t(pi)]);
-        const Slice& slice = slices[std::size_t(ci)];
-        // Convex slices: the theta_max search across the row's texels, one SIMD lane each.
-        const bool row_search = slice.search && simd_search;
         for (int x = 0; x < dims.nx; ++x) {
-          walker.walk(slice, table.texel_x(x), table.texel_y(y), cphi, sphi, r, !row_search);
-          for (int ti = 0; ti < dims.n_theta; ++ti) {
-            const std::size_t j = std::size_t(x) * std::size_t(dims.n_theta) + std::size_t(ti);
-            row_distance[j] = float(r.distance[std::size_t(ti)]);
-            row_coverage[j] = r.hit[std::size_t(ti)] ? 1 : 0;
-          }
-          row_theta_max[std::size_t(x)] = float(r.theta_max);
-          on_top[std::size_t(x)] = r.on_top;
+          const Walker::Line l = walker.line(table.texel_x(x), table.texel_y(y), cphi, sphi);
+          lines[std::size_t(x)] = l, x0[std::size_t(x)] = l.fx0, y0[std::size_t(x)] = l.fy0;
         }
-        if (row_search) {
-          for (int x = 0; x < dims.nx; ++x) {
-            const Walker::Line l = walker.line(table.texel_x(x), table.texel_y(y), cphi, sphi);
-            lines[std::size_t(x)] = l, x0[std::size_t(x)] = l.fx0, y0[std::size_t(x)] = l.fy0;
+        // Groups of one vector's texels: the convex slices' theta_max search across them, one SIMD
+        // lane each, keeps its samples, which every slice's walk of those texels then reads.
+        for (int g0 = 0; g0 < dims.nx; g0 += group) {
+          const int gn = std::min(group, dims.nx - g0);
+          int taken_end = 0;
+          if (!search_slices.empty())
+            taken_end = detail::search_theta_max(search_field, search_params.data(), int(search_params.size()), x0.data() + g0,
+                                                 y0.data() + g0, lines[0].fcx, lines[0].fcy, gn, best_tan.data(), best_k.data(),
+                                                 &keep);
+          for (int ci = 0; ci < dims.n_c; ++ci) {
+            const Slice& slice = slices[std::size_t(ci)];
+            const bool row_search = slice.search && simd_search;
+            for (int x = g0; x < g0 + gn; ++x) {
+              const Walker::Taken taken{kept_delta.data() + std::size_t(x - g0) * kept_stride, taken_end};
+              walker.walk(slice, table.texel_x(x), table.texel_y(y), cphi, sphi, r, !row_search, &taken);
+              for (int ti = 0; ti < dims.n_theta; ++ti) {
+                const std::size_t j = (std::size_t(ci) * n_theta + std::size_t(ti)) * nx + std::size_t(x);
+                row_distance[j] = float(r.distance[std::size_t(ti)]);
+                row_coverage[j] = r.hit[std::size_t(ti)] ? 1 : 0;
+              }
+              row_theta_max[std::size_t(ci) * nx + std::size_t(x)] = float(r.theta_max);
+              on_top[std::size_t(x)] = r.on_top;  // the same for every slice (the texel's height)
+            }
           }
-          const detail::SearchSlice ss{slice.sin_a.data(), slice.cos_a.data(), slice.vers_a.data(), slice.bound_tan_up.data(),
-                                       slice.search_end, float(slice.c), float(slice.tan_lo)};
-          detail::search_theta_max(search_field, ss, x0.data(), y0.data(), lines[0].fcx, lines[0].fcy, dims.nx, best_tan.data(),
-                                   best_k.data());
-          for (int x = 0; x < dims.nx; ++x) {
-            if (on_top[std::size_t(x)]) continue;  // pi/2 already
-            const std::size_t xs = std::size_t(x);
-            const double tan_best = best_k[xs] >= 1 ? walker.seen_tan(slice, lines[xs], best_k[xs]) : slice.tan_lo;
-            row_theta_max[xs] = float(walker.finish_theta_max(slice, lines[xs], tan_best, best_k[xs]));
+          for (std::size_t q = 0; q < search_slices.size(); ++q) {
+            const Slice& slice = slices[std::size_t(search_slices[q])];
+            float* tm = row_theta_max.data() + std::size_t(search_slices[q]) * nx;
+            for (int x = g0; x < g0 + gn; ++x) {
+              const std::size_t xs = std::size_t(x);
+              if (on_top[xs]) continue;  // pi/2 already
+              const int kb = best_k[q * std::size_t(gn) + std::size_t(x - g0)];
+              const double tan_best = kb >= 1 ? walker.seen_tan(slice, lines[xs], kb) : slice.tan_lo;
+              tm[xs] = float(walker.finish_theta_max(slice, lines[xs], tan_best, kb));
+            }
           }
         }
         if (fill_state.load(std::memory_order_acquire) == 0) {

@@ -154,7 +154,7 @@ Crossing curved_piece(const ArcRay& ray, const ArcAngles& angles, double s0, dou
 Crossing first_crossing(const ArcRay& ray, const ArcAngles& angles, const CellField& field, const PixelLine& line, double a,
                       double b) {
   const double cx = line.cx, cy = line.cy;
-  const double inv_cx = cx == 0.0 ? 0.0 : 1.0 / cx, inv_cy = cy == 0.0 ? 0.0 : 1.0 / cy;
+  const double inv_cx = line.inv_cx, inv_cy = line.inv_cy;
   // The next pixel-grid line crossed after s0 along one axis (p = p0 + s v): the DDA's step.
   auto next_border = [](double p0, double v, double inv_v, double s0) {
     if (v == 0.0) return std::numeric_limits<double>::infinity();

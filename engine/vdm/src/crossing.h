@@ -104,8 +104,12 @@ struct ArcRay {
 };
 
 // The walk's line in pixel coordinates: p(s) = (px0 + s cx, py0 + s cy) (p = x * width - 0.5).
+// inv_cx, inv_cy: 1 / cx and 1 / cy (0 where those are 0), once per line, not per crossing.
 struct PixelLine {
   double px0 = 0, py0 = 0, cx = 0, cy = 0;
+  double inv_cx = 0, inv_cy = 0;
+  PixelLine(double px0_, double py0_, double cx_, double cy_)
+      : px0(px0_), py0(py0_), cx(cx_), cy(cy_), inv_cx(cx_ == 0.0 ? 0.0 : 1.0 / cx_), inv_cy(cy_ == 0.0 ? 0.0 : 1.0 / cy_) {}
 };
 
 // The first s in [a, b] where D(s) >= delta(s) on the bilinear field and the ray's distance t

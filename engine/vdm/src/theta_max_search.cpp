@@ -6,10 +6,13 @@
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "theta_max_search.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/aligned_allocator.h>
 #include <hwy/highway.h>
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 HWY_BEFORE_NAMESPACE();
 namespace mesotile::vdm::detail {
@@ -33,18 +36,34 @@ HWY_INLINE VF LookupFour(DF df, VF v0, VF v1, VF v2, VF v3, VI o) {
   return hn::IfThenElse(hn::RebindMask(df, hn::Gt(two, o)), LookupTwo(df, v0, v1, o), LookupTwo(df, v2, v3, hn::Sub(o, two)));
 }
 
-void SearchThetaMax(const SearchField& f, const SearchSlice& s, const float* x0, const float* y0, float step_x, float step_y,
-                    int count, float* best_tan, int* best_k) {
+// All convex slices of a row at once (issue 14): their walks sample the same line (the samples
+// s_k = k ds do not depend on the curvature), so each step's bilinear sample, three quarters of a
+// step's operations, is taken once for every slice still searching. Each slice's lanes see the
+// same sequence of operations as in a search of that slice alone: the same bytes.
+int SearchThetaMax(const SearchField& f, const SearchSlice* slices, int n_slices, const float* x0, const float* y0,
+                   float step_x, float step_y, int count, float* best_tan, int* best_k, const SearchSamples* keep) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;
   const int lanes = int(hn::Lanes(df));
   constexpr int kMaxLanes = 64;
-  HWY_ALIGN float bx[kMaxLanes], by[kMaxLanes], out_tan[kMaxLanes];
-  HWY_ALIGN int out_k[kMaxLanes];
-  const auto vsx = hn::Set(df, step_x), vsy = hn::Set(df, step_y), vc = hn::Set(df, s.c), one = hn::Set(df, 1.0f);
+  HWY_ALIGN float bx[kMaxLanes], by[kMaxLanes];
+  // Per slice: the best tangent, its sample and the active lanes (a mask as a vector of all-ones
+  // lanes), kept in memory between steps (more slices than vector registers).
+  const std::size_t states = std::size_t(n_slices) * std::size_t(lanes);
+  const auto best_buffer = hwy::AllocateAligned<float>(states), active_buffer = hwy::AllocateAligned<float>(states);
+  const auto k_buffer = hwy::AllocateAligned<std::int32_t>(states);
+  float* const state_best = best_buffer.get();
+  float* const state_active = active_buffer.get();
+  std::int32_t* const state_k = k_buffer.get();
+  std::vector<int> live(static_cast<std::size_t>(n_slices));
+  int k_end = 0;
+  for (int j = 0; j < n_slices; ++j) k_end = std::max(k_end, slices[j].search_end);
+  const auto vsx = hn::Set(df, step_x), vsy = hn::Set(df, step_y), one = hn::Set(df, 1.0f);
   const auto zero = hn::Zero(df);
   const auto mask_x = hn::Set(di, f.mask_x), mask_y = hn::Set(di, f.mask_y), stride = hn::Set(di, f.stride);
   const auto ione = hn::Set(di, 1);
+  HWY_ALIGN float lane_delta[kMaxLanes];
+  int kept_end = 0;
   for (int base = 0; base < count; base += lanes) {
     const int used = std::min(lanes, count - base);
     for (int i = 0; i < lanes; ++i) {
@@ -58,13 +77,15 @@ void SearchThetaMax(const SearchField& f, const SearchSlice& s, const float* x0,
     for (int i = 1; i < lanes; ++i) row = row && by[i] == by[0] && bx[i] >= bx[i - 1];
     const float row_x0 = bx[0], row_x1 = bx[lanes - 1], row_y = by[0];
     const auto vx0 = hn::Load(df, bx), vy0 = hn::Load(df, by);
-    auto best = hn::Set(df, s.tan_lo);
-    auto kbest = hn::Set(di, -1);
-    auto active = hn::FirstN(df, std::size_t(used));
-    for (int k = 1; k <= s.search_end; ++k) {
-      // A lane is done once no point from here on can be seen above its best.
-      active = hn::AndNot(hn::Le(hn::Set(df, s.bound_tan[k]), best), active);
-      if (hn::AllFalse(df, active)) break;
+    int n_live = 0;
+    for (int j = 0; j < n_slices; ++j) {
+      float* b = state_best + std::size_t(j) * lanes;
+      hn::Store(hn::Set(df, slices[j].tan_lo), df, b);
+      hn::Store(hn::Set(di, -1), di, state_k + std::size_t(j) * lanes);
+      hn::Store(hn::VecFromMask(df, hn::FirstN(df, std::size_t(used))), df, state_active + std::size_t(j) * lanes);
+      if (slices[j].search_end >= 1) live[std::size_t(n_live++)] = j;
+    }
+    for (int k = 1; k <= k_end && n_live > 0; ++k) {
       const auto fk = hn::Set(df, float(k));
       const auto px = hn::Add(vx0, hn::Mul(fk, vsx)), py = hn::Add(vy0, hn::Mul(fk, vsy));
       // floor as the scalar walk does it: truncation, minus one below zero.
@@ -115,22 +136,48 @@ void SearchThetaMax(const SearchField& f, const SearchSlice& s, const float* x0,
       const auto top = hn::Add(r00, hn::Mul(ax, hn::Sub(r01, r00)));
       const auto bottom = hn::Add(r10, hn::Mul(ax, hn::Sub(r11, r10)));
       const auto dk = hn::Add(top, hn::Mul(ay, hn::Sub(bottom, top)));
-      const auto cd = hn::Mul(vc, dk);
-      const auto num = hn::Mul(hn::Sub(one, cd), hn::Set(df, s.sin_a[k]));
-      const auto den = hn::Add(hn::Set(df, s.vers_a[k]), hn::Mul(cd, hn::Set(df, s.cos_a[k])));
-      const auto improve = hn::And(active, hn::Gt(num, hn::Mul(best, den)));
-      // Improvements thin out along a line: divide only on the steps that have one (same lanes,
-      // same quotient).
-      if (!hn::AllFalse(df, improve)) {
-        best = hn::IfThenElse(improve, hn::Div(num, den), best);
-        kbest = hn::IfThenElse(hn::RebindMask(di, improve), hn::Set(di, k), kbest);
+      if (keep && std::size_t(k) < keep->stride) {
+        // The walks' own view of this sample, lane by lane (each walk scans its own row).
+        hn::Store(dk, df, lane_delta);
+        for (int i = 0; i < used; ++i) keep->delta[std::size_t(i) * keep->stride + std::size_t(k)] = lane_delta[i];
+        kept_end = k;
       }
+      // Per slice: a lane is done once no point from here on can be seen above its best, a slice
+      // once all its lanes are (or its samples end); the others test this sample.
+      int kept = 0;
+      for (int n = 0; n < n_live; ++n) {
+        const int j = live[std::size_t(n)];
+        const SearchSlice& s = slices[j];
+        if (k > s.search_end) continue;
+        const std::size_t o = std::size_t(j) * lanes;
+        const auto best = hn::Load(df, state_best + o);
+        const auto active = hn::AndNot(hn::Le(hn::Set(df, s.bound_tan[k]), best), hn::MaskFromVec(hn::Load(df, state_active + o)));
+        if (hn::AllFalse(df, active)) continue;
+        hn::Store(hn::VecFromMask(df, active), df, state_active + o);
+        live[std::size_t(kept++)] = j;
+        const auto cd = hn::Mul(hn::Set(df, s.c), dk);
+        const auto num = hn::Mul(hn::Sub(one, cd), hn::Set(df, s.sin_a[k]));
+        const auto den = hn::Add(hn::Set(df, s.vers_a[k]), hn::Mul(cd, hn::Set(df, s.cos_a[k])));
+        const auto improve = hn::And(active, hn::Gt(num, hn::Mul(best, den)));
+        // Improvements thin out along a line: divide only on the steps that have one (same lanes,
+        // same quotient).
+        if (!hn::AllFalse(df, improve)) {
+          hn::Store(hn::IfThenElse(improve, hn::Div(num, den), best), df, state_best + o);
+          std::int32_t* kb = state_k + o;
+          hn::Store(hn::IfThenElse(hn::RebindMask(di, improve), hn::Set(di, k), hn::Load(di, kb)), di, kb);
+        }
+      }
+      n_live = kept;
     }
-    hn::Store(best, df, out_tan);
-    hn::Store(kbest, di, out_k);
-    for (int i = 0; i < used; ++i) best_tan[base + i] = out_tan[i], best_k[base + i] = out_k[i];
+    for (int j = 0; j < n_slices; ++j)
+      for (int i = 0; i < used; ++i) {
+        const std::size_t o = std::size_t(j) * lanes + std::size_t(i), out = std::size_t(j) * std::size_t(count) + std::size_t(base + i);
+        best_tan[out] = state_best[o], best_k[out] = state_k[o];
+      }
   }
+  return kept_end;
 }
+int SearchLanes() { return int(hn::Lanes(hn::ScalableTag<float>())); }
 
 }  // namespace HWY_NAMESPACE
 }  // namespace mesotile::vdm::detail
@@ -139,9 +186,15 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace mesotile::vdm::detail {
 HWY_EXPORT(SearchThetaMax);
+HWY_EXPORT(SearchLanes);
+int search_theta_max(const SearchField& field, const SearchSlice* slices, int n_slices, const float* x0, const float* y0,
+                     float step_x, float step_y, int count, float* best_tan, int* best_k, const SearchSamples* keep) {
+  return HWY_DYNAMIC_DISPATCH(SearchThetaMax)(field, slices, n_slices, x0, y0, step_x, step_y, count, best_tan, best_k, keep);
+}
+int search_lanes() { return HWY_DYNAMIC_DISPATCH(SearchLanes)(); }
 void search_theta_max(const SearchField& field, const SearchSlice& slice, const float* x0, const float* y0, float step_x,
                       float step_y, int count, float* best_tan, int* best_k) {
-  HWY_DYNAMIC_DISPATCH(SearchThetaMax)(field, slice, x0, y0, step_x, step_y, count, best_tan, best_k);
+  search_theta_max(field, &slice, 1, x0, y0, step_x, step_y, count, best_tan, best_k);
 }
 }  // namespace mesotile::vdm::detail
 #endif

@@ -3,6 +3,8 @@
 // vector unit the CPU has), every sample of each line in lock step. Internal to engine/vdm.
 #pragma once
 
+#include <cstddef>
+
 namespace mesotile::vdm::detail {
 
 // delta = depth (1 - H) of a map whose width and height are powers of two, with wrapped columns
@@ -37,5 +39,22 @@ struct SearchSlice {
 // loads and lane permutes instead of 4 gathers: the same values, so the same result.
 void search_theta_max(const SearchField& field, const SearchSlice& slice, const float* x0, const float* y0, float step_x,
                       float step_y, int count, float* best_tan, int* best_k);
+// Where the walks may read the search's samples: lane i's delta at sample k in
+// delta[i * stride + k], for k < stride (the walks read no further than their rows). Only for
+// count <= lanes.
+struct SearchSamples {
+  float* delta = nullptr;
+  std::size_t stride = 0;
+};
+
+// The same for `n_slices` convex slices of one row at once (their walks sample the same line, so
+// each step's bilinear sample is taken once for all slices still searching): slice j's results
+// in best_tan[j * count + i], best_k[j * count + i], the same as search_theta_max of that slice
+// alone. With `keep` (count <= search_lanes()), the samples 1 .. the returned k are stored there.
+int search_theta_max(const SearchField& field, const SearchSlice* slices, int n_slices, const float* x0, const float* y0,
+                     float step_x, float step_y, int count, float* best_tan, int* best_k, const SearchSamples* keep = nullptr);
+
+// The lanes of the vectors search_theta_max runs on (the CPU's widest Highway target).
+int search_lanes();
 
 }  // namespace mesotile::vdm::detail

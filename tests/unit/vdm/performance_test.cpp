@@ -5,12 +5,17 @@
 #include <mesotile/vdm/bake.h>
 #include <mesotile/vdm/compression.h>
 
+#include "theta_max_search.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <utility>
+#include <vector>
 
 using namespace mesotile::vdm;
 
@@ -169,5 +174,98 @@ TEST(FastBake, SimdThetaMaxSearchGivesTheScalarWalksResult) {
     EXPECT_GT(below_half_pi, a.theta_max.size() / 3);  // the convex slices (3 of 7) were searched
     EXPECT_EQ(a.distance, b.distance);
     EXPECT_EQ(a.coverage, b.coverage);
+  }
+}
+
+TEST(FastBake, SearchOfAllConvexSlicesAtOnceGivesEachSlicesOwnSearchAndItsSamples) {
+  // Issue 14: the convex slices of a row are searched together (each step's bilinear sample
+  // taken once for all of them) and the samples kept for the walks. Each slice's best tangent and
+  // sample must be those of its own search, and each kept sample the walk's float bilinear sample
+  // (bake.cpp's DeltaField::sample, the same operations). A 64-pixel map (65 wrapped columns and
+  // one row appended, as the bake lays it out), 13 walks (a partly filled vector on every target),
+  // three curvatures with searches of different lengths.
+  using namespace mesotile::vdm::detail;
+  constexpr int n = 64, extra = 65, stride = n + extra;
+  const HeightField field = rough_field(n);
+  const double depth = 0.05, ds = 0.5 / n;
+  std::vector<float> values(std::size_t(stride) * (n + 1));
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i < stride; ++i) values[std::size_t(j) * stride + i] = float(depth * (1.0 - double(field.at(i, j))));
+  const SearchField f{values.data(), stride, n - 1, n - 1};
+  struct Tables {
+    std::vector<float> sin_a, cos_a, vers_a, bound;
+  };
+  std::vector<Tables> tables;
+  std::vector<SearchSlice> slices;
+  for (const double c : {0.06, 0.5, 2.0}) {
+    const double theta_lo = std::asin(1.0 - depth * c);
+    const int end = int(std::ceil((std::numbers::pi - 2.0 * theta_lo) / c / ds));
+    Tables t;
+    for (int k = 0; k <= end; ++k) {
+      const double a = k * ds * c, h = std::sin(0.5 * a);
+      t.sin_a.push_back(float(std::sin(a)));
+      t.cos_a.push_back(float(std::cos(a)));
+      t.vers_a.push_back(float(2.0 * h * h));
+      t.bound.push_back(k == 0 ? std::numeric_limits<float>::infinity() : std::nextafter(float(1.0 / std::tan(0.5 * a)), 1e30f));
+    }
+    tables.push_back(std::move(t));
+    slices.push_back({nullptr, nullptr, nullptr, nullptr, end, float(c), float(std::tan(theta_lo))});
+  }
+  for (std::size_t q = 0; q < slices.size(); ++q)
+    slices[q].sin_a = tables[q].sin_a.data(), slices[q].cos_a = tables[q].cos_a.data(), slices[q].vers_a = tables[q].vers_a.data(),
+    slices[q].bound_tan = tables[q].bound.data();
+  ASSERT_GT(slices[0].search_end, 2 * slices[1].search_end);  // lengths differ: slices drop out at different steps
+  constexpr int count = 13;
+  for (const double phi : {0.3, 2.0, 4.4}) {
+    SCOPED_TRACE("phi " + std::to_string(phi));
+    const float step_x = float(std::cos(phi) * n * ds), step_y = float(std::sin(phi) * n * ds);
+    std::vector<float> x0(count), y0(count);
+    for (int i = 0; i < count; ++i) x0[std::size_t(i)] = float(2.5 * i + 0.25), y0[std::size_t(i)] = 17.5f;
+    const int lanes = search_lanes();
+    std::vector<float> together_tan(slices.size() * count);
+    std::vector<int> together_k(slices.size() * count);
+    int checked_samples = 0;
+    for (int g = 0; g < count; g += lanes) {
+      const int gn = std::min(lanes, count - g);
+      const std::size_t kept_stride = 200;
+      std::vector<float> kept(std::size_t(lanes) * kept_stride, -1.0f);
+      const SearchSamples keep{kept.data(), kept_stride};
+      std::vector<float> bt(slices.size() * std::size_t(gn));
+      std::vector<int> bk(bt.size());
+      const int kept_end = search_theta_max(f, slices.data(), int(slices.size()), x0.data() + g, y0.data() + g, step_x, step_y, gn,
+                                            bt.data(), bk.data(), &keep);
+      EXPECT_GE(kept_end, 1);
+      EXPECT_LT(kept_end, int(kept_stride));
+      for (std::size_t q = 0; q < slices.size(); ++q)
+        for (int i = 0; i < gn; ++i)
+          together_tan[q * count + std::size_t(g + i)] = bt[q * std::size_t(gn) + std::size_t(i)],
+                                         together_k[q * count + std::size_t(g + i)] = bk[q * std::size_t(gn) + std::size_t(i)];
+      for (int i = 0; i < gn; ++i)
+        for (int k = 1; k <= kept_end; ++k) {
+          // The walk's sample (bake.cpp DeltaField::sample), in float.
+          const float px = x0[std::size_t(g + i)] + float(k) * step_x, py = y0[std::size_t(g + i)] + float(k) * step_y;
+          const int ix = int(px) - (px < 0.0f), iy = int(py) - (py < 0.0f);
+          const float ax = px - float(ix), ay = py - float(iy);
+          const float* r0 = values.data() + std::size_t(iy & (n - 1)) * stride + std::size_t(ix & (n - 1));
+          const float* r1 = r0 + stride;
+          const float top = r0[0] + ax * (r0[1] - r0[0]), bottom = r1[0] + ax * (r1[1] - r1[0]);
+          const float want = top + ay * (bottom - top);
+          ASSERT_EQ(kept[std::size_t(i) * kept_stride + std::size_t(k)], want) << "walk " << g + i << " sample " << k;
+          ++checked_samples;
+        }
+    }
+    EXPECT_GT(checked_samples, count * 50);
+    std::size_t improved = 0;
+    for (std::size_t q = 0; q < slices.size(); ++q) {
+      std::vector<float> alone_tan(count);
+      std::vector<int> alone_k(count);
+      search_theta_max(f, slices[q], x0.data(), y0.data(), step_x, step_y, count, alone_tan.data(), alone_k.data());
+      for (int i = 0; i < count; ++i) {
+        EXPECT_EQ(together_tan[q * count + std::size_t(i)], alone_tan[std::size_t(i)]) << "slice " << q << " walk " << i;
+        EXPECT_EQ(together_k[q * count + std::size_t(i)], alone_k[std::size_t(i)]) << "slice " << q << " walk " << i;
+        improved += alone_k[std::size_t(i)] >= 1;
+      }
+    }
+    EXPECT_GT(improved, slices.size() * count / 2);  // most searches found a point above tan_lo
   }
 }

@@ -26,7 +26,7 @@ models=(
   "torusknot.gltf bricks 4.0 94"
   "ClearcoatWicker.glb weave 0.08 2.1"
   "Fox.glb bricks 12.0 210"
-  "Box.glb weave 0.25 2.1"
+  "Box.glb bricks 0.25 2.1"  # bricks: symmetry 2, so its hard edges are cut (docs/TILING.md, "Hard edges")
 )
 for entry in "${models[@]}"; do
   read -r file material tile distance <<<"$entry"

@@ -54,7 +54,7 @@ struct TilingRequest {
 };
 
 TilingRequest parse_tiling_request(const std::string& mode, const std::string& tile_size, const std::string& symmetry,
-                                   const std::string& align, const std::string& write) {
+                                   const std::string& align, const std::string& hard_edges, const std::string& write) {
   TilingRequest r;
   if (!mode.empty()) {
     const auto m = tiling::parse_tiling_mode(mode);
@@ -63,7 +63,12 @@ TilingRequest parse_tiling_request(const std::string& mode, const std::string& t
   }
   // Options that only mean something for engine tile coordinates are refused without them rather
   // than silently ignored: the user would believe they had been applied.
-  const char* needs_auto = !tile_size.empty() ? "--tile-size" : !symmetry.empty() ? "--symmetry" : !align.empty() ? "--align" : !write.empty() ? "--write" : nullptr;
+  const char* needs_auto = !tile_size.empty()    ? "--tile-size"
+                           : !symmetry.empty()   ? "--symmetry"
+                           : !align.empty()      ? "--align"
+                           : !hard_edges.empty() ? "--hard-edges"
+                           : !write.empty()      ? "--write"
+                                                 : nullptr;
   if (needs_auto && !r.enabled) throw Error(ErrorId::CommandLine, "", std::string(needs_auto) + " without --tiling auto", std::string("--tiling auto ") + needs_auto + " ...");
   r.options.tile_size = 0.1;  // metres: the default for inspect (a brick course is 7.5 cm)
   if (!tile_size.empty()) {
@@ -83,6 +88,11 @@ TilingRequest parse_tiling_request(const std::string& mode, const std::string& t
     if (!a) throw Error(ErrorId::CommandLine, "", "--align '" + align + "'", "smooth, curvature or up");
     r.options.align = *a;
   }
+  if (!hard_edges.empty()) {
+    const auto h = tiling::parse_hard_edges(hard_edges);
+    if (!h) throw Error(ErrorId::CommandLine, "", "--hard-edges '" + hard_edges + "'", "auto, cut or continue");
+    r.options.hard_edges = *h;
+  }
   if (!write.empty()) {
     const std::filesystem::path p(write);
     std::string ext = p.extension().string();
@@ -100,7 +110,11 @@ struct MeshTiling {
 };
 
 json tiling_json(const MeshTiling& mt, const tiling::TilingOptions& o, bool closed) {
-  json out = {{"mode", "auto"}, {"tile_size", o.tile_size}, {"symmetry", o.symmetry}, {"align", tiling::alignment_name(o.align)}};
+  json out = {{"mode", "auto"},
+              {"tile_size", o.tile_size},
+              {"symmetry", o.symmetry},
+              {"align", tiling::alignment_name(o.align)},
+              {"hard_edges", tiling::hard_edges_name(o.hard_edges)}};
   if (!mt.result) {
     out["error"] = mt.error;
     return out;
@@ -124,7 +138,9 @@ json tiling_json(const MeshTiling& mt, const tiling::TilingOptions& o, bool clos
                   {"euler_characteristic", s.euler_characteristic},
                   // Poincare-Hopf in this form (indices add up to chi) is a statement about closed
                   // surfaces; on an open one the boundary's turning enters, so it is not checked (null).
-                  {"poincare_hopf", closed ? json(s.cone_index_sum_quarters == 4 * s.euler_characteristic) : json(nullptr)},
+                  // Cut hard edges open the surface the field lives on, so the same holds there.
+                  {"poincare_hopf", closed && s.crease_edges == 0 ? json(s.cone_index_sum_quarters == 4 * s.euler_characteristic) : json(nullptr)},
+                  {"crease_edges", s.crease_edges},
                   {"cut_edges", s.cut_edges},
                   {"rotation_seams", s.rotation_seams},
                   {"defect_edges", s.defect_edges},
@@ -140,7 +156,8 @@ json tiling_json(const MeshTiling& mt, const tiling::TilingOptions& o, bool clos
 }
 
 void print_tiling(const MeshTiling& mt, const tiling::TilingOptions& o, bool closed) {
-  std::cout << "  tiling auto (tile " << o.tile_size << " m, symmetry " << o.symmetry << ", align " << tiling::alignment_name(o.align) << ")";
+  std::cout << "  tiling auto (tile " << o.tile_size << " m, symmetry " << o.symmetry << ", align " << tiling::alignment_name(o.align)
+            << ", hard edges " << tiling::hard_edges_name(o.hard_edges) << ")";
   if (!mt.result) {
     std::cout << ": refused\n    " << mt.error << "\n";
     return;
@@ -150,7 +167,9 @@ void print_tiling(const MeshTiling& mt, const tiling::TilingOptions& o, bool clo
   std::cout << ": " << std::fixed << std::setprecision(3) << s.seconds << " s" << std::defaultfloat << std::setprecision(6) << "\n"
             << "    cones: " << t.cones.size() << ", index sum " << index_fraction(s.cone_index_sum_quarters) << ", Euler characteristic "
             << s.euler_characteristic;
-  if (closed)
+  if (closed && s.crease_edges > 0)
+    std::cout << " (hard edges cut: the field's surface is open there, Poincare-Hopf not checked)";
+  else if (closed)
     std::cout << (s.cone_index_sum_quarters == 4 * s.euler_characteristic ? " (Poincare-Hopf holds)" : " (Poincare-Hopf FAILS)");
   else
     std::cout << " (open surface: Poincare-Hopf not checked)";
@@ -164,7 +183,9 @@ void print_tiling(const MeshTiling& mt, const tiling::TilingOptions& o, bool clo
   }
   if (shown < t.cones.size()) std::cout << "      ... and " << t.cones.size() - shown << " more (--json lists them all)\n";
   std::cout << "    cut edges " << s.cut_edges << " (" << s.rotation_seams << " rotation seams), defect edges " << s.defect_edges
-            << ", max transition error " << s.max_transition_error << " tiles\n"
+            << ", max transition error " << s.max_transition_error << " tiles\n";
+  if (s.crease_edges > 0) std::cout << "    hard edges cut " << s.crease_edges << " (the pattern starts again there)\n";
+  std::cout
             << "    flipped faces " << s.flipped_faces << ", degenerate faces " << s.degenerate_faces << "\n"
             << "    tile width median " << s.tile_width_median << " m, " << std::fixed << std::setprecision(1) << 100 * s.scale_within_20
             << std::defaultfloat << std::setprecision(6) << "% of the area within 20% of " << o.tile_size << " m; anisotropy p95 "
@@ -199,7 +220,7 @@ geometry::TriangleMesh merged_tiled_mesh(const scene::Scene& s, const std::vecto
 
 int main(int argc, char** argv) {
   CLI::App app{"mesotile-inspect: topology, UVs and curvature of the meshes of a glTF file, and (--tiling auto) the engine's own tile coordinates"};
-  std::string file, tiling_mode, tile_size, symmetry, align, write;
+  std::string file, tiling_mode, tile_size, symmetry, align, hard_edges, write;
   bool as_json = false;
   app.add_option("FILE", file, "a .gltf or .glb file")->required();
   app.add_flag("--json", as_json, "print JSON");
@@ -207,10 +228,12 @@ int main(int argc, char** argv) {
   app.add_option("--tile-size", tile_size, "with --tiling auto: the world width of one tile, metres (default 0.1)");
   app.add_option("--symmetry", symmetry, "with --tiling auto: the tile's rotational symmetry, 1, 2 or 4 (default 4)");
   app.add_option("--align", align, "with --tiling auto: what the tile directions follow: smooth, curvature or up (default smooth)");
+  app.add_option("--hard-edges", hard_edges,
+                 "with --tiling auto: at the model's hard edges the pattern starts again (cut) or runs on (continue); auto (default): cut for symmetry 1 and 2");
   app.add_option("--write", write, "with --tiling auto: write every mesh, merged into one in world space, with the tile coordinates as TEXCOORD_0 (.glb)");
   CLI11_PARSE(app, argc, argv);
   try {
-    const TilingRequest request = parse_tiling_request(tiling_mode, tile_size, symmetry, align, write);
+    const TilingRequest request = parse_tiling_request(tiling_mode, tile_size, symmetry, align, hard_edges, write);
     scene::GltfOptions options;
     options.load_images = false;
     const scene::Scene s = scene::load_gltf(file, options);

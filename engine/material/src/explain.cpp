@@ -83,7 +83,10 @@ std::string explain_material(const Material& m) {
     << "align = " << quoted(tiling::alignment_name(tl.options.align))
     << "  # smooth | curvature | up: the smoothest field, principal curvature directions, or tile y along world +Y (level courses)\n"
     << "cone_smoothing = " << number(tl.options.cone_smoothing)
-    << "  # tiles, [0, 8]: curvature spread before the field is solved; more: fewer cones, more stretch (docs/TILING.md)\n\n"
+    << "  # tiles, [0, 8]: curvature spread before the field is solved; more: fewer cones, more stretch (docs/TILING.md)\n"
+    << "hard_edges = " << quoted(tiling::hard_edges_name(tl.options.hard_edges))
+    << "  # auto | cut | continue: at the model's hard edges (split normals, >= 30 degrees) the pattern starts again (cut) "
+       "or runs on with cones at the corners (continue); auto: cut for symmetry 1 and 2\n\n"
     << "[bake]\n"
     << "texels = " << b.texels << "  # table texels along x, [4, 2048]\n"
     << "polar_angles = " << b.polar_angles << "  # [2, 64]\n"

@@ -18,8 +18,11 @@ namespace {
 
 // Bump when the algorithm or the layout changes: every cached tiling is rebuilt. 2: the
 // algorithm of 2026-12-15's end (gauge pin, batch rounding, CHOLMOD, per-group roots); version-1
-// files written by earlier builds of that day hold other coordinates.
-constexpr std::uint32_t kTilingVersion = 2;
+// files written by earlier builds of that day hold other coordinates. 3: hard edges cut
+// (TilingOptions::hard_edges, TilingStats::crease_edges). 4: rounded translations eliminated
+// exactly instead of held by springs (coordinates differ in the last digits). 5: folds removed
+// after the solve (injective.h).
+constexpr std::uint32_t kTilingVersion = 5;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);
 
@@ -30,6 +33,9 @@ std::uint64_t cache_key(const geometry::TriangleMesh& mesh, const TilingOptions&
   h.u64(mesh.indices.size()).bytes(mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
   h.f64(o.tile_size).u64(std::uint64_t(o.symmetry)).u64(std::uint64_t(o.align));
   h.f64(o.up.x).f64(o.up.y).f64(o.up.z).f64(o.cone_smoothing);
+  // Hard edges are found from the normals (only read when they are cut).
+  h.u64(std::uint64_t(o.cuts_hard_edges()));
+  if (o.cuts_hard_edges()) h.u64(mesh.normals.size()).bytes(mesh.normals.data(), mesh.normals.size() * sizeof(glm::vec3));
   return h.digest();
 }
 

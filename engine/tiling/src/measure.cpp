@@ -75,7 +75,9 @@ TilingStats measure_graph(const SurfaceGraph& g, const std::vector<FaceFrame>& f
   }
 
   // Continuity: the two faces' coordinates of the shared vertices agree up to a rotation by a
-  // multiple of 360/N degrees and a whole number of tiles.
+  // multiple of 360/N degrees and a whole number of tiles (cut hard edges are boundaries: the
+  // pattern starts again there by choice).
+  s.crease_edges = g.crease_edges;
   const int step = 4 / options.symmetry;
   for (const auto& e : g.edges) {
     ++s.edges;
@@ -116,7 +118,7 @@ TilingStats measure_graph(const SurfaceGraph& g, const std::vector<FaceFrame>& f
 }  // namespace detail
 
 TilingStats measure(const geometry::TriangleMesh& mesh, const std::vector<glm::vec2>& corner_tiles, const TilingOptions& options) {
-  const detail::SurfaceGraph g = detail::build_surface_graph(mesh);
+  const detail::SurfaceGraph g = detail::build_surface_graph(mesh, options.cuts_hard_edges());
   return detail::measure_graph(g, detail::face_frames(g), corner_tiles, options, nullptr);
 }
 

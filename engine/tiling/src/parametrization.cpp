@@ -22,6 +22,7 @@
 #include <mesotile/geometry/curvature.h>
 #include <mesotile/tiling/tiling.h>
 
+#include "injective.h"
 #include "surface_graph.h"
 
 #include <Eigen/Dense>
@@ -32,6 +33,7 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -54,7 +56,9 @@ using CholeskyBase = Eigen::CholmodSupernodalLLT<SparseMatrix>;
 using ComplexMatrix = Eigen::SparseMatrix<std::complex<double>>;
 using ComplexCholesky = Eigen::CholmodSupernodalLLT<ComplexMatrix>;
 // CHOLMOD's default ordering (AMD, then METIS where AMD fills much) measured best overall on
-// the 90k torus: AMD alone factors faster but solves slower, METIS alone is slower at both.
+// the 90k torus with five factorizations: AMD alone factors faster but solves slower, METIS
+// alone is slower at both. With one factorization the position system takes AMD alone
+// (solve_positions); the field keeps the default (AMD or METIS alone measured no better).
 using Cholesky = CholeskyBase;
 using Triplet = Eigen::Triplet<double>;
 using Mat2 = Eigen::Matrix2d;
@@ -78,6 +82,48 @@ std::string at(const glm::dvec3& p) {
   return out.str();
 }
 
+
+// Time per phase of parametrize(), summed over components, logged at debug level
+// (MESOTILE_LOG=debug) so that docs/TILING.md's breakdown can be reproduced. Each phase: wall
+// seconds, then the process's CPU seconds (all threads: OpenBLAS's included), which a loaded
+// machine changes far less than the wall time.
+class PhaseTimer {
+ public:
+  void mark(const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    const double cpu_now = process_cpu();
+    const double s = std::chrono::duration<double>(now - last_).count(), c = cpu_now - last_cpu_;
+    last_ = now;
+    last_cpu_ = cpu_now;
+    for (auto& p : phases_)
+      if (p.name == name) {
+        p.wall += s;
+        p.cpu += c;
+        return;
+      }
+    phases_.push_back({name, s, c});
+  }
+  std::string str() const {
+    std::ostringstream out;
+    out.precision(3);
+    for (const auto& p : phases_) out << " " << p.name << " " << std::fixed << p.wall << "/" << p.cpu;
+    return out.str();
+  }
+
+ private:
+  static double process_cpu() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+  }
+  struct Phase {
+    std::string name;
+    double wall = 0, cpu = 0;
+  };
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  double last_cpu_ = process_cpu();
+  std::vector<Phase> phases_;
+};
 
 // A linear form over the solve's unknowns.
 using Form = std::vector<std::pair<int, double>>;
@@ -115,18 +161,20 @@ class ComponentSolver {
  public:
   ComponentSolver(const SurfaceGraph& g, const std::vector<FaceFrame>& frames, const std::vector<std::uint32_t>& faces,
                   const TilingOptions& options, const std::vector<std::complex<double>>* targets,
-                  const std::vector<double>* confidence, TileParametrization& out, const std::string& what)
+                  const std::vector<double>* confidence, TileParametrization& out, const std::string& what, PhaseTimer& timer)
       : g_(g), frames_(frames), faces_(faces), options_(options), targets_(targets), confidence_(confidence), out_(out),
-        what_(what) {}
+        what_(what), timer_(timer) {}
 
   void run() {
     index_local();
+    timer_.mark("index");
     solve_field();
     comb();
     find_cones();
     cut();
     trace_segments();
     build_wedges();
+    timer_.mark("comb+cones+cut+wedges");
     solve_positions();
   }
 
@@ -139,6 +187,7 @@ class ComponentSolver {
   const std::vector<double>* confidence_;
   TileParametrization& out_;
   const std::string& what_;
+  PhaseTimer& timer_;
 
   int n_ = 4;  // symmetry
   std::vector<std::int32_t> local_;           // mesh triangle -> local face, -1 outside
@@ -315,10 +364,9 @@ class ComponentSolver {
     if (targets_) {
       for (std::uint32_t f : faces_) total_confidence += (*confidence_)[f];
     }
+    // A component with no direction of its own (a box's lid, cut off at its hard edges, under
+    // align = "up") takes the smoothest field; parametrize() warns when the whole mesh has none.
     const bool aligned = targets_ && total_confidence > 1e-3 * faces;
-    if (targets_ && !aligned)
-      out_.warnings.push_back(what_ + ": nothing to align the tiling to (align = \"" + alignment_name(options_.align) +
-                              "\" finds no direction), so it takes the smoothest field");
     ComplexMatrix h(faces, faces);
     if (aligned) {
       // (H + lambda C) u = lambda C q: the smoothest field that follows the targets where they are confident.
@@ -331,8 +379,10 @@ class ComponentSolver {
         rhs[i] = c * (*targets_)[f];
       }
       h.setFromTriplets(t.begin(), t.end());
+      timer_.mark("field:assemble");
       ComplexCholesky solver(h);
       if (solver.info() != Eigen::Success) throw Error(ErrorId::MeshInvalid, what_, "the orientation field's system is singular");
+      timer_.mark("field:factor");
       u = solver.solve(rhs);
     } else {
       // The smoothest field: the eigenvector of H with the smallest eigenvalue, by inverse power
@@ -347,8 +397,14 @@ class ComponentSolver {
       }
       for (int i = 0; i < faces; ++i) t.emplace_back(i, i, 1e-6);
       h.setFromTriplets(t.begin(), t.end());
+      timer_.mark("field:assemble");
       ComplexCholesky solver(h);
       if (solver.info() != Eigen::Success) throw Error(ErrorId::MeshInvalid, what_, "the orientation field's system is singular");
+      timer_.mark("field:factor");
+      log::debug(what_, ": field system ", faces, " columns, factor ", solver.cholmod().lnz, " nonzeros, ", solver.cholmod().fl, " flops");
+      // Twelve iterations, not "until converged": on a torus the two smallest eigenvalues are
+      // nearly equal and the iterate still moves by 0.07 per face in the twelfth (measured
+      // 2026-12-21), so the count is part of the method's definition; changing it moves cones.
       for (int it = 0; it < 12; ++it) {
         u = solver.solve(u);
         u /= std::max(u.norm(), 1e-300);
@@ -360,18 +416,22 @@ class ComponentSolver {
       x[2 * i] = u[i].real();
       x[2 * i + 1] = u[i].imag();
     }
+    timer_.mark("field:solve");
     build_vertex_edges();
     split_merged_singularities(x);
     theta_.resize(std::size_t(faces));
     for (int i = 0; i < faces; ++i) theta_[std::size_t(i)] = std::atan2(x[2 * i + 1], x[2 * i]) / n_;
+    timer_.mark("field:split");
   }
 
   // Period jump across `e` from f0 to f1: the k for which f0's direction, carried into f1, is f1's
   // turned by k * 2 pi / N.
-  int raw_jump(std::uint32_t e) const {
+  int raw_jump(std::uint32_t e) const { return int(std::lround(raw_turn(e))); }
+  // The same before rounding, in units of 2 pi / N.
+  double raw_turn(std::uint32_t e) const {
     const auto& edge = g_.edges[e];
     const double t0 = theta_[std::size_t(local_[std::size_t(edge.f0)])], t1 = theta_[std::size_t(local_[std::size_t(edge.f1)])];
-    return int(std::lround((t0 + alpha_[e][1] - alpha_[e][0] - t1) / phi()));
+    return (t0 + alpha_[e][1] - alpha_[e][0] - t1) / phi();
   }
 
   void comb() {
@@ -395,7 +455,14 @@ class ComponentSolver {
         tree_[std::size_t(e)] = 1;
         // Turn the newly reached face's representative so that the jump from its parent is 0.
         const int k = raw_jump(std::uint32_t(e));  // f0 -> f1
-        theta_[std::size_t(lo)] += (edge.f0 == std::int32_t(f) ? k : -k) * phi();
+        const int side = edge.f0 == std::int32_t(f) ? 1 : -1;  // +1: the new face is f1
+        theta_[std::size_t(lo)] += side * k * phi();
+        // A turn of exactly half a period (directions 90 degrees apart for N = 2 across a cube's
+        // edge, say) rounds to -1/2 after the shift: move the new face by a hair toward its
+        // parent, so the tree edge's jump is 0 and the half turn keeps the sign rounding gave it
+        // (the cones' indices, from the same rounding, stay as they were).
+        const double r = raw_turn(std::uint32_t(e));
+        if (std::abs(r) > 0.5 - 1e-9) theta_[std::size_t(lo)] += side * (r > 0 ? 1e-8 : -1e-8) * phi();
         queue.push(other);
       }
     }
@@ -770,6 +837,7 @@ class ComponentSolver {
       }
     }
     const std::size_t ng = root_fixed.size();
+    timer_.mark("pos:expressions");
 
     // The translation gauge: one vertex sits at t = 0. Where every vertex is a cone (a cube), that
     // is a constraint on the m's: t_root = sum C_s m_s = 0 (doubled, so that the halves of
@@ -814,6 +882,7 @@ class ComponentSolver {
       ++rank;
     }
 
+    timer_.mark("pos:eliminate");
     // Columns of the solve: free roots (one gauge root fixed at 0), then free m's.
     std::vector<int> root_col(ng, -1);
     int cols = 0;
@@ -868,6 +937,7 @@ class ComponentSolver {
     }
     SparseMatrix p(Eigen::Index(2 * nw), cols);
     p.setFromTriplets(pt.begin(), pt.end());
+    timer_.mark("pos:forms");
 
     // The gradient of each coordinate on each face, weighted by sqrt(area), against its target.
     const double density = 1.0 / options_.tile_size;  // tiles per metre
@@ -894,21 +964,30 @@ class ComponentSolver {
     d.setFromTriplets(dt.begin(), dt.end());
     const SparseMatrix gm = d * p;
 
-    // The normal equations, with one symbolic analysis for every solve below: fixing a translation
-    // adds a stiff spring to its diagonal (the pattern stays), so each rounding batch is one
-    // numeric factorization (CHOLMOD reuses the ordering and the supernodes).
-    SparseMatrix normal = SparseMatrix(gm.transpose()) * gm;
+    // The normal equations, factored once: every solve below (the relaxation rounds and the
+    // rounding batches, whose fixed translations are eliminated exactly) reuses this factor.
+    const SparseMatrix gm_t = gm.transpose();
+    SparseMatrix normal = gm_t * gm;
     // A whisper of regularisation for columns the energy does not see (an m no face uses).
     for (int j = 0; j < cols; ++j) normal.coeffRef(j, j) += 1e-10;
-    const SparseMatrix gm_t = gm.transpose();
+    timer_.mark("pos:assemble");
     Cholesky solver;
+    // AMD alone. CHOLMOD's default also tries METIS where AMD fills much (the torus, Spot),
+    // which was worth it with five factorizations but not with one: measured 2026-12-21
+    // (process CPU time, interleaved, loaded machine) 0.87x on the 100k torus, 0.95x on the
+    // 400k torus, 0.89x on Spot at 375k, unchanged on the sphere, the knot and Spot at 94k
+    // (where the default stops at AMD or METIS saves as much as it costs). METIS's factor is
+    // half as costly at 400k, so past a few million triangles the default would win again.
+    solver.cholmod().nmethods = 1;
+    solver.cholmod().method[0].ordering = CHOLMOD_AMD;
     solver.analyzePattern(normal);
-    auto factorize = [&](const SparseMatrix& m) {
-      solver.factorize(m);
-      if (solver.info() != Eigen::Success)
-        throw Error(ErrorId::MeshInvalid, what_, "the tile coordinates' system could not be factored");
-    };
-    factorize(normal);
+    timer_.mark("pos:analyze");
+    solver.factorize(normal);
+    if (solver.info() != Eigen::Success)
+      throw Error(ErrorId::MeshInvalid, what_, "the tile coordinates' system could not be factored");
+    timer_.mark("pos:factor");
+    log::debug(what_, ": position system ", cols, " columns (", root_cols, " root, ", cols - root_cols, " translation), ",
+               normal.nonZeros(), " nonzeros, factor ", solver.cholmod().lnz, " nonzeros, ", solver.cholmod().fl, " flops");
     // Local step of a local/global iteration (Liu et al., "A Local/Global Approach to Mesh
     // Parameterization", SGP 2008): each face's target Jacobian becomes the rotation closest to its
     // current one (blended half-way with the field's where the field was aligned to something)
@@ -944,6 +1023,7 @@ class ComponentSolver {
       goal = local_step(z);
       z = solver.solve(gm_t * goal);
     }
+    timer_.mark("pos:relax");
     // Whole tiles for every translation, rounded progressively as in Bommes et al. 2009 (section
     // 4.2, greedy rounding, here in four batches): the m's nearest to whole numbers first, then
     // the rest solved again (with two local steps) so that they absorb what the rounding moved.
@@ -952,10 +1032,45 @@ class ComponentSolver {
     std::vector<int> open_m(static_cast<std::size_t>(m_cols));
     std::iota(open_m.begin(), open_m.end(), root_cols);
     std::vector<int> fixed_m;
-    // The spring: stiff enough that a fixed m moves by 1e-9 of a tile, soft enough for doubles.
-    double diagonal = 0;
-    for (int j = 0; j < cols; ++j) diagonal = std::max(diagonal, normal.coeff(j, j));
-    const double spring = 1e9 * std::max(diagonal, 1e-30);
+    // Rounded m's are held exactly, with the one factor of the unconstrained system: the
+    // minimiser with z_F = v solves A z = b + E_F lambda (E_F: the fixed columns of the
+    // identity), so z = z0 + Z_F lambda with z0 = A^-1 b, Z = A^-1 E_m (every translation
+    // column) and H_FF lambda = v - z0_F, H = E_m^T Z = (A^-1)_mm: a dense system of the m's
+    // alone, a few per cut path (10 to 102 on the bench's meshes, the same at every
+    // resolution). One multi-column solve for Z replaces a numeric factorization per batch (the
+    // stiff springs on the diagonal of the first version: four refactorizations, a third of the
+    // 100k torus's time); the results agree to the digits the tests print. Z is kept while it
+    // fits kKeptEntries doubles; past that, Z_F lambda costs one more solve.
+    constexpr double kKeptEntries = 16e6;  // 128 MB
+    const bool keep_z = double(cols) * double(m_cols) <= kKeptEntries;
+    Eigen::MatrixXd z_m(keep_z ? cols : 0, keep_z ? m_cols : 0);
+    Eigen::MatrixXd h(m_cols, m_cols);  // (A^-1)_mm
+    constexpr int kColumnBlock = 32;
+    for (int k0 = 0; k0 < m_cols; k0 += kColumnBlock) {
+      const int nb = std::min(kColumnBlock, m_cols - k0);
+      Eigen::MatrixXd e = Eigen::MatrixXd::Zero(cols, nb);
+      for (int k = 0; k < nb; ++k) e(root_cols + k0 + k, k) = 1.0;
+      const Eigen::MatrixXd y = solver.solve(e);
+      h.middleCols(k0, nb) = y.bottomRows(m_cols);
+      if (keep_z) z_m.middleCols(k0, nb) = y;
+    }
+    timer_.mark("pos:round-columns");
+    auto constrained_solve = [&](const Eigen::VectorXd& rhs, const Eigen::LLT<Eigen::MatrixXd>& h_ff) {
+      Eigen::VectorXd out = solver.solve(rhs);
+      if (fixed_m.empty()) return out;
+      Eigen::VectorXd r(Eigen::Index(fixed_m.size()));
+      for (std::size_t i = 0; i < fixed_m.size(); ++i) r[Eigen::Index(i)] = z[fixed_m[i]] - out[fixed_m[i]];
+      const Eigen::VectorXd lambda = h_ff.solve(r);
+      if (keep_z) {
+        for (std::size_t i = 0; i < fixed_m.size(); ++i) out += lambda[Eigen::Index(i)] * z_m.col(fixed_m[i] - root_cols);
+      } else {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(cols);
+        for (std::size_t i = 0; i < fixed_m.size(); ++i) e[fixed_m[i]] = lambda[Eigen::Index(i)];
+        out += solver.solve(e);
+      }
+      for (int j : fixed_m) out[j] = z[j];  // exactly whole
+      return out;
+    };
     constexpr int kBatches = 4;
     for (int batch = 0; batch < kBatches && !open_m.empty(); ++batch) {
       std::sort(open_m.begin(), open_m.end(), [&](int x, int y) {
@@ -968,17 +1083,19 @@ class ComponentSolver {
         fixed_m.push_back(open_m[i]);
       }
       open_m.erase(open_m.begin(), open_m.begin() + std::ptrdiff_t(take));
-      SparseMatrix stiff = normal;
-      for (int j : fixed_m) stiff.coeffRef(j, j) += spring;
-      factorize(stiff);
+      Eigen::MatrixXd h_ff(Eigen::Index(fixed_m.size()), Eigen::Index(fixed_m.size()));
+      for (std::size_t a = 0; a < fixed_m.size(); ++a)
+        for (std::size_t b = 0; b < fixed_m.size(); ++b)
+          h_ff(Eigen::Index(a), Eigen::Index(b)) = 0.5 * (h(fixed_m[a] - root_cols, fixed_m[b] - root_cols) + h(fixed_m[b] - root_cols, fixed_m[a] - root_cols));
+      const Eigen::LLT<Eigen::MatrixXd> h_ff_factor(h_ff);
+      if (h_ff_factor.info() != Eigen::Success)
+        throw Error(ErrorId::MeshInvalid, what_, "the rounded translations' system could not be factored");
+      timer_.mark("pos:round-other");
       for (int it = 0; it < 3; ++it) {
-        Eigen::VectorXd rhs = gm_t * goal;
-        for (int j : fixed_m) rhs[j] += spring * z[j];
-        const Eigen::VectorXd whole = z;
-        z = solver.solve(rhs);
-        for (int j : fixed_m) z[j] = whole[j];  // exactly whole
+        z = constrained_solve(gm_t * goal, h_ff_factor);
         if (it < 2) goal = local_step(z);
       }
+      timer_.mark("pos:round-solve");
     }
     const Eigen::VectorXd wedge_values = p * z;
     for (std::size_t i = 0; i < faces_.size(); ++i)
@@ -987,6 +1104,7 @@ class ComponentSolver {
         out_.corner_tiles[3 * std::size_t(faces_[i]) + std::size_t(corner)] =
             glm::vec2(float(wedge_values[2 * w]), float(wedge_values[2 * w + 1]));
       }
+    timer_.mark("pos:write");
   }
 };
 
@@ -1062,7 +1180,9 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
     if (!std::isfinite(mesh.positions[v].x) || !std::isfinite(mesh.positions[v].y) || !std::isfinite(mesh.positions[v].z))
       throw Error(ErrorId::MeshInvalid, what, "vertex " + std::to_string(v) + " has a non-finite position", "finite positions");
 
-  const SurfaceGraph g = detail::build_surface_graph(mesh);
+  PhaseTimer timer;
+  const SurfaceGraph g = detail::build_surface_graph(mesh, options.cuts_hard_edges());
+  timer.mark("graph");
   if (g.non_manifold_edges > 0) {
     const auto& e = g.edges[std::size_t(g.first_non_manifold)];
     throw Error(ErrorId::MeshInvalid, what,
@@ -1096,7 +1216,14 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   std::vector<std::complex<double>> targets;
   std::vector<double> confidence;
   const bool aligned = options.align != Alignment::Smooth;
-  if (aligned) alignment_targets(mesh, g, frames, options, targets, confidence);
+  if (aligned) {
+    alignment_targets(mesh, g, frames, options, targets, confidence);
+    const std::size_t faces = g.faces.size() - degenerate;
+    if (std::accumulate(confidence.begin(), confidence.end(), 0.0) <= 1e-3 * double(faces))
+      result.warnings.push_back(what + ": nothing to align the tiling to (align = \"" + alignment_name(options.align) +
+                                "\" finds no direction), so it takes the smoothest field");
+  }
+  timer.mark("frames+targets");
 
   // Edge-connected components, each solved on its own.
   std::vector<std::int32_t> component(g.faces.size(), -1);
@@ -1124,13 +1251,32 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
     }
     std::sort(components.back().begin(), components.back().end());
   }
-  if (components.size() > 1)
-    result.warnings.push_back(what + ": " + std::to_string(components.size()) +
+  // Cut hard edges part the surface by choice; only the components the mesh itself has (joined
+  // across the cuts again) are worth a word.
+  std::vector<std::int32_t> joined(components.size());
+  for (std::size_t c = 0; c < joined.size(); ++c) joined[c] = std::int32_t(c);
+  const auto root = [&](std::int32_t c) {
+    while (joined[std::size_t(c)] != c) c = joined[std::size_t(c)] = joined[std::size_t(joined[std::size_t(c)])];
+    return c;
+  };
+  std::size_t mesh_components = components.size();
+  for (const auto& e : g.edges)
+    if (e.crease && e.twin >= 0 && e.f0 >= 0) {
+      const std::int32_t a = root(component[std::size_t(e.f0)]), b = root(component[std::size_t(g.edges[std::size_t(e.twin)].f0)]);
+      if (a != b) {
+        joined[std::size_t(a)] = b;
+        --mesh_components;
+      }
+    }
+  if (mesh_components > 1)
+    result.warnings.push_back(what + ": " + std::to_string(mesh_components) +
                               " separate components, each tiled on its own (the pattern does not continue from one to another)");
   for (const auto& faces : components) {
-    ComponentSolver solver(g, frames, faces, options, aligned ? &targets : nullptr, aligned ? &confidence : nullptr, result, what);
+    ComponentSolver solver(g, frames, faces, options, aligned ? &targets : nullptr, aligned ? &confidence : nullptr, result, what, timer);
     solver.run();
   }
+  timer.mark("free");
+  detail::make_injective(g, frames, result, what);  // folds removed, transitions and cones kept (injective.h)
   // Degenerate triangles: each corner takes the coordinates a neighbouring corner of its vertex has.
   if (degenerate > 0) {
     std::vector<std::int64_t> any_corner(g.positions.size(), -1);
@@ -1146,7 +1292,9 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   }
   std::sort(result.cones.begin(), result.cones.end(), [](const Cone& a, const Cone& b) { return a.vertex < b.vertex; });
   for (const auto& w : result.warnings) log::warn(w);
+  timer.mark("injective+fill");
   result.stats = detail::measure_graph(g, frames, result.corner_tiles, options, &result.defect_edges);
+  timer.mark("measure");
   // A branch point whose constraint had no +-1 pivot can leave a translation off the lattice:
   // measured, not guessed, and said only when it happened.
   if (result.stats.defect_edges > 0) {
@@ -1157,6 +1305,7 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   result.stats.euler_characteristic = int(g.topology.euler_characteristic);
   for (const Cone& c : result.cones) result.stats.cone_index_sum_quarters += c.index_quarters;
   result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  log::debug(what, ": tiling phases (s):", timer.str(), " total ", result.stats.seconds);
   return result;
 }
 

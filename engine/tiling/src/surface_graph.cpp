@@ -1,10 +1,33 @@
 #include "surface_graph.h"
 
+#include <cmath>
 #include <unordered_map>
 
 namespace mesotile::tiling::detail {
 
-SurfaceGraph build_surface_graph(const geometry::TriangleMesh& mesh) {
+namespace {
+
+// Whether the edge that triangle f runs from corner i to i + 1 and triangle h runs back (from
+// corner j) is a hard edge: split normals at an end, and a turn of at least kCreaseDegrees.
+bool hard_edge(const geometry::TriangleMesh& mesh, const SurfaceGraph& g, std::size_t f, int i, std::size_t h, int j) {
+  if (mesh.normals.size() != mesh.positions.size()) return false;
+  const auto normal = [&](std::size_t face, int corner) {
+    return glm::dvec3(mesh.normals[mesh.indices[3 * face + std::size_t((corner % 3 + 3) % 3)]]);
+  };
+  // f's corner i meets h's corner j + 1, f's corner i + 1 meets h's corner j.
+  const double split = std::cos(glm::radians(1.0));
+  const bool split_normals = glm::dot(normal(f, i), normal(h, j + 1)) < split || glm::dot(normal(f, i + 1), normal(h, j)) < split;
+  if (!split_normals) return false;
+  const auto face_normal = [&](std::size_t face) {
+    const auto& v = g.faces[face];
+    return glm::normalize(glm::cross(g.positions[v[1]] - g.positions[v[0]], g.positions[v[2]] - g.positions[v[0]]));
+  };
+  return glm::dot(face_normal(f), face_normal(h)) <= std::cos(glm::radians(kCreaseDegrees));
+}
+
+}  // namespace
+
+SurfaceGraph build_surface_graph(const geometry::TriangleMesh& mesh, bool cut_hard_edges) {
   SurfaceGraph g;
   g.topology = geometry::weld(mesh);
   g.positions.assign(g.topology.welded_positions.begin(), g.topology.welded_positions.end());
@@ -43,13 +66,29 @@ SurfaceGraph build_surface_graph(const geometry::TriangleMesh& mesh) {
         continue;
       }
       SurfaceGraph::Edge& e = g.edges[std::size_t(it->second)];
-      if (e.f1 >= 0) {  // a third face: leave it on its own side (a boundary edge for it)
+      if (e.f1 >= 0 || e.crease) {  // a third face: leave it on its own side (a boundary edge for it)
         if (g.non_manifold_edges++ == 0) g.first_non_manifold = it->second;
         continue;
       }
       // Consistent orientation: the second face runs the edge the other way.
       if (g.faces[std::size_t(e.f0)][std::size_t(e.c0)] == v[std::size_t(i)]) {
         if (g.inconsistent_edges++ == 0) g.first_inconsistent = it->second;
+        continue;
+      }
+      if (cut_hard_edges && hard_edge(mesh, g, std::size_t(e.f0), e.c0, f, i)) {
+        // Cut open: this side becomes a boundary edge of its own.
+        e.crease = true;
+        e.twin = std::int32_t(g.edges.size());
+        ++g.crease_edges;
+        SurfaceGraph::Edge other;
+        other.a = a;
+        other.b = b;
+        other.f0 = std::int32_t(f);
+        other.c0 = i;
+        other.crease = true;
+        other.twin = it->second;
+        g.face_edges[f][std::size_t(i)] = std::int32_t(g.edges.size());
+        g.edges.push_back(other);
         continue;
       }
       e.f1 = std::int32_t(f);

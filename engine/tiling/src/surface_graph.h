@@ -28,12 +28,15 @@ struct SurfaceGraph {
     std::uint32_t a = 0, b = 0;
     std::int32_t f0 = -1, f1 = -1;
     int c0 = 0, c1 = 0;  // corner of f0 / f1 at which the edge starts (the edge is corners c, c+1)
+    bool crease = false; // a hard edge cut open: f0's side of it; `twin` is the other side's edge
+    std::int32_t twin = -1;
     bool interior() const { return f1 >= 0; }
   };
   std::vector<Edge> edges;
   std::vector<std::array<std::int32_t, 3>> face_edges;  // edge of corners (i, i+1); -1 for degenerate faces
   std::size_t non_manifold_edges = 0;                   // edges with a third face (left out of `edges` sides)
   std::size_t inconsistent_edges = 0;                   // two faces run the edge the same way
+  std::size_t crease_edges = 0;                         // hard edges cut open (each gives two boundary edges)
   std::int64_t first_non_manifold = -1, first_inconsistent = -1;  // an edge index, for errors
 };
 
@@ -45,7 +48,10 @@ struct FaceFrame {
 };
 
 // Builds the graph. Never throws for odd topology: parametrize() decides what to refuse.
-SurfaceGraph build_surface_graph(const geometry::TriangleMesh& mesh);
+// `cut_hard_edges`: an edge whose two triangles carry different normals at either end (by more
+// than a degree) and meet at a dihedral angle of at least kCreaseDegrees becomes two boundary
+// edges (TilingOptions::hard_edges).
+SurfaceGraph build_surface_graph(const geometry::TriangleMesh& mesh, bool cut_hard_edges = false);
 
 // Frames of the graph's faces (zero for degenerate ones).
 std::vector<FaceFrame> face_frames(const SurfaceGraph& g);

@@ -139,6 +139,11 @@ void tiling_editor(World& world, std::size_t object) {
       edit.options.align = tiling::Alignment(align);
       changed = true;
     }
+    int hard_edges = int(edit.options.hard_edges);  // the enum's order: auto, cut, continue
+    if (ImGui::Combo("hard edges", &hard_edges, "auto (cut for symmetry 1, 2)\0cut (pattern starts again)\0continue (cones at corners)\0")) {
+      edit.options.hard_edges = tiling::HardEdges(hard_edges);
+      changed = true;
+    }
   }
   if (changed) world.set_object_tiling(object, edit);
 
@@ -152,9 +157,10 @@ void tiling_editor(World& world, std::size_t object) {
   }
   if (record->mode == tiling::TilingMode::Auto) {
     const tiling::TilingStats& st = record->stats;
-    ImGui::TextWrapped("on screen: %.3f m tiles, symmetry %d, %s alignment: %zu cones, %zu defect edges, %zu flipped triangles",
+    ImGui::TextWrapped("on screen: %.3f m tiles, symmetry %d, %s alignment: %zu cones, %zu defect edges, %zu flipped triangles, "
+                       "%zu hard edges cut",
                        record->options.tile_size, record->options.symmetry, tiling::alignment_name(record->options.align),
-                       record->cones, st.defect_edges, st.flipped_faces);
+                       record->cones, st.defect_edges, st.flipped_faces, st.crease_edges);
     ImGui::TextWrapped("tile width within 20%% of the tile size on %.1f%% of the area (median %.3f m), anisotropy p95 %.2f; "
                        "%zu triangles tiled in %.2f s",
                        100.0 * st.scale_within_20, st.tile_width_median, st.anisotropy_95, st.faces, st.seconds);

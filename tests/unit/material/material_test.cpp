@@ -160,20 +160,26 @@ TEST(MaterialTiling, ParsesEveryKey) {
   EXPECT_DOUBLE_EQ(d.tiling.options.cone_smoothing, 0.0);
   const Material c = load_material(test::write_text(dir / "c.toml", kHeader + "[tiling]\ncone_smoothing = 1.5\n"));
   EXPECT_DOUBLE_EQ(c.tiling.options.cone_smoothing, 1.5);
+  EXPECT_EQ(c.tiling.options.hard_edges, tiling::HardEdges::Auto) << "unset: cut for symmetry 1 and 2, continue for 4";
+  const Material h = load_material(test::write_text(dir / "h.toml", kHeader + "[tiling]\nhard_edges = \"cut\"\n"));
+  EXPECT_EQ(h.tiling.options.hard_edges, tiling::HardEdges::Cut);
 }
 
 TEST(MaterialTiling, ExplainShowsTheKeysAndParsesToTheSame) {
   const fs::path dir = test::material_scratch("tiling_explain");
   const Material m = load_material(test::write_text(
-      dir / "a.toml", kHeader + "[tiling]\nmode = \"auto\"\ntile_size = 0.075\nsymmetry = 2\nalign = \"up\"\n"));
+      dir / "a.toml", kHeader + "[tiling]\nmode = \"auto\"\ntile_size = 0.075\nsymmetry = 2\nalign = \"up\"\nhard_edges = \"continue\"\n"));
+  EXPECT_EQ(m.tiling.options.hard_edges, tiling::HardEdges::Continue);
   const std::string text = explain_material(m);
-  for (const char* key : {"mode = \"auto\"", "tile_size = 0.075", "symmetry = 2", "align = \"up\"", "smooth | curvature | up", "metres"})
+  for (const char* key : {"mode = \"auto\"", "tile_size = 0.075", "symmetry = 2", "align = \"up\"", "smooth | curvature | up", "metres",
+                          "hard_edges = \"continue\"", "auto | cut | continue"})
     EXPECT_NE(text.find(key), std::string::npos) << key << "\n" << text;
   const Material again = load_material(test::write_text(dir / "b.toml", text));
   EXPECT_EQ(again.tiling.mode, m.tiling.mode);
   EXPECT_DOUBLE_EQ(again.tiling.options.tile_size, m.tiling.options.tile_size);
   EXPECT_EQ(again.tiling.options.symmetry, m.tiling.options.symmetry);
   EXPECT_EQ(again.tiling.options.align, m.tiling.options.align);
+  EXPECT_EQ(again.tiling.options.hard_edges, m.tiling.options.hard_edges);
   EXPECT_EQ(explain_material(again).substr(text.find('\n')), text.substr(text.find('\n')));
 }
 
@@ -202,6 +208,9 @@ TEST(MaterialTiling, BadValuesNameTheLineKeyAndWhatIsAllowed) {
       {"align = 1\n", ErrorId::ConfigType, "tiling.align is an integer"},
       {"cone_smoothing = 9.0\n", ErrorId::ConfigRange, "[0, 8]"},
       {"cone_smoothing = -1.0\n", ErrorId::ConfigRange, "tiling.cone_smoothing = -1 is out of range"},
+      {"hard_edges = \"sharp\"\n", ErrorId::ConfigRange, "tiling.hard_edges = \"sharp\" is not allowed"},
+      {"hard_edges = \"sharp\"\n", ErrorId::ConfigRange, "\"auto\" \"cut\" \"continue\""},
+      {"hard_edges = false\n", ErrorId::ConfigType, "tiling.hard_edges is a boolean"},
       {"mode = \"atlas\"\n", ErrorId::ConfigRange, "tiling.mode = \"atlas\" is not allowed"},
       {"mode = \"Auto\"\n", ErrorId::ConfigRange, "one of \"auto\" \"uv\""},
       {"mode = true\n", ErrorId::ConfigType, "tiling.mode is a boolean"},

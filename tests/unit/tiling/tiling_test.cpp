@@ -7,6 +7,9 @@
 #include <mesotile/geometry/procedural.h>
 #include <mesotile/tiling/tiling.h>
 
+#include "injective.h"
+#include "surface_graph.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -337,4 +340,202 @@ TEST(TilingNames, ParseAndPrint) {
   EXPECT_FALSE(parse_tiling_mode("UV"));
   for (Alignment a : {Alignment::Smooth, Alignment::Curvature, Alignment::Up}) EXPECT_EQ(parse_alignment(alignment_name(a)), a);
   EXPECT_FALSE(parse_alignment("level"));
+}
+
+namespace {
+
+glm::dvec2 quarter(int q, glm::dvec2 v) {
+  for (int i = 0; i < ((q % 4) + 4) % 4; ++i) v = glm::dvec2(-v.y, v.x);
+  return v;
+}
+
+double determinant(const detail::FaceFrame& fr, glm::dvec2 t0, glm::dvec2 t1, glm::dvec2 t2) {
+  const glm::dmat2 q(fr.corners[1] - fr.corners[0], fr.corners[2] - fr.corners[0]);
+  return glm::determinant(glm::dmat2(t1 - t0, t2 - t0) * glm::inverse(q));
+}
+
+// Per interior edge: the lattice symmetry (q, m) from f0's corners to f1's, and its residual.
+struct EdgeTransition {
+  int q = 0;
+  glm::dvec2 m{0.0};
+  double residual = 0;
+};
+std::vector<EdgeTransition> transitions(const detail::SurfaceGraph& g, const std::vector<glm::dvec2>& t) {
+  std::vector<EdgeTransition> out(g.edges.size());
+  for (std::size_t e = 0; e < g.edges.size(); ++e) {
+    const auto& ed = g.edges[e];
+    if (!ed.interior()) continue;
+    const std::size_t f0 = std::size_t(ed.f0), f1 = std::size_t(ed.f1);
+    const glm::dvec2 a0 = t[3 * f0 + std::size_t(ed.c0)], b0 = t[3 * f0 + std::size_t((ed.c0 + 1) % 3)];
+    const glm::dvec2 b1 = t[3 * f1 + std::size_t(ed.c1)], a1 = t[3 * f1 + std::size_t((ed.c1 + 1) % 3)];
+    out[e].residual = 1e300;
+    for (int q = 0; q < 4; ++q) {
+      const glm::dvec2 m = glm::round(a1 - quarter(q, a0));
+      const glm::dvec2 ea = a1 - quarter(q, a0) - m, eb = b1 - quarter(q, b0) - m;
+      const double r = std::max({std::abs(ea.x), std::abs(ea.y), std::abs(eb.x), std::abs(eb.y)});
+      if (r < out[e].residual) out[e] = {q, m, r};
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept) {
+  // A sphere's tiling (8 cones, turning seams). Its coordinates are made exact in double (each
+  // corner R(q) p + s of its node), then free vertices, some on turning seams, are thrown across
+  // a neighbour, which folds their fans without touching any transition. The untangler must
+  // remove every fold, keep every edge's (q, m) with a residual below 1e-9 tiles, and leave the
+  // cones where they were.
+  const auto m = geometry::make_uv_sphere(1.0f, 48, 24);
+  const auto t = parametrize(m, kSquare, "sphere");
+  const detail::SurfaceGraph g = detail::build_surface_graph(m);
+  const auto frames = detail::face_frames(g);
+  std::vector<std::uint32_t> cones;
+  for (const Cone& c : t.cones) cones.push_back(c.vertex);
+  std::vector<glm::dvec2> corners(t.corner_tiles.begin(), t.corner_tiles.end());
+  const detail::TileStructure st = detail::recover_structure(g, corners, 4, cones);
+  EXPECT_EQ(st.defect_edges, 0u);
+  for (std::size_t c = 0; c < corners.size(); ++c)
+    corners[c] = quarter(st.corner_turn[c], st.node_position[std::size_t(st.corner_node[c])]) + st.corner_shift[c];
+  const std::vector<EdgeTransition> before = transitions(g, corners);
+  for (const auto& e : before) ASSERT_LT(e.residual, 1e-9);
+
+  // Nodes to fold: every 37th free node, and every free node whose corners turn (on a seam).
+  std::vector<std::size_t> fold;
+  for (std::size_t n = 0; n < st.node_position.size(); ++n) {
+    if (st.node_fixed[n]) continue;
+    bool turns = false;
+    for (std::size_t c = 0; c < corners.size(); ++c) turns |= st.corner_node[c] == int(n) && st.corner_turn[c] != 0;
+    if (n % 37 == 0 || (turns && fold.size() < 40 && n % 3 == 0)) fold.push_back(n);
+  }
+  ASSERT_GE(fold.size(), 10u);
+  std::vector<glm::dvec2> node = st.node_position;
+  for (std::size_t n : fold) {
+    // A neighbour's corner in this node's chart, and the node thrown 1.6 times across it.
+    for (std::size_t c = 0; c < corners.size(); ++c) {
+      if (st.corner_node[c] != int(n)) continue;
+      const glm::dvec2 other = corners[3 * (c / 3) + (c % 3 + 1) % 3];
+      const glm::dvec2 in_chart = quarter(-st.corner_turn[c], other - st.corner_shift[c]);
+      node[n] = node[n] + 1.6 * (in_chart - node[n]);
+      break;
+    }
+  }
+  for (std::size_t c = 0; c < corners.size(); ++c)
+    corners[c] = quarter(st.corner_turn[c], node[std::size_t(st.corner_node[c])]) + st.corner_shift[c];
+  std::size_t folded = 0;
+  for (std::size_t f = 0; f < g.faces.size(); ++f) folded += determinant(frames[f], corners[3 * f], corners[3 * f + 1], corners[3 * f + 2]) <= 0;
+  ASSERT_GE(folded, 20u);  // the test folds something
+  const std::vector<glm::dvec2> folded_corners = corners;
+
+  const detail::InjectiveReport r = detail::make_injective(g, frames, corners, cones, kSquare);
+  EXPECT_EQ(r.folded_before, folded);
+  EXPECT_EQ(r.folded_after, 0u);
+  EXPECT_TRUE(r.unresolved.empty());
+  std::size_t left = 0;
+  for (std::size_t f = 0; f < g.faces.size(); ++f) left += determinant(frames[f], corners[3 * f], corners[3 * f + 1], corners[3 * f + 2]) <= 0;
+  EXPECT_EQ(left, 0u);
+  const std::vector<EdgeTransition> after = transitions(g, corners);
+  for (std::size_t e = 0; e < g.edges.size(); ++e) {
+    if (!g.edges[e].interior()) continue;
+    EXPECT_EQ(after[e].q, before[e].q) << "edge " << e;
+    EXPECT_EQ(after[e].m, before[e].m) << "edge " << e;
+    EXPECT_LT(after[e].residual, 1e-9) << "edge " << e;
+  }
+  for (std::size_t c = 0; c < corners.size(); ++c)
+    if (std::find(cones.begin(), cones.end(), g.faces[c / 3][c % 3]) != cones.end()) {
+      EXPECT_EQ(corners[c], folded_corners[c]) << "cone corner " << c;
+    }
+  // And the float coordinates a TileParametrization holds: no fold, no defect, no lost scale.
+  std::vector<glm::vec2> stored(corners.begin(), corners.end());
+  const TilingStats s = measure(m, stored, kSquare);
+  EXPECT_EQ(s.flipped_faces, 0u);
+  EXPECT_EQ(s.degenerate_faces, 0u);
+  EXPECT_EQ(s.defect_edges, 0u);
+  EXPECT_GE(s.scale_within_20, 0.9);
+}
+
+TEST(TilingInjective, AFoldWithNoFreeVertexIsReportedNamingItsCones) {
+  // A flat open grid whose coordinates are its positions (one tile per unit): every transition is
+  // the identity. One triangle's three vertices are declared cones (fixed) and one of them is
+  // thrown across the opposite edge: that triangle cannot be unfolded by moving vertices, and must
+  // be reported with its cones; every other fold must go.
+  constexpr int kSide = 8;
+  geometry::TriangleMesh m;
+  for (int y = 0; y <= kSide; ++y)
+    for (int x = 0; x <= kSide; ++x) {
+      m.positions.push_back(glm::vec3(float(x), float(y), 0.0f));
+      m.normals.push_back(glm::vec3(0, 0, 1));
+    }
+  auto id = [](int x, int y) { return std::uint32_t(y * (kSide + 1) + x); };
+  for (int y = 0; y < kSide; ++y)
+    for (int x = 0; x < kSide; ++x)
+      m.indices.insert(m.indices.end(), {id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y), id(x + 1, y + 1), id(x, y + 1)});
+  const detail::SurfaceGraph g = detail::build_surface_graph(m);
+  const auto frames = detail::face_frames(g);
+  std::vector<glm::dvec2> corners(m.indices.size());
+  for (std::size_t c = 0; c < corners.size(); ++c) corners[c] = glm::dvec2(m.positions[m.indices[c]]);
+  // The triangle (4,4) (5,4) (5,5); (5,5) goes to (4.6, 3.4), beyond the edge (4,4)-(5,4).
+  const std::vector<std::uint32_t> cones = {g.faces[2 * (4 * kSide + 4)][0], g.faces[2 * (4 * kSide + 4)][1], g.faces[2 * (4 * kSide + 4)][2]};
+  const std::uint32_t thrown = cones[2];
+  for (std::size_t c = 0; c < corners.size(); ++c)
+    if (g.faces[c / 3][c % 3] == thrown) corners[c] = glm::dvec2(4.6, 3.4);
+  TilingOptions o = with(1.0, 4, Alignment::Smooth);
+  const detail::InjectiveReport r = detail::make_injective(g, frames, corners, cones, o);
+  EXPECT_GE(r.folded_before, 2u);
+  ASSERT_GE(r.folded_after, 1u);
+  ASSERT_EQ(r.unresolved.size(), r.folded_after);
+  // The thrown triangle is named with its cones and where they sit; every fold left has at least
+  // two cone corners (the thrown cone leaves its neighbour (6, 5) a kernel too thin to reach).
+  bool named = false;
+  for (const auto& why : r.unresolved) {
+    std::printf("%s\n", why.c_str());
+    if (why.find("triangle " + std::to_string(2 * (4 * kSide + 4)) + " ") != std::string::npos) {
+      named = true;
+      EXPECT_NE(why.find("vertex " + std::to_string(thrown) + " (cone) at (4.6, 3.4)"), std::string::npos) << why;
+    }
+    std::size_t cones_named = 0;
+    for (std::size_t at = why.find("(cone)"); at != std::string::npos; at = why.find("(cone)", at + 1)) ++cones_named;
+    EXPECT_GE(cones_named, 2u) << why;
+  }
+  EXPECT_TRUE(named);
+  EXPECT_LE(r.folded_after, 2u);
+  for (std::size_t c = 0; c < corners.size(); ++c)
+    if (std::find(cones.begin(), cones.end(), g.faces[c / 3][c % 3]) != cones.end()) {
+      EXPECT_EQ(corners[c], g.faces[c / 3][c % 3] == thrown ? glm::dvec2(4.6, 3.4) : glm::dvec2(m.positions[m.indices[c]]));
+    }
+}
+
+TEST(TilingInjective, RelaxationLowersTheEnergyWithoutAFoldOrATransitionChange) {
+  // The optional SLIM relaxation (off in parametrize: docs/TILING.md has why) on a sphere's
+  // tiling: the symmetric Dirichlet energy of the relaxed faces goes down, no triangle folds on
+  // the way (the flip-preventing line search), every transition stays within 1e-9 tiles.
+  const auto m = geometry::make_uv_sphere(1.0f, 48, 24);
+  const auto t = parametrize(m, kSquare, "sphere");
+  const detail::SurfaceGraph g = detail::build_surface_graph(m);
+  const auto frames = detail::face_frames(g);
+  std::vector<std::uint32_t> cones;
+  for (const Cone& c : t.cones) cones.push_back(c.vertex);
+  std::vector<glm::dvec2> corners(t.corner_tiles.begin(), t.corner_tiles.end());
+  const detail::TileStructure st = detail::recover_structure(g, corners, 4, cones);
+  for (std::size_t c = 0; c < corners.size(); ++c)
+    corners[c] = quarter(st.corner_turn[c], st.node_position[std::size_t(st.corner_node[c])]) + st.corner_shift[c];
+  const std::vector<EdgeTransition> before = transitions(g, corners);
+  detail::InjectiveOptions how;
+  how.relax = true;
+  how.relax_stretched = true;
+  how.max_relax_iterations = 6;
+  const detail::InjectiveReport r = detail::make_injective(g, frames, corners, cones, kSquare, how);
+  EXPECT_GT(r.relaxed_faces, 100u);
+  EXPECT_GE(r.relax_iterations, 1u);
+  EXPECT_LT(r.energy_after, r.energy_before);
+  EXPECT_GT(r.energy_after, 4.0);  // 4 is an isometry everywhere, which a sphere cannot have
+  EXPECT_EQ(r.folded_after, 0u);
+  const std::vector<EdgeTransition> after = transitions(g, corners);
+  for (std::size_t e = 0; e < g.edges.size(); ++e) {
+    if (!g.edges[e].interior()) continue;
+    EXPECT_EQ(after[e].q, before[e].q) << "edge " << e;
+    EXPECT_EQ(after[e].m, before[e].m) << "edge " << e;
+    EXPECT_LT(after[e].residual, 1e-9) << "edge " << e;
+  }
 }

@@ -33,11 +33,21 @@ namespace mesotile::tiling {
 enum class TilingMode { Auto, Uv };
 // What the orientation field follows (`tiling.align`).
 enum class Alignment { Smooth, Curvature, Up };
+// What the tiling does at the model's hard edges (`tiling.hard_edges`): edges where the model
+// splits its normals and turns by at least kCreaseDegrees, as a box's edges. Cut: the pattern
+// starts again on each side, as on a brick wall's corner, and each side keeps its own direction
+// (a field of symmetry 1 or 2 cannot turn by the quarter a box's corner needs, so without the cut
+// it shears whole faces). Continue: the pattern runs on across them, with cones at the corners.
+// Auto: cut for symmetry 1 and 2, continue for 4.
+enum class HardEdges { Auto, Cut, Continue };
+inline constexpr double kCreaseDegrees = 30.0;
 
 const char* tiling_mode_name(TilingMode mode);
 const char* alignment_name(Alignment align);
+const char* hard_edges_name(HardEdges hard_edges);
 std::optional<TilingMode> parse_tiling_mode(std::string_view name);
 std::optional<Alignment> parse_alignment(std::string_view name);
+std::optional<HardEdges> parse_hard_edges(std::string_view name);
 
 struct TilingOptions {
   double tile_size = 0.25;  // metres: the world width of one tile
@@ -48,6 +58,9 @@ struct TilingOptions {
   // wherever the mesh concentrates curvature (the best scale); 1-4 gather them into fewer cones
   // at the price of stretch (docs/TILING.md has the trade measured).
   double cone_smoothing = 0.0;
+  HardEdges hard_edges = HardEdges::Auto;
+  // Whether hard edges are cut with these options (Auto resolved by the symmetry).
+  bool cuts_hard_edges() const { return hard_edges == HardEdges::Cut || (hard_edges == HardEdges::Auto && symmetry < 4); }
 };
 
 // A singular vertex of the field: the lattice turns by index * 360 degrees around it.
@@ -64,6 +77,7 @@ struct TilingStats {
   std::size_t cut_edges = 0;         // edges where the two faces' coordinates differ by a transition
   std::size_t rotation_seams = 0;    // cut edges whose transition has a rotation
   std::size_t defect_edges = 0;      // interior edges whose two sides do not agree up to a lattice symmetry (1e-4 tiles)
+  std::size_t crease_edges = 0;      // hard edges cut (TilingOptions::hard_edges): the pattern starts again there
   std::size_t flipped_faces = 0;     // faces whose map reverses orientation
   std::size_t degenerate_faces = 0;  // faces whose map has (almost) zero area
   double max_transition_error = 0;   // tiles: worst disagreement across a non-defect edge
@@ -85,8 +99,8 @@ struct TileParametrization {
   std::vector<std::string> warnings;        // fallbacks taken (open boundary, components, ...)
 };
 
-// Builds tile coordinates for `mesh` (positions and indices; normals, UVs and tangents are not
-// read). `what` names the mesh in errors and warnings. Works on open meshes (the field and the
+// Builds tile coordinates for `mesh` (positions and indices; normals only to find hard edges;
+// UVs and tangents are not read). `what` names the mesh in errors and warnings. Works on open meshes (the field and the
 // coordinates are free at the boundary) and on several components (each its own solve). Throws
 // Error(MeshInvalid) naming the element for non-manifold edges, an empty mesh, or non-finite
 // positions; degenerate triangles are skipped (their corners get their neighbours' coordinates)

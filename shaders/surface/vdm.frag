@@ -144,10 +144,18 @@ void main() {
   // measured in docs/perf/shader-cost.md), so a second shading path cost 11 more fetches per pixel.
   bool flat_lod = fade >= 1.0 && !may_miss;
 
-  // 2. Lookup; 3. silhouette.
-  VdmSample hit = vdm_lookup(tile0, theta, phi, c, dx, dy);
-  if (flat_lod) hit = VdmSample(0.0, 1.0);
+  // 2. Lookup; 3. silhouette. The shadow map's casters read the nearest curvature slice alone (4
+  // fetches, not 8): their depth is refined on the height map next, and the images did not change
+  // measurably (docs/VDM.md "Fade band, cast shadows and frame cost"). Not only with refinement:
+  // llvmpipe runs both sides of a branch on a uniform, so choosing by refine_steps cost what the
+  // nearest slice saves (vdm/pom-16 1.32-1.53 instead of 0.83-0.92, interleaved, 2026-12-21).
   int refine_steps = int(u_surface_debug.z);
+#ifdef MT_SHADOW_PASS
+  VdmSample hit = vdm_lookup_nearest_c(tile0, theta, phi, c, dx, dy);
+#else
+  VdmSample hit = vdm_lookup(tile0, theta, phi, c, dx, dy);
+#endif
+  if (flat_lod) hit = VdmSample(0.0, 1.0);
   float height_lod = vdm_height_lod(dx, dy);
   // 3a. Where a miss is possible, the silhouette from the curved ray on the height map (with
   // refinement on): coverage 1 or 0, and a hit the table called a miss starts from its crossing.
@@ -199,7 +207,10 @@ void main() {
     float c_l = u_vdm_options.y > 0.5 ? normal_curvature_along(v_in.curvature, azimuth_l) * tile_length : 0.0;
     vec2 entry = tile_hit - depth_hit * sc_l.x / sc_l.y * azimuth_l;
     float path = depth_hit / max(sc_l.y, 1e-3);
-    float d_l = vdm_lookup(entry, theta_l, phi_l, c_l, dx, dy).d;
+    // The nearest curvature slice (4 fetches): the refinement below brackets d_l on the height
+    // map. With refine_steps 0 this and the casters are where vdm departs from the paper, which
+    // interpolates the slices (a branch on refine_steps costs as much as it saves, above).
+    float d_l = vdm_lookup_nearest_c(entry, theta_l, phi_l, c_l, dx, dy).d;
     // The light ray grazes the surface it lights, so d_l ~ path wherever the point is lit, and the
     // table's interpolation error (relative, largest toward grazing) would flip the test at
     // random: the bias is relative to the path, plus the material's absolute bias.
@@ -226,11 +237,13 @@ void main() {
   // field below the caster's sharper tops darkened isolated pixels when minified (speckles,
   // docs/VDM.md "Refinement"). So the receiver is lifted to the caster's surface where that is
   // shallower (one fetch at the light's level); the self-shadow test above handles the relief's
-  // own occlusion.
+  // own occlusion. In the fade band the receiver slides to the reference point with the shading
+  // (below), so that at fade 1 every pixel, faded or still looked up, takes the shadow map where
+  // normal mapping does.
   vec3 world_receiver = world_hit;
   if (refine_steps > 0 && !flat_lod && u_shadow.x > 0.5 && l.z > 0.0)
     world_receiver += f.n * max(depth_hit - shadow_caster_depth(tile_hit, l.z, tile_length), 0.0) * tile_length;
-  float visibility = shadow_visibility(world_receiver);
+  float visibility = shadow_visibility(mix(world_receiver, v_in.world_position, fade));
 
   if (u_surface_debug.x > 0.5 && !flat_lod) {
     // Debug views: 1 hit tile coordinates and depth, 2 coverage, 3 d, 4 curvature along the view, 5 theta.
@@ -242,11 +255,15 @@ void main() {
     return;
   }
   // The fade band shades once, at the hit point slid toward the reference point and with the
-  // shadows faded out (the parallax and self-shadow fade as POM's depth scale does), rather than
-  // shading twice and cross-fading: 2 fetches and one shading less per pixel. As before, the band
-  // fades the shadow map's shadow of the displaced hit too (at grazing angles it darkens the
-  // silhouette band: the frame goldens' rims); fully faded pixels take it at the reference point.
-  float light = flat_lod ? visibility : mix(lit * visibility, 1.0, fade);
+  // self-shadow faded out (the parallax and self-shadow fade as POM's depth scale does), rather
+  // than shading twice and cross-fading: 2 fetches and one shading less per pixel. The shadow
+  // map's shadow is not faded: it is other objects' too. Fading it as well (light ->
+  // mix(lit * visibility, 1, fade)) lit the pixels that still run the lookup at fade 1 (convex
+  // rays near outlines, may_miss) inside cast shadows: a bright streak where one strand of the
+  // shared torus knot passes in front of another (tests/gl/vdm_fade_shadow_test.cpp). With the
+  // receiver kept at the hit instead, the band's grazing pixels speckled (the frame goldens'
+  // rounded box, docs/VDM.md "Fade band, cast shadows and frame cost").
+  float light = mix(lit, 1.0, fade) * visibility;
   // Shaded in the base surface's frame under the hit (base_frame_at: the normal turned by the
   // curvature tensor over the offset), as the reference shades its displaced point (docs/FIDELITY.md
   // "The error floor").

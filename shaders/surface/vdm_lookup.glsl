@@ -94,6 +94,25 @@ VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 d
                fc);
   return VdmSample(s.x, s.y);
 }
+
+// The same on the nearest curvature slice: 4 bilinear fetches.
+VdmSample vdm_lookup_nearest_c(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 dy) {
+  vec2 texel_scale = vec2(u_vdm_dims.x, u_vdm_dims.y / u_vdm_sampling.w);  // texels per tile unit
+  vec2 wrapped = tile / vec2(1.0, u_vdm_sampling.w);
+  vec2 texel = (wrapped - floor(wrapped)) * vec2(u_vdm_dims.x, u_vdm_dims.y);
+  float lod = vdm_mip_level(dx, dy, texel_scale);
+  float ti = vdm_theta_index(theta);
+  int t0 = int(floor(ti));
+  int t1 = min(t0 + 1, int(u_vdm_dims.z) - 1);
+  float ft = ti - float(t0);
+  float pj = vdm_phi_index(phi);
+  ivec2 p = vdm_phi_pair(pj);
+  float fp = pj - floor(pj);
+  int cn = min(int(vdm_curvature_index(c) + 0.5), int(u_vdm_sampling.x) - 1);
+  vec2 s = mix(mix(vdm_patch(texel, t0, p.x, cn, lod), vdm_patch(texel, t1, p.x, cn, lod), ft),
+               mix(vdm_patch(texel, t0, p.y, cn, lod), vdm_patch(texel, t1, p.y, cn, lod), ft), fp);
+  return VdmSample(s.x, s.y);
+}
 #else
 // The compressed table (gpu_vdm_table.h): d = sum_k W_k(x, y, phi) E_k(theta, c). Per layer of
 // 4 channels: W bilinear at the two azimuths (2 fetches), mixed in phi, and E bilinear in
@@ -148,6 +167,8 @@ VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 d
   float coverage = mix(hit.x, hit.y, ti - t0);
   return VdmSample(d, coverage);
 }
+// The compressed lookup interpolates c inside its E fetch: no cheaper nearest-slice form.
+#define vdm_lookup_nearest_c vdm_lookup
 #endif
 
 // Normal curvature along tile-space azimuth phi from the tensor (k11, k12, k22) in the (T, B)
@@ -161,10 +182,14 @@ float normal_curvature_along(vec3 k, vec2 azimuth) {  // azimuth = (cos(phi), si
 // of curvature c: x = arc position along the azimuth, y = depth below the reference surface
 // (DESIGN 3: the circle of radius 1/|c| in the plane of N and the azimuth).
 // sin_cos_theta = (sin, cos) of theta, computed once per ray by the caller.
+// One expression for both signs (s = sign c, W = R - s w): x = R atan(u, W), and the depth
+// s (R - sqrt(u^2 + W^2)) written as (2 R w - s (u^2 + w^2)) / (R + sqrt(u^2 + W^2)), which has no
+// cancellation and tends to the flat ray's w as c -> 0 (llvmpipe runs every side of a branch: the
+// three cases cost two atan and two sqrt per call).
 vec2 vdm_ray_point_sc(float t, vec2 sin_cos_theta, float c) {
   float u = t * sin_cos_theta.x, w = t * sin_cos_theta.y;
-  if (abs(c) < 1e-4) return vec2(u, w);
-  float R = 1.0 / abs(c);
-  if (c > 0.0) return vec2(R * atan(u, R - w), R - sqrt(u * u + (R - w) * (R - w)));
-  return vec2(R * atan(u, R + w), sqrt(u * u + (R + w) * (R + w)) - R);
+  float s = c < 0.0 ? -1.0 : 1.0;
+  float R = 1.0 / max(abs(c), 1e-6);
+  float W = R - s * w;
+  return vec2(R * atan(u, W), (2.0 * R * w - s * (u * u + w * w)) / (R + sqrt(u * u + W * W)));
 }

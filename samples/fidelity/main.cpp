@@ -54,6 +54,12 @@ int main(int argc, char** argv) {
   app.add_option("--edge-texels", reference.edge_texels, "reference: target edge, height-map texels")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 64.0));
+  std::string reference_base = "limit";
+  app.add_option("--reference-base", reference_base,
+                 "reference: the surface displaced: limit (the Loop limit surface of the mesh) or drawn (the mesh as the other "
+                 "modes draw it, refined at midpoints)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"limit", "drawn"}));
   app.add_flag("--convergence", convergence,
                "also measure how much the finer reference (one more base level, half the target edges) changes the image");
   app.add_flag("--no-shared", no_shared, "skip the cases on ../shared/assets (models and real-texture materials)");
@@ -70,6 +76,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 4.0));
   app.add_flag("--dump", dump, "also write each mode's image and the reference (CASE-MODE.png) next to the sheets");
   CLI11_PARSE(app, argc, argv);
+  reference.base = reference_base == "drawn" ? render::ReferenceParams::Base::Drawn : render::ReferenceParams::Base::Limit;
   diagnostics.shadows = !no_shadows;
   diagnostics.own_shadow_tests = !no_own_shadows;
   diagnostics.normal_map = !no_normal_map;

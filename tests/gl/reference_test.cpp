@@ -89,3 +89,28 @@ TEST_F(ReferenceTest, OneMoreLevelBarelyChangesTheImage) {
   }
   FAIL() << "no case rivets-capsule-front";
 }
+
+TEST_F(ReferenceTest, TheDrawnBaseAtDepthZeroIsTheMeshTheOtherModesDraw) {
+  // ReferenceParams::Base::Drawn refines the mesh at midpoints and displaces along its
+  // interpolated normals; with no depth it must be the very surface normal mapping draws: the
+  // same outline, where the Loop limit surface of the same mesh lies inside the triangles.
+  for (auto c : render::default_fidelity_cases()) {
+    if (c.name != "rivets-capsule-front") continue;
+    c.width = 320;
+    c.height = 240;
+    c.diagnostics.depth_scale = 0.0f;
+    c.diagnostics.modes.clear();
+    render::ReferenceParams drawn, limit;
+    drawn.base = render::ReferenceParams::Base::Drawn;
+    const auto on_drawn = render::run_fidelity_case(c, paths::atlas_dir(), false, drawn);
+    const auto on_limit = render::run_fidelity_case(c, paths::atlas_dir(), false, limit);
+    std::printf("depth 0, normal mode against the drawn base: 1 - IoU %.5f, colour %.2f levels; against the limit base: %.5f, %.2f\n",
+                1.0 - on_drawn.normal.mask_iou, on_drawn.normal.mean_color_error * 255.0, 1.0 - on_limit.normal.mask_iou,
+                on_limit.normal.mean_color_error * 255.0);
+    EXPECT_GT(on_drawn.normal.mask_iou, 0.999);
+    EXPECT_GT(on_drawn.normal.mask_iou, on_limit.normal.mask_iou);
+    EXPECT_LT(on_drawn.normal.mean_color_error, on_limit.normal.mean_color_error);
+    return;
+  }
+  FAIL() << "no case rivets-capsule-front";
+}

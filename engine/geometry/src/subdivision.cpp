@@ -9,6 +9,7 @@
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include <cmath>
+#include <algorithm>
 #include <map>
 
 namespace mesotile::geometry {
@@ -212,6 +213,55 @@ TriangleMesh subdivide(const TriangleMesh& mesh, int level) {
   const Topology topology = weld(mesh);
   TriangleMesh out = subdivide(polygon_mesh_from(mesh, topology), SubdivisionScheme::Loop, level);
   out.name = mesh.name;
+  return out;
+}
+
+TriangleMesh subdivide_linear(const TriangleMesh& mesh, int level) {
+  TriangleMesh out = mesh;
+  out.curvatures.clear();
+  for (int l = 0; l < level; ++l) {
+    const TriangleMesh in = std::move(out);
+    out = TriangleMesh{};
+    out.name = in.name;
+    const std::size_t n = in.vertex_count();
+    const bool normals = in.normals.size() == n, tangents = in.tangents.size() == n, uvs = in.uvs.size() == n;
+    const bool scales = in.tile_scales.size() == n, anisotropy = in.tile_anisotropy.size() == n;
+    out.positions = in.positions;
+    if (normals) out.normals = in.normals;
+    if (tangents) out.tangents = in.tangents;
+    if (uvs) out.uvs = in.uvs;
+    if (scales) out.tile_scales = in.tile_scales;
+    if (anisotropy) out.tile_anisotropy = in.tile_anisotropy;
+    // One midpoint per edge of the index graph: split copies of a point (UV seams, hard edges)
+    // each get their own, at the same position, as the mesh had them.
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoint;
+    auto mid = [&](std::uint32_t a, std::uint32_t b) {
+      const auto key = std::minmax(a, b);
+      const auto [it, inserted] = midpoint.emplace(std::make_pair(key.first, key.second), std::uint32_t(out.positions.size()));
+      if (!inserted) return it->second;
+      // From the ordered pair, so both triangles of the edge get the same bits.
+      const std::uint32_t u = key.first, v = key.second;
+      out.positions.push_back(0.5f * (in.positions[u] + in.positions[v]));
+      if (normals) {
+        const glm::vec3 sum = in.normals[u] + in.normals[v];
+        out.normals.push_back(glm::dot(sum, sum) > 0.0f ? glm::normalize(sum) : in.normals[u]);
+      }
+      if (tangents) {
+        const glm::vec3 sum = glm::vec3(in.tangents[u]) + glm::vec3(in.tangents[v]);
+        out.tangents.push_back(glm::vec4(glm::dot(sum, sum) > 0.0f ? glm::normalize(sum) : glm::vec3(in.tangents[u]), in.tangents[u].w));
+      }
+      if (uvs) out.uvs.push_back(0.5f * (in.uvs[u] + in.uvs[v]));
+      if (scales) out.tile_scales.push_back(0.5f * (in.tile_scales[u] + in.tile_scales[v]));
+      if (anisotropy) out.tile_anisotropy.push_back(0.5f * (in.tile_anisotropy[u] + in.tile_anisotropy[v]));
+      return it->second;
+    };
+    out.indices.reserve(4 * in.indices.size());
+    for (std::size_t t = 0; t + 2 < in.indices.size(); t += 3) {
+      const std::uint32_t a = in.indices[t], b = in.indices[t + 1], c = in.indices[t + 2];
+      const std::uint32_t ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+      out.indices.insert(out.indices.end(), {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca});
+    }
+  }
   return out;
 }
 

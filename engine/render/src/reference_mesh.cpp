@@ -63,8 +63,14 @@ ReferenceMesh build_reference(const geometry::TriangleMesh& base, const vdm::Hei
   ReferenceMesh out;
   out.level = params.level >= 0 ? params.level : reference_level(base, field, params);
   geometry::TriangleMesh& mesh = out.mesh;
-  mesh = out.level > 0 ? geometry::subdivide(base, out.level) : base;
-  mesh.name = base.name + " (reference, level " + std::to_string(out.level) + ")";
+  if (out.level == 0)
+    mesh = base;
+  else if (params.base == ReferenceParams::Base::Drawn)
+    mesh = geometry::subdivide_linear(base, out.level);
+  else
+    mesh = geometry::subdivide(base, out.level);
+  mesh.name = base.name + " (reference, " + (params.base == ReferenceParams::Base::Drawn ? "drawn" : "limit") + " base, level " +
+              std::to_string(out.level) + ")";
   if (mesh.uvs.size() != mesh.vertex_count() || mesh.normals.size() != mesh.vertex_count())
     throw Error(ErrorId::MeshInvalid, base.name, "the refined mesh lacks UVs or normals", "a mesh with UVs and normals");
   // The tile scale comes through the refinement from the base mesh (continuous, the s the vdm

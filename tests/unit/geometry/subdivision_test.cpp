@@ -57,6 +57,49 @@ TEST(Subdivision, LoopRefinementQuadruplesTrianglesAndKeepsTopologyAndUvs) {
   }
 }
 
+TEST(Subdivision, LinearRefinementKeepsTheDrawnSurfaceExactly) {
+  // Every refined vertex lies on its base triangle, at the barycentric point its UV says, with the
+  // normal interpolated as a rasteriser interpolates it (up to length): the surface the other
+  // modes draw, only finer.
+  const TriangleMesh torus = make_torus(1.0f, 0.3f, 24, 12, 4, 2);
+  const int level = 2;
+  const TriangleMesh refined = subdivide_linear(torus, level);
+  ASSERT_EQ(refined.triangle_count(), torus.triangle_count() * 16);
+  ASSERT_EQ(refined.normals.size(), refined.vertex_count());
+  ASSERT_EQ(refined.uvs.size(), refined.vertex_count());
+  ASSERT_EQ(refined.tangents.size(), refined.vertex_count());
+  EXPECT_TRUE(refined.curvatures.empty());
+  const Topology t = weld(refined);
+  EXPECT_TRUE(t.closed()) << "split copies at the UV wrap get midpoints at the same place: no crack";
+  EXPECT_EQ(t.genus, 1);
+  // Refined triangle r came from base triangle r / 16 (each level replaces triangle i by 4i..4i+3).
+  double worst_position = 0, worst_normal = 0;
+  for (std::size_t r = 0; r < refined.triangle_count(); ++r) {
+    const std::size_t b = r / 16;
+    const glm::dvec3 p0(torus.positions[torus.indices[3 * b]]), p1(torus.positions[torus.indices[3 * b + 1]]),
+        p2(torus.positions[torus.indices[3 * b + 2]]);
+    const glm::dvec2 u0(torus.uvs[torus.indices[3 * b]]), u1(torus.uvs[torus.indices[3 * b + 1]]), u2(torus.uvs[torus.indices[3 * b + 2]]);
+    const glm::dvec3 n0(torus.normals[torus.indices[3 * b]]), n1(torus.normals[torus.indices[3 * b + 1]]),
+        n2(torus.normals[torus.indices[3 * b + 2]]);
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t v = refined.indices[3 * r + std::size_t(c)];
+      // Barycentric coordinates from the UV (the base triangle's UVs are affine in it).
+      const glm::dvec2 d1 = u1 - u0, d2 = u2 - u0, q = glm::dvec2(refined.uvs[v]) - u0;
+      const double det = d1.x * d2.y - d1.y * d2.x;
+      const double l1 = (q.x * d2.y - q.y * d2.x) / det, l2 = (d1.x * q.y - d1.y * q.x) / det, l0 = 1 - l1 - l2;
+      EXPECT_GE(std::min({l0, l1, l2}), -1e-5) << "inside its base triangle";
+      worst_position = std::max(worst_position, glm::length(glm::dvec3(refined.positions[v]) - (l0 * p0 + l1 * p1 + l2 * p2)));
+      const glm::dvec3 n = glm::normalize(l0 * n0 + l1 * n1 + l2 * n2);
+      worst_normal = std::max(worst_normal, 1.0 - glm::dot(n, glm::dvec3(refined.normals[v])));
+    }
+  }
+  EXPECT_LT(worst_position, 1e-6);
+  // Renormalizing at each level is not interpolating once and normalizing: the difference is
+  // second order in the angle across a base triangle (15 degrees here): well under a degree.
+  EXPECT_LT(worst_normal, 1.0 - std::cos(glm::radians(0.5)));
+  EXPECT_EQ(subdivide_linear(torus, 0).triangle_count(), torus.triangle_count());
+}
+
 TEST(Subdivision, CatmullClarkGenus2SurfaceIsClosed) {
   const TriangleMesh g = make_genus2(2, 1.0f);
   const Topology t = weld(g);

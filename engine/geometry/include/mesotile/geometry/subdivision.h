@@ -41,6 +41,13 @@ PolygonMesh polygon_mesh_from(const TriangleMesh& mesh, const Topology& topology
 TriangleMesh subdivide(const PolygonMesh& mesh, SubdivisionScheme scheme, int level);
 // Loop subdivision of a triangle mesh (welded first, so seams do not open).
 TriangleMesh subdivide(const TriangleMesh& mesh, int level);
+// Midpoint refinement of a triangle mesh: every triangle into 4 per level, each edge's new vertex
+// at its midpoint with every per-vertex attribute (normals renormalized, tangents' w from the
+// first end, UVs, tile scales and anisotropy) the mean of its ends'. The surface is the mesh as
+// drawn, flat triangles with linearly interpolated normals, only finer: the base of a reference
+// that displaces the mesh as the other modes see it. Curvatures are dropped (a flat piece has
+// none of its own; prepare_surface recomputes them).
+TriangleMesh subdivide_linear(const TriangleMesh& mesh, int level);
 
 // The limit surface of a subdivision mesh, evaluated per base face at parameters (u, v): [0,1]^2
 // on quads (Catmull-Clark needs all faces quads here), u, v >= 0, u + v <= 1 on triangles (Loop).

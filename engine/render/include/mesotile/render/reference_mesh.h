@@ -24,7 +24,14 @@ namespace mesotile::render {
 struct ReferenceParams {
   double depth = 0.05;   // tile units
   double repeat = 1.0;   // tiles per UV unit
-  // The base (CPU): OpenSubdiv level; -1: reference_level() picks it.
+  // The surface that is displaced. Limit: the Loop limit surface of the mesh (OpenSubdiv), the
+  // smooth surface the mesh stands for, whose curvature vdm's tensors estimate. Drawn: the mesh
+  // as every other mode draws it, flat triangles with interpolated normals, refined at midpoints
+  // (geometry::subdivide_linear): what a game's tessellation displacement of the same model gives,
+  // and at depth 0 exactly the surface the other modes show (docs/FIDELITY.md, "The base surface").
+  enum class Base { Limit, Drawn };
+  Base base = Base::Limit;
+  // The base (CPU): refinement level; -1: reference_level() picks it.
   int level = -1;
   double texels_per_edge = 16.0;          // auto level: refine until a mean edge spans at most this many texels
   std::size_t max_triangles = 1'000'000;  // auto level: never more than this

@@ -47,6 +47,8 @@ TEST(InspectTiling, BadValuesAreCommandLineErrorsNamingTheOption) {
                         Case{"--tiling auto --tile-size -0.5" + write, "--tile-size '-0.5'"},
                         Case{"--tiling auto --tile-size 10cm" + write, "--tile-size '10cm'"},
                         Case{"--tiling auto --align sideways" + write, "--align 'sideways' (expected: smooth, curvature or up)"},
+                        Case{"--tiling auto --hard-edges sharp" + write, "--hard-edges 'sharp' (expected: auto, cut or continue)"},
+                        Case{"--hard-edges cut" + write, "--hard-edges without --tiling auto"},
                         Case{"--tiling sometimes", "--tiling 'sometimes' (expected: auto"},
                         Case{"--tiling auto --write " + test::sh_quote((dir / "x.gltf").string()), "(expected: a .glb path"},
                         Case{"--symmetry 2" + write, "--symmetry without --tiling auto"},

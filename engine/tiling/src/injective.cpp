@@ -236,6 +236,22 @@ void grow_region(const Problem& pb, int rings, std::vector<std::uint32_t>& regio
   }
 }
 
+// The faces of the fans of `nodes`, each once, in the order first reached, without those flagged
+// in `skip`.
+std::vector<std::uint32_t> fan_faces(const Problem& pb, const std::vector<std::uint32_t>& nodes, const std::vector<char>& skip) {
+  std::vector<std::uint32_t> faces;
+  std::vector<char> seen(pb.g.faces.size(), 0);
+  for (std::uint32_t n : nodes)
+    for (std::uint32_t x = pb.fan_start[n]; x < pb.fan_start[n + 1]; ++x) {
+      const std::uint32_t f = pb.fan[x] / 3;
+      if (!seen[f] && !skip[f]) {
+        seen[f] = 1;
+        faces.push_back(f);
+      }
+    }
+  return faces;
+}
+
 // Untangling of a region by the foldover-free energy of Garanzha, Kaporin, Kudryavtseva, Protais,
 // Ray, Sokolov, "Foldover-free maps in 50 lines of code" (ACM TOG 2021):
 //   E = sum_f A_f [(1 - theta) |J|^2 / chi(D, eps) + theta (D^2 + 1) / chi(D, eps)],
@@ -265,18 +281,7 @@ double untangle_region(Problem& pb, const std::vector<std::uint32_t>& seeds, int
         free_nodes.push_back(std::uint32_t(n));
       }
     }
-  std::vector<std::uint32_t> faces;
-  {
-    std::vector<char> seen(nf, 0);
-    for (std::uint32_t n : free_nodes)
-      for (std::uint32_t x = pb.fan_start[n]; x < pb.fan_start[n + 1]; ++x) {
-        const std::uint32_t f = pb.fan[x] / 3;
-        if (!seen[f] && !hopeless[f]) {
-          seen[f] = 1;
-          faces.push_back(f);
-        }
-      }
-  }
+  const std::vector<std::uint32_t> faces = fan_faces(pb, free_nodes, hopeless);
   const std::size_t dim = 2 * free_nodes.size();
   auto min_det = [&]() {
     double m = std::numeric_limits<double>::infinity();
@@ -770,19 +775,8 @@ InjectiveReport make_injective(const SurfaceGraph& g, const std::vector<FaceFram
         }
       }
     // Energy faces: every face with a free corner.
-    std::vector<std::uint32_t> faces;
-    {
-      std::vector<char> seen(nf, 0);
-      for (std::uint32_t n : free_nodes)
-        for (std::uint32_t x = pb.fan_start[n]; x < pb.fan_start[n + 1]; ++x) {
-          const std::uint32_t f = pb.fan[x] / 3;
-          if (!seen[f] && !hopeless[f]) {
-            seen[f] = 1;
-            faces.push_back(f);
-          }
-        }
-      std::sort(faces.begin(), faces.end());
-    }
+    std::vector<std::uint32_t> faces = fan_faces(pb, free_nodes, hopeless);
+    std::sort(faces.begin(), faces.end());
     report.relaxed_faces = faces.size();
     const int unknowns = int(2 * free_nodes.size());
     if (unknowns > 0) {

@@ -4,6 +4,6 @@ mesotile_add_module(vdm
   PUBLIC_DEPS mesotile::image
   PRIVATE_DEPS Eigen3::Eigen PkgConfig::HWY)
 # The SIMD lanes must round like the scalar walk: no fused multiply-add on the targets that have it.
-set_source_files_properties(src/theta_max_search.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(src/theta_max_search.cpp src/crossing.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # shaders/common/atlas_layout.h: the atlas layout, shared with the GLSL renderer.
 target_include_directories(mesotile_vdm PRIVATE ${PROJECT_SOURCE_DIR}/shaders)

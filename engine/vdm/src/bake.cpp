@@ -5,7 +5,8 @@
 //   at once (their hits are ordered by theta) and, on convex slices, finds the largest angle that
 //   hits as the largest angle under which the texel sees the surface; empty space is skipped with
 //   exact max-height bounds over 4- and 16-pixel cells; the crossing between two samples is solved
-//   in closed form per bilinear cell (crossing.h). The comment above `using detail::ArcRay` derives it.
+//   in closed form per bilinear cell (crossing.h), queued per ray and solved across a row's texels
+//   in SIMD lanes (first_crossings). The comment above `using detail::ArcRay` derives it.
 #include <mesotile/core/error.h>
 #include <mesotile/vdm/bake.h>
 
@@ -333,6 +334,10 @@ Slice make_slice(const std::vector<double>& thetas, double c, double m, double d
 struct WalkResult {
   std::vector<double> distance;  // per polar angle
   std::vector<char> hit;
+  // With `jobs` (a list per polar angle): the crossings the walk finds go there, tagged `tag`, to
+  // be solved later in SIMD lanes (first_crossings); their distance entries hold 0 until then.
+  std::vector<detail::CrossingJob>* jobs = nullptr;
+  std::size_t tag = 0;
   double theta_max = kHalfPi;
   bool on_top = false;  // the texel sits on the field's highest point: every ray hits, theta_max pi/2
 };
@@ -355,6 +360,18 @@ struct Walker {
     const double end = std::max(a, std::min(b, sl.deep[i]));
     const detail::Crossing x = detail::first_crossing(sl.rays[i], sl.angles, cells, pl, a, end);
     return x.s == x.s ? x.t : sl.rays[i].local(end, sl.angles).t;
+  }
+  // refine, or its interval kept for later (WalkResult::jobs).
+  void resolve(const Slice& sl, std::size_t i, double a, double b, const detail::PixelLine& pl, WalkResult& out) const {
+    if (!out.jobs) {
+      out.distance[i] = refine(sl, i, a, b, pl);
+      return;
+    }
+    out.jobs[i].push_back({pl.px0, a, std::max(a, std::min(b, sl.deep[i])), out.tag});
+  }
+  // The distance of a crossing solved by first_crossings (s NaN: none, as in refine).
+  static double crossing_distance(const Slice& sl, std::size_t i, double s, double t, double end) {
+    return s == s ? t : sl.rays[i].local(end, sl.angles).t;
   }
 
   // Where a walk starts and how it moves, in height-map pixels (float: what the samples use).
@@ -488,7 +505,7 @@ struct Walker {
         if (k > stop) break;
         const float dk = dl[k];
         while (dk <= rows_i[std::size_t(k)]) {  // angle i hits between samples k - 1 and k, maybe the next ones too
-          out.distance[i] = refine(sl, i, (k - 1) * ds, k * ds, pl);
+          resolve(sl, i, (k - 1) * ds, k * ds, pl, out);
           out.hit[i] = true;
           ++i;
           track();
@@ -528,7 +545,7 @@ struct Walker {
       const float dk = delta.sample(px, py);
       bool resolved = false;
       while (rows_i && k <= last_i && dk <= rows_i[std::size_t(k)]) {
-        out.distance[i] = refine(sl, i, (k - 1) * ds, k * ds, pl);
+        resolve(sl, i, (k - 1) * ds, k * ds, pl, out);
         out.hit[i] = true;
         ++i;
         track();
@@ -687,6 +704,11 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
         kept_items.clear(), kept_distance.clear(), kept_coverage.clear(), kept_theta_max.clear();
       };
       WalkResult r;
+      // The row's crossings per (slice, polar angle), solved in SIMD lanes after its walks (the
+      // scalar path, simd_theta_max_search false, solves each in its walk); tag: the texel.
+      const bool batch_crossings = options.simd_theta_max_search;
+      std::vector<std::vector<detail::CrossingJob>> jobs(n_c * n_theta);
+      std::vector<double> job_s, job_t;
       std::vector<Walker::Line> lines(nx);
       std::vector<float> x0(nx), y0(nx), best_tan(search_slices.size() * nx);
       std::vector<int> best_k(search_slices.size() * nx);
@@ -719,6 +741,8 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
             const bool row_search = slice.search && simd_search;
             for (int x = g0; x < g0 + gn; ++x) {
               const Walker::Taken taken{kept_delta.data() + std::size_t(x - g0) * kept_stride, taken_end};
+              r.jobs = batch_crossings ? jobs.data() + std::size_t(ci) * n_theta : nullptr;
+              r.tag = std::size_t(x);
               walker.walk(slice, table.texel_x(x), table.texel_y(y), cphi, sphi, r, !row_search, &taken);
               for (int ti = 0; ti < dims.n_theta; ++ti) {
                 const std::size_t j = (std::size_t(ci) * n_theta + std::size_t(ti)) * nx + std::size_t(x);
@@ -741,6 +765,22 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
             }
           }
         }
+        // The row's crossings, one ray (slice, polar angle) at a time across its texels.
+        for (int ci = 0; ci < dims.n_c; ++ci)
+          for (int ti = 0; ti < dims.n_theta; ++ti) {
+            std::vector<detail::CrossingJob>& jb = jobs[std::size_t(ci) * n_theta + std::size_t(ti)];
+            if (jb.empty()) continue;
+            const Slice& slice = slices[std::size_t(ci)];
+            const Walker::Line& l0 = lines[0];  // a row's lines differ only in px0 (each job has its own)
+            const detail::PixelLine pl{l0.px0, l0.py0, l0.cx, l0.cy};
+            job_s.resize(jb.size()), job_t.resize(jb.size());
+            detail::first_crossings(slice.rays[std::size_t(ti)], slice.angles, walker.cells, pl, jb.data(), int(jb.size()),
+                                    job_s.data(), job_t.data());
+            float* plane = row_distance.data() + (std::size_t(ci) * n_theta + std::size_t(ti)) * nx;
+            for (std::size_t q = 0; q < jb.size(); ++q)
+              plane[jb[q].tag] = float(Walker::crossing_distance(slice, std::size_t(ti), job_s[q], job_t[q], jb[q].b));
+            jb.clear();
+          }
         if (fill_state.load(std::memory_order_acquire) == 0) {
           kept_items.push_back(item);
           kept_distance.insert(kept_distance.end(), row_distance.begin(), row_distance.end());

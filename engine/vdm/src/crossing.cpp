@@ -1,10 +1,339 @@
-// The closed-form crossing of crossing.h.
+// The closed-form crossing of crossing.h, and first_crossings: the same in SIMD lanes. Highway's
+// dynamic dispatch compiles the lanes once per target (foreach_target.h re-includes this file);
+// the scalar code below them is compiled once (HWY_ONCE). Built with -ffp-contract=off
+// (engine/vdm/CMakeLists.txt): the lanes must round like the scalar code.
 #include "crossing.h"
 
-#include <algorithm>
-#include <limits>
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "crossing.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+HWY_BEFORE_NAMESPACE();
 namespace mesotile::vdm::detail {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Lanes of first_crossing (issue 14: the crossing was 39% of the bake, one ray at a time). Each
+// lane runs the scalar code's double operations in its order (written out below, with the scalar
+// expression each mirrors), so an active lane's s and t are first_crossing's bytes; a lane whose
+// job ends (its crossing, or the interval's end) takes the next one. What the bake's rays almost never
+// need (a piece longer than 0.002 R, the tangent test, libm off the angle table, over 64 pieces)
+// marks the lane for first_crossing instead.
+class CrossingLanes {
+ public:
+  using D = hn::ScalableTag<double>;
+  using V = hn::Vec<D>;
+  using M = hn::Mask<D>;
+  static constexpr int kMaxLanes = int(HWY_MAX_BYTES / sizeof(double));  // the arrays below: one vector each
+
+  CrossingLanes(const ArcRay& ray, const ArcAngles& angles, const CellField& field, const PixelLine& line)
+      : ray_(ray), angles_(angles), field_(field), line_(line) {}
+
+  // All n jobs, a piece of each lane's DDA per step; a lane whose job ends (a crossing, the
+  // interval's end, or a rare path: `fallback`) takes the next job, so the lanes stay full.
+  void run(const CrossingJob* jobs, int n, double* s_out, double* t_out, std::vector<int>& fallback) {
+    const D d;
+    const int lanes = int(hn::Lanes(d));
+    const double kNaN = std::numeric_limits<double>::quiet_NaN();
+    HWY_ALIGN double lp[kMaxLanes], ls[kMaxLanes], lb[kMaxLanes], act[kMaxLanes];
+    int lj[kMaxLanes], lc[kMaxLanes];
+    int next = 0;
+    auto refill = [&](int i) {
+      for (; next < n; ++next) {
+        const CrossingJob& q = jobs[next];
+        if (!(q.a <= q.b)) {  // first_crossing's loop does not start
+          s_out[next] = t_out[next] = kNaN;
+          continue;
+        }
+        lj[i] = next++, lc[i] = 0, lp[i] = q.px0, ls[i] = q.a, lb[i] = q.b, act[i] = 1.0;
+        return;
+      }
+      lj[i] = -1, lc[i] = 0, lp[i] = 0.0, ls[i] = 0.0, lb[i] = 0.0, act[i] = 0.0;  // idle
+    };
+    for (int i = 0; i < lanes; ++i) refill(i);
+    const V cx = hn::Set(d, line_.cx), cy = hn::Set(d, line_.cy), py0 = hn::Set(d, line_.py0);
+    const V half = hn::Set(d, 0.5), one = hn::Set(d, 1.0), zero = hn::Zero(d), two = hn::Set(d, 2.0);
+    const bool flat = ray_.c == 0.0;
+    const V cot = hn::Set(d, ray_.cot), inv_st = hn::Set(d, ray_.inv_st);
+    const V cabs = hn::Set(d, std::abs(ray_.c));
+    const V nan = hn::Set(d, kNaN);
+    HWY_ALIGN double v00a[kMaxLanes], v10a[kMaxLanes], v01a[kMaxLanes], v11a[kMaxLanes], fxa[kMaxLanes], fya[kMaxLanes];
+    HWY_ALIGN double sa[kMaxLanes], ta[kMaxLanes], s1a[kMaxLanes], codes[kMaxLanes];
+    for (;;) {
+      bool any = false;
+      for (int i = 0; i < lanes; ++i) any = any || lj[i] >= 0;
+      if (!any) break;
+      const V px0 = hn::Load(d, lp), bb = hn::Load(d, lb), s0 = hn::Load(d, ls);
+      M active = hn::Gt(hn::Load(d, act), zero);
+      V rs = nan, rt = nan;
+      M fall = hn::Not(hn::FirstN(d, std::size_t(lanes)));  // none
+      // s1 = min(b, min(next_border x, next_border y))
+      const V s1 = hn::Min(bb, hn::Min(NextBorder(d, px0, line_.cx, line_.inv_cx, s0),
+                                       NextBorder(d, py0, line_.cy, line_.inv_cy, s0)));
+      const V sm = hn::Mul(half, hn::Add(s0, s1));
+      const V fxm = FastFloor(d, hn::Add(px0, hn::Mul(sm, cx))), fym = FastFloor(d, hn::Add(py0, hn::Mul(sm, cy)));
+      hn::Store(fxm, d, fxa);
+      hn::Store(fym, d, fya);
+      for (int i = 0; i < lanes; ++i) {
+        if (act[i] == 0.0) {
+          v00a[i] = v10a[i] = v01a[i] = v11a[i] = 0.0;
+          continue;
+        }
+        const float* r0 = field_.values + std::size_t(field_.wrap_y((long long)fya[i])) * std::size_t(field_.stride) +
+                          std::size_t(field_.wrap_x((long long)fxa[i]));
+        const float* r1 = r0 + field_.stride;
+        v00a[i] = r0[0], v10a[i] = r0[1], v01a[i] = r1[0], v11a[i] = r1[1];
+      }
+      const V v00 = hn::Load(d, v00a), v10 = hn::Load(d, v10a), v01 = hn::Load(d, v01a), v11 = hn::Load(d, v11a);
+      const V bx = hn::Sub(v10, v00), by = hn::Sub(v01, v00);
+      const V bxy = hn::Add(hn::Sub(hn::Sub(v11, v10), v01), v00);                // v11 - v10 - v01 + v00
+      const V fx = hn::Sub(hn::Add(px0, hn::Mul(s0, cx)), fxm);                    // px0 + s0 * cx - fxm
+      const V fy = hn::Sub(hn::Add(py0, hn::Mul(s0, cy)), fym);
+      const V A = hn::Add(hn::Add(hn::Add(v00, hn::Mul(bx, fx)), hn::Mul(by, fy)), hn::Mul(hn::Mul(bxy, fx), fy));
+      const V B = hn::Add(hn::Mul(hn::Add(bx, hn::Mul(bxy, fy)), cx), hn::Mul(hn::Add(by, hn::Mul(bxy, fx)), cy));
+      const V C = hn::Mul(hn::Mul(bxy, cx), cy);
+      const V L = hn::Sub(s1, s0);
+      M found = hn::Not(hn::FirstN(d, std::size_t(lanes)));
+      if (flat) {
+        const V g0 = hn::Sub(hn::Mul(s0, cot), A);
+        const M at_start = hn::And(active, hn::Ge(g0, zero));
+        rs = hn::IfThenElse(at_start, s0, rs);
+        rt = hn::IfThenElse(at_start, hn::Mul(s0, inv_st), rt);
+        const V u = FirstQuadraticRoot(d, g0, hn::Sub(cot, B), hn::Neg(C), L);
+        const M root = hn::AndNot(at_start, hn::And(active, hn::Eq(u, u)));
+        const V su = hn::Add(s0, u);
+        rs = hn::IfThenElse(root, su, rs);
+        rt = hn::IfThenElse(root, hn::Mul(su, inv_st), rt);
+        found = hn::Or(at_start, root);
+      } else {
+        // curved_piece with one part (L |c| <= 0.002; else first_crossing).
+        const M long_piece = hn::And(active, hn::Gt(hn::Mul(L, cabs), hn::Set(d, 0.002)));
+        fall = hn::Or(fall, long_piece);
+        active = hn::AndNot(long_piece, active);
+        const V u0 = hn::Div(hn::Mul(L, zero), one);  // L * p / parts, p = 0
+        const V u1 = L;
+        const V l = hn::Sub(u1, u0);
+        Local Dl;
+        fall = hn::Or(fall, hn::And(active, LocalAt(d, hn::Add(s0, u0), Dl)));
+        active = hn::AndNot(fall, active);
+        const V A0 = hn::Add(A, hn::Mul(u0, hn::Add(B, hn::Mul(u0, C))));  // A + u0 * (B + u0 * C)
+        const V B0 = hn::Add(B, hn::Mul(hn::Mul(two, u0), C));               // B + 2.0 * u0 * C
+        const V g0 = hn::Sub(Dl.d, A0), g1 = hn::Sub(Dl.d1, B0), g2 = hn::Sub(Dl.d2, C);
+        const M at_start = hn::And(active, hn::Ge(g0, zero));
+        rs = hn::IfThenElse(at_start, hn::Add(s0, u0), rs);
+        rt = hn::IfThenElse(at_start, Dl.t, rt);
+        const V iS = Dl.inv_S;
+        // 2.0 * st * (|C| + l * cabs) * cabs * cabs * inv_S^4 * l^3, left to right
+        V bound = hn::Mul(hn::Mul(two, hn::Set(d, ray_.st)), hn::Add(hn::Abs(Dl.C), hn::Mul(l, cabs)));
+        bound = hn::Mul(hn::Mul(bound, cabs), cabs);
+        bound = hn::Mul(hn::Mul(hn::Mul(hn::Mul(bound, iS), iS), iS), iS);
+        bound = hn::Mul(hn::Mul(hn::Mul(bound, l), l), l);
+        const V v = FirstQuadraticRoot(d, g0, g1, g2, l);
+        const M open = hn::AndNot(at_start, active);
+        const M root = hn::And(open, hn::Eq(v, v));
+        const V slope = hn::Add(g1, hn::Mul(hn::Mul(two, g2), v));  // g1 + 2.0 * g2 * v
+        const M direct = hn::And(root, hn::Le(bound, hn::Mul(hn::Set(d, 1e-10), slope)));
+        rs = hn::IfThenElse(direct, hn::Add(hn::Add(s0, u0), v), rs);
+        rt = hn::IfThenElse(direct, hn::Add(Dl.t, hn::Mul(v, hn::Add(Dl.dt, hn::Mul(v, Dl.t2)))), rt);
+        const M polish = hn::AndNot(direct, root);
+        if (!hn::AllFalse(d, polish)) {
+          V ps = zero, pt = zero;
+          const M bad = Polish(d, polish, s0, hn::Add(u0, v), u0, u1, g2, A, B, C, ps, pt);
+          fall = hn::Or(fall, bad);
+          const M good = hn::AndNot(bad, polish);
+          rs = hn::IfThenElse(good, ps, rs);
+          rt = hn::IfThenElse(good, pt, rt);
+          active = hn::AndNot(bad, active);
+        }
+        // No root in the model: a tangent within its error goes to first_crossing.
+        const M none = hn::AndNot(root, open);
+        const V vv = hn::Div(hn::Neg(g1), hn::Mul(two, g2));  // -g1 / (2.0 * g2)
+        const M tangent =
+            hn::And(hn::And(none, hn::Lt(g2, zero)),
+                    hn::And(hn::And(hn::Gt(vv, zero), hn::Lt(vv, l)),
+                            hn::Ge(hn::Add(g0, hn::Mul(vv, hn::Add(g1, hn::Mul(vv, g2)))), hn::Mul(hn::Set(d, -2.0), bound))));
+        fall = hn::Or(fall, tangent);
+        active = hn::AndNot(tangent, active);
+        found = hn::And(active, hn::Or(at_start, root));
+      }
+      // Per lane: 0 next piece, 1 found, 2 none (the interval's end), 3 fallback.
+      const M none = hn::AndNot(found, hn::And(active, hn::Ge(s1, bb)));  // if (s1 >= b) break
+      const V code = hn::IfThenElse(fall, hn::Set(d, 3.0),
+                                    hn::IfThenElse(found, one, hn::IfThenElseZero(none, two)));
+      hn::Store(code, d, codes);
+      hn::Store(rs, d, sa);
+      hn::Store(rt, d, ta);
+      hn::Store(s1, d, s1a);
+      for (int i = 0; i < lanes; ++i) {
+        if (lj[i] < 0) continue;
+        if (codes[i] == 0.0 && ++lc[i] < 64) {  // over 64 pieces: first_crossing
+          ls[i] = s1a[i];
+          continue;
+        }
+        if (codes[i] == 1.0) s_out[lj[i]] = sa[i], t_out[lj[i]] = ta[i];
+        else if (codes[i] == 2.0) s_out[lj[i]] = t_out[lj[i]] = kNaN;
+        else fallback.push_back(lj[i]);
+        refill(i);
+      }
+    }
+  }
+
+ private:
+  struct Local {
+    V d, d1, d2, t, dt, t2, inv_S, C;
+  };
+
+  // fast_floor: truncation (+ 0.0: (long long) gives +0 for -0), minus one below.
+  static V FastFloor(D d, V x) {
+    const V t = hn::Add(hn::Trunc(x), hn::Zero(d));
+    return hn::Sub(t, hn::IfThenElseZero(hn::Lt(x, t), hn::Set(d, 1.0)));
+  }
+  // first_crossing's next_border (v uniform across the lanes).
+  static V NextBorder(D d, V p0, double v, double inv_v, V s0) {
+    if (v == 0.0) return hn::Set(d, std::numeric_limits<double>::infinity());
+    const V vv = hn::Set(d, v), iv = hn::Set(d, inv_v), one = hn::Set(d, 1.0);
+    const V p = hn::Add(p0, hn::Mul(s0, vv));
+    // v > 0: fast_floor(p) + 1.0; else -fast_floor(-p) - 1.0
+    const V border = v > 0.0 ? hn::Add(FastFloor(d, p), one) : hn::Sub(hn::Neg(FastFloor(d, hn::Neg(p))), one);
+    V s = hn::Mul(hn::Sub(border, p0), iv);
+    const V s2 = hn::Mul(hn::Sub(hn::Add(border, hn::Set(d, v > 0.0 ? 1.0 : -1.0)), p0), iv);
+    return hn::IfThenElse(hn::Not(hn::Gt(s, s0)), s2, s);  // if (!(s > s0))
+  }
+
+  // first_quadratic_root, lane by lane.
+  static V FirstQuadraticRoot(D d, V g0, V g1, V g2, V L) {
+    const V zero = hn::Zero(d), nan = hn::Set(d, std::numeric_limits<double>::quiet_NaN());
+    const M end_below = hn::Lt(hn::Add(g0, hn::Mul(L, hn::Add(g1, hn::Mul(L, g2)))), zero);
+    const M peak = hn::And(hn::And(hn::Lt(g2, zero), hn::Gt(g1, zero)), hn::Lt(g1, hn::Mul(hn::Mul(hn::Set(d, -2.0), g2), L)));
+    const M no_root = hn::AndNot(peak, end_below);
+    auto consider = [&](V u, V best) {  // u > 0 && u <= L && !(u >= best)
+      const M take = hn::And(hn::And(hn::Gt(u, zero), hn::Le(u, L)), hn::Not(hn::Ge(u, best)));
+      return hn::IfThenElse(take, u, best);
+    };
+    const M linear = hn::Eq(g2, zero);
+    const V lin = hn::IfThenElse(hn::Gt(g1, zero), consider(hn::Div(hn::Neg(g0), g1), nan), nan);
+    const V disc = hn::Sub(hn::Mul(g1, g1), hn::Mul(hn::Mul(hn::Set(d, 4.0), g2), g0));
+    const V q = hn::Mul(hn::Set(d, -0.5), hn::Add(g1, hn::CopySign(hn::Sqrt(disc), g1)));
+    V best = consider(hn::Div(q, g2), nan);
+    best = hn::IfThenElse(hn::Ne(q, zero), consider(hn::Div(g0, q), best), best);
+    best = hn::IfThenElse(hn::Lt(disc, zero), nan, best);
+    return hn::IfThenElse(no_root, nan, hn::IfThenElse(linear, lin, best));
+  }
+
+  // ArcRay::local of a curved ray (ArcAngles::at inside); returns the lanes off the table.
+  M LocalAt(D d, V s, Local& out) const {
+    const V one = hn::Set(d, 1.0);
+    const V kf = FastFloor(d, hn::Add(hn::Mul(s, hn::Set(d, angles_.inv_ds())), hn::Set(d, 0.5)));
+    const M on = hn::And(hn::Ge(kf, hn::Zero(d)), hn::Lt(kf, hn::Set(d, double(angles_.size()))));
+    HWY_ALIGN double ka[kMaxLanes], sk[kMaxLanes], ck[kMaxLanes];
+    hn::Store(hn::IfThenElseZero(on, kf), d, ka);
+    const int lanes = int(hn::Lanes(d));
+    const double* st = angles_.sin_table();
+    const double* ct = angles_.cos_table();
+    if (angles_.size() == 0) {
+      for (int i = 0; i < lanes; ++i) sk[i] = ck[i] = 0.0;
+    } else {
+      for (int i = 0; i < lanes; ++i) {
+        const std::size_t k = std::size_t(ka[i]);
+        sk[i] = st[k], ck[i] = ct[k];
+      }
+    }
+    const V e = hn::Mul(hn::Sub(s, hn::Mul(kf, hn::Set(d, angles_.ds()))), hn::Set(d, angles_.inv_R()));
+    const V e2 = hn::Mul(e, e);
+    constexpr double s3 = 1.0 / 6, s5 = 1.0 / 120, s7 = 1.0 / 5040, c2 = 0.5, c4 = 1.0 / 24, c6 = 1.0 / 720;
+    // e * (1 - e2 * (s3 - e2 * (s5 - e2 * s7))), 1 - e2 * (c2 - e2 * (c4 - e2 * c6))
+    const V se = hn::Mul(e, hn::Sub(one, hn::Mul(e2, hn::Sub(hn::Set(d, s3), hn::Mul(e2, hn::Sub(hn::Set(d, s5), hn::Mul(e2, hn::Set(d, s7))))))));
+    const V ce = hn::Sub(one, hn::Mul(e2, hn::Sub(hn::Set(d, c2), hn::Mul(e2, hn::Sub(hn::Set(d, c4), hn::Mul(e2, hn::Set(d, c6)))))));
+    const V vsk = hn::Load(d, sk), vck = hn::Load(d, ck);
+    const V sa = hn::Add(hn::Mul(vsk, ce), hn::Mul(vck, se));
+    const V ca = hn::Sub(hn::Mul(vck, ce), hn::Mul(vsk, se));
+    // ArcRay::local
+    const double sign = ray_.c > 0.0 ? 1.0 : -1.0;
+    const V vst = hn::Set(d, ray_.st), vct = hn::Set(d, ray_.ct), vR = hn::Set(d, ray_.R), vc = hn::Set(d, ray_.c);
+    const V S = hn::Add(hn::Mul(vst, ca), hn::Mul(hn::Set(d, sign * ray_.ct), sa));  // st * ca + sign * ct * sa
+    const V C = hn::Sub(hn::Mul(vct, ca), hn::Mul(hn::Set(d, sign * ray_.st), sa));  // ct * ca - sign * st * sa
+    const V inv = hn::Div(one, S), inv2 = hn::Mul(inv, inv);
+    out.d = ray_.c > 0.0 ? hn::Mul(vR, hn::Sub(one, hn::Mul(vst, inv))) : hn::Mul(vR, hn::Sub(hn::Mul(vst, inv), one));
+    out.d1 = hn::Mul(hn::Mul(vst, C), inv2);
+    // -0.5 * c * st * (S * S + 2.0 * C * C) * inv2 * inv
+    const V sum = hn::Add(hn::Mul(S, S), hn::Mul(hn::Mul(hn::Set(d, 2.0), C), C));
+    out.d2 = hn::Mul(hn::Mul(hn::Mul(hn::Mul(hn::Set(d, -0.5 * ray_.c), vst), sum), inv2), inv);
+    out.t = hn::Mul(hn::Mul(vR, sa), inv);
+    out.dt = hn::Mul(vst, inv2);
+    out.t2 = hn::Mul(hn::Mul(hn::Mul(hn::Mul(hn::Neg(vc), vst), C), inv2), inv);  // -c * st * C * inv2 * inv
+    out.inv_S = inv;
+    out.C = C;
+    return hn::Not(on);
+  }
+
+  // curved_piece's polish (Newton on the exact gap from u in [lo, hi]) for the lanes of `m`:
+  // s0 + u and the t to first order; returns the lanes that went off the angle table.
+  M Polish(D d, M m, V s0, V u, V lo, V hi, V g2, V A, V B, V C, V& s_out, V& t_out) const {
+    const V zero = hn::Zero(d), two = hn::Set(d, 2.0);
+    M run = m;
+    M bad = hn::Not(hn::FirstN(d, hn::Lanes(d)));
+    Local e{zero, zero, zero, zero, zero, zero, zero, zero};
+    V at = u;
+    const V ag2 = hn::Abs(g2);
+    for (int it = 0; it < 8 && !hn::AllFalse(d, run); ++it) {
+      Local x;
+      bad = hn::Or(bad, hn::And(run, LocalAt(d, hn::Add(s0, u), x)));
+      run = hn::AndNot(bad, run);
+      const V g = hn::Sub(x.d, hn::Add(A, hn::Mul(u, hn::Add(B, hn::Mul(u, C)))));  // e.d - (A + u * (B + u * C))
+      const V dg = hn::Sub(x.d1, hn::Add(B, hn::Mul(hn::Mul(two, u), C)));          // e.d1 - (B + 2.0 * u * C)
+      e.t = hn::IfThenElse(run, x.t, e.t);
+      e.dt = hn::IfThenElse(run, x.dt, e.dt);
+      at = hn::IfThenElse(run, u, at);
+      run = hn::And(run, hn::Gt(dg, zero));  // if (!(dg > 0.0)) break
+      const V h = hn::Div(g, dg);
+      const V un = hn::Sub(u, h);
+      const V cl = hn::IfThenElse(hn::Lt(un, lo), lo, hn::IfThenElse(hn::Lt(hi, un), hi, un));  // std::clamp
+      u = hn::IfThenElse(run, cl, u);
+      run = hn::AndNot(hn::Le(hn::Mul(hn::Mul(ag2, h), h), hn::Mul(hn::Set(d, 1e-15), dg)), run);
+    }
+    s_out = hn::Add(s0, u);
+    t_out = hn::Add(e.t, hn::Mul(e.dt, hn::Sub(u, at)));
+    return bad;
+  }
+
+  const ArcRay& ray_;
+  const ArcAngles& angles_;
+  const CellField& field_;
+  const PixelLine& line_;
+};
+
+void FirstCrossings(const ArcRay& ray, const ArcAngles& angles, const CellField& field, const PixelLine& line,
+                    const CrossingJob* jobs, int n, double* s_out, double* t_out) {
+  CrossingLanes lanes(ray, angles, field, line);
+  thread_local std::vector<int> fallback;
+  fallback.clear();
+  lanes.run(jobs, n, s_out, t_out, fallback);
+  for (const int j : fallback) {
+    const CrossingJob& q = jobs[j];
+    const PixelLine own(q.px0, line.py0, line.cx, line.cy);
+    const Crossing x = first_crossing(ray, angles, field, own, q.a, q.b);
+    s_out[j] = x.s, t_out[j] = x.t;
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace mesotile::vdm::detail
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace mesotile::vdm::detail {
+
+HWY_EXPORT(FirstCrossings);
+void first_crossings(const ArcRay& ray, const ArcAngles& angles, const CellField& field, const PixelLine& line,
+                     const CrossingJob* jobs, int n, double* s_out, double* t_out) {
+  HWY_DYNAMIC_DISPATCH(FirstCrossings)(ray, angles, field, line, jobs, n, s_out, t_out);
+}
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -199,3 +528,4 @@ Crossing first_crossing(const ArcRay& ray, const ArcAngles& angles, const CellFi
 }
 
 }  // namespace mesotile::vdm::detail
+#endif  // HWY_ONCE

@@ -42,6 +42,13 @@ class ArcAngles {
   ArcAngles() = default;
   ArcAngles(double R, double ds, int samples);
   void at(double s, double& sin_a, double& cos_a) const;
+  // The table, for the lanes of first_crossings (the same arithmetic as at()).
+  const double* sin_table() const { return sin_.data(); }
+  const double* cos_table() const { return cos_.data(); }
+  std::size_t size() const { return sin_.size(); }
+  double inv_R() const { return inv_R_; }
+  double ds() const { return ds_; }
+  double inv_ds() const { return inv_ds_; }
 
  private:
   double inv_R_ = 0, ds_ = 0, inv_ds_ = 0;
@@ -123,5 +130,20 @@ Crossing first_crossing(const ArcRay& ray, const ArcAngles& angles, const CellFi
 
 // The smallest u in (0, L] with g0 + g1 u + g2 u^2 >= 0, given g0 < 0; NaN where there is none.
 double first_quadratic_root(double g0, double g1, double g2, double L);
+
+// One crossing to solve: the line (px0 + s cx, py0 + s cy) on [a, b]; `tag` is the caller's.
+struct CrossingJob {
+  double px0 = 0, a = 0, b = 0;
+  std::size_t tag = 0;
+};
+// first_crossing of one ray for `n` jobs at once, in SIMD lanes (Highway, dynamic dispatch): job j
+// runs along line (jobs[j].px0 + s cx, py0 + s cy) (line's px0 is not read) on [jobs[j].a,
+// jobs[j].b]; its s and t land in s_out[j], t_out[j], the same bytes as first_crossing's (the
+// lanes do its double operations in the same order; crossing.cpp is built without fused
+// multiply-add). A lane that needs one of first_crossing's rare paths (a piece over 0.002 R of
+// arc, a tangent within the model's error, a point off the angle table, a long DDA) is handed to
+// first_crossing itself.
+void first_crossings(const ArcRay& ray, const ArcAngles& angles, const CellField& field, const PixelLine& line,
+                     const CrossingJob* jobs, int n, double* s_out, double* t_out);
 
 }  // namespace mesotile::vdm::detail

@@ -4,9 +4,13 @@
 #include "crossing.h"
 
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -235,4 +239,76 @@ TEST(Crossing, TangentAndGrazingContacts) {
     }
   }
   EXPECT_GT(grazing, 100);
+}
+
+TEST(Crossing, LanesGiveTheScalarSolversBytes) {
+  // first_crossings (the bake's crossings of one ray across a row's texels, in SIMD lanes) must
+  // give first_crossing's s and t bit for bit, job by job: the lanes do its double operations in
+  // the same order, and hand the rare paths to it. Two sets: the bake's setting (a 256-pixel map,
+  // half-pixel walk steps, its curvatures, jobs of one step between walk samples, every lane on
+  // the fast path but where a piece is long), and the coarse cells of the brute-force test above
+  // (|c| up to 2, segments of 1 to 3 pixels: many pieces, the long-piece, tangent and off-table
+  // fallbacks). 37 jobs a call: a partly filled last vector on every target.
+  // Every SIMD target this CPU runs (AVX-512 8 lanes, AVX2 4, SSE4 2, ...), each through the
+  // dispatch as the bake calls it.
+  auto same = [](double x, double y) { return (x != x && y != y) || std::memcmp(&x, &y, sizeof x) == 0; };
+  std::size_t jobs_checked = 0, with_crossing = 0, curved = 0;
+  const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
+  struct Restore {
+    ~Restore() { hwy::SetSupportedTargetsForTest(0); }  // the CPU's own again, also after a failure
+  } restore;
+  for (const std::int64_t target : targets) {
+    SCOPED_TRACE(hwy::TargetName(target));
+    hwy::SetSupportedTargetsForTest(target);
+    std::mt19937 rng(20261221);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    for (int set = 0; set < 2; ++set) {
+      const int n = set == 0 ? 256 : 4;
+      const double depth = 0.06;
+      const TestField f = random_field(rng, n, depth);
+      const double ds = 0.5 / n;
+      const double cs[] = {0.0, 0.0078, -0.0078, 0.125, -0.125, 0.5, -0.5, 2.0, -2.0};
+      for (int trial = 0; trial < 600; ++trial) {
+        const double c = cs[trial % (set == 0 ? 7 : 9)];
+        const double theta = set == 0 ? 1.5358 * (1 - std::pow(1 - (1 + trial / 7 % 7) / 7.0, 2)) : 0.15 + 1.4 * uni(rng);
+        const ArcRay ray(theta, c);
+        const double phi = 2 * std::numbers::pi * uni(rng);
+        const PixelLine line{0.0, n * uni(rng) - 0.5, std::cos(phi) * n, std::sin(phi) * n};
+        const ArcAngles angles = c == 0.0 ? ArcAngles() : ArcAngles(ray.R, ds, 600);
+        std::vector<CrossingJob> jobs;
+        for (int j = 0; j < 37; ++j) {
+          const double p0 = n * uni(rng) - 0.5;
+          int k = 1 + int(uni(rng) * 2);
+          if (set == 0) {  // the walk's interval: the first step whose end is at or below the surface
+            const PixelLine own{p0, line.py0, line.cx, line.cy};
+            k = 1;
+            while (k < 500 && gap(ray, f, own, k * ds) < 0.0) ++k;
+          }
+          const double aa = (k - 1) * ds, bb = set == 0 ? k * ds : aa + (1.0 + 2.0 * uni(rng)) / n;
+          if (c > 0 && bb / ray.R >= std::numbers::pi - 2 * theta) continue;  // inside the shell
+          if (c < 0 && bb / ray.R >= 0.9 * theta) continue;                    // before the asymptote
+          jobs.push_back({p0, aa, bb, 0});
+        }
+        const int count = int(jobs.size());
+        std::vector<double> s(jobs.size()), t(jobs.size());
+        first_crossings(ray, angles, f.cells(), line, jobs.data(), count, s.data(), t.data());
+        for (int j = 0; j < count; ++j) {
+          const CrossingJob& q = jobs[std::size_t(j)];
+          const PixelLine own{q.px0, line.py0, line.cx, line.cy};
+          const Crossing x = first_crossing(ray, angles, f.cells(), own, q.a, q.b);
+          ASSERT_TRUE(same(x.s, s[std::size_t(j)]) && same(x.t, t[std::size_t(j)]))
+              << "set " << set << " trial " << trial << " job " << j << ": " << x.s << " " << s[std::size_t(j)] << ", " << x.t
+              << " " << t[std::size_t(j)];
+          ++jobs_checked;
+          with_crossing += x.s == x.s;
+          curved += c != 0.0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(targets.size(), 0u);
+  EXPECT_GT(jobs_checked, 30000u * targets.size());
+  EXPECT_GT(with_crossing, jobs_checked / 2);
+  EXPECT_GT(curved, jobs_checked / 2);
+  std::printf("targets %zu, jobs %zu, with a crossing %zu, curved %zu\n", targets.size(), jobs_checked, with_crossing, curved);
 }

@@ -21,8 +21,9 @@ namespace {
 // files written by earlier builds of that day hold other coordinates. 3: hard edges cut
 // (TilingOptions::hard_edges, TilingStats::crease_edges). 4: rounded translations eliminated
 // exactly instead of held by springs (coordinates differ in the last digits). 5: folds removed
-// after the solve (injective.h).
-constexpr std::uint32_t kTilingVersion = 5;
+// after the solve (injective.h). 6: neighbouring cones kept on distinct lattice points (a
+// rounded translation moved to its second-nearest integer where the greedy rounding stuck them).
+constexpr std::uint32_t kTilingVersion = 6;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);
 

@@ -16,7 +16,9 @@
 //           eliminating them (a cone's rotation fixes its position as a function of the m's, a
 //           branch point of the cut ties its paths' m's), then every m is rounded to whole
 //           tiles and the positions solved again. Rounded m's make every transition a lattice
-//           symmetry, so the tile's pattern continues across every edge.
+//           symmetry, so the tile's pattern continues across every edge. Where the rounding put
+//           two neighbouring cones on one lattice point, m's are moved to their second-nearest
+//           integer (separate_cones: ours, not MIQ's).
 #include <mesotile/core/error.h>
 #include <mesotile/core/log.h>
 #include <mesotile/geometry/curvature.h>
@@ -161,9 +163,13 @@ class ComponentSolver {
  public:
   ComponentSolver(const SurfaceGraph& g, const std::vector<FaceFrame>& frames, const std::vector<std::uint32_t>& faces,
                   const TilingOptions& options, const std::vector<std::complex<double>>* targets,
-                  const std::vector<double>* confidence, TileParametrization& out, const std::string& what, PhaseTimer& timer)
+                  const std::vector<double>* confidence, TileParametrization& out, std::vector<glm::vec2>& greedy_tiles,
+                  const std::string& what, PhaseTimer& timer)
       : g_(g), frames_(frames), faces_(faces), options_(options), targets_(targets), confidence_(confidence), out_(out),
-        what_(what), timer_(timer) {}
+        greedy_tiles_(greedy_tiles), what_(what), timer_(timer) {}
+
+  // separate_cones changed a rounded translation: greedy_tiles holds the coordinates without it.
+  bool separated() const { return separated_; }
 
   void run() {
     index_local();
@@ -186,6 +192,8 @@ class ComponentSolver {
   const std::vector<std::complex<double>>* targets_;  // per mesh triangle, or null: smoothest field
   const std::vector<double>* confidence_;
   TileParametrization& out_;
+  std::vector<glm::vec2>& greedy_tiles_;  // out_.corner_tiles as the greedy rounding alone made them
+  bool separated_ = false;
   const std::string& what_;
   PhaseTimer& timer_;
 
@@ -741,6 +749,237 @@ class ComponentSolver {
     wedges_.assign(wedge_vertex_.size(), {});
   }
 
+  // What the rounding left, for separate_cones: triangles no move of the free vertices can unfold
+  // (as injective.cpp finds them: two cones on one point of a triangle, or a free vertex with two
+  // cones on one point of its one-ring's chart), folded triangles (a triangle of no area in tile
+  // space counts), and the anisotropy p95 by area (as measure.cpp counts it), of the coordinates
+  // p z, d p z their gradients (local_step's rows).
+  struct RoundingQuality {
+    std::size_t stuck = 0, folds = 0;
+    double anisotropy_95 = 0, within_20 = 0;
+    bool better_than(const RoundingQuality& o) const { return stuck != o.stuck ? stuck < o.stuck : folds < o.folds; }
+  };
+  RoundingQuality rounding_quality(const SparseMatrix& p, const SparseMatrix& d, const Eigen::VectorXd& z,
+                                   std::vector<std::uint32_t>* bad) const {
+    const Eigen::VectorXd wv = p * z;
+    auto corner_at = [&](std::size_t i, int k) {
+      const int w = corner_wedge_[3 * i + std::size_t(k)];
+      return glm::dvec2(wv[2 * w], wv[2 * w + 1]);
+    };
+    auto vertex_of = [&](std::size_t i, int k) { return std::uint32_t(vertex_local_[g_.faces[faces_[i]][std::size_t(k)]]); };
+    // Per free vertex, each cone of its one-ring relative to it in the vertex's root chart (wedge
+    // w is R(q_w) root + whole tiles): two different cones at one point pin the vertex.
+    struct Seen {
+      std::uint32_t vertex, cone;
+      glm::dvec2 at;
+    };
+    std::vector<Seen> seen;
+    std::vector<char> stuck(faces_.size(), 0);
+    for (std::size_t i = 0; i < faces_.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t v = vertex_of(i, k);
+        const int k1 = (k + 1) % 3;
+        const std::uint32_t v1 = vertex_of(i, k1);
+        if (cone_quarters_[v] != 0 && cone_quarters_[v1] != 0 && glm::length(corner_at(i, k) - corner_at(i, k1)) < 1e-9) stuck[i] = 1;
+        if (cone_quarters_[v] != 0) continue;
+        const int q = wedges_[std::size_t(corner_wedge_[3 * i + std::size_t(k)])].q;
+        for (int o = 1; o < 3; ++o) {
+          const std::uint32_t n = vertex_of(i, (k + o) % 3);
+          if (cone_quarters_[n] == 0) continue;
+          const glm::dvec2 r = corner_at(i, (k + o) % 3) - corner_at(i, k);
+          const Mat2 back = quarter_turn(-q);
+          seen.push_back({v, n, glm::dvec2(back(0, 0) * r.x + back(0, 1) * r.y, back(1, 0) * r.x + back(1, 1) * r.y)});
+        }
+      }
+    std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) { return a.vertex < b.vertex; });
+    std::vector<char> pinned(vertices_.size(), 0);
+    for (std::size_t a = 0; a < seen.size();) {
+      std::size_t b = a;
+      while (b < seen.size() && seen[b].vertex == seen[a].vertex) ++b;
+      for (std::size_t x = a; x < b; ++x)
+        for (std::size_t y = x + 1; y < b; ++y)
+          if (seen[x].cone != seen[y].cone && glm::length(seen[x].at - seen[y].at) < 1e-9) pinned[seen[x].vertex] = 1;
+      a = b;
+    }
+    const Eigen::VectorXd j = d * wv;
+    const double density = 1.0 / options_.tile_size;
+    RoundingQuality q;
+    std::vector<std::uint32_t> stuck_faces, folded_faces;
+    std::vector<std::pair<double, double>> samples;  // (anisotropy, area)
+    samples.reserve(faces_.size());
+    double total = 0;
+    for (std::size_t i = 0; i < faces_.size(); ++i) {
+      const FaceFrame& fr = frames_[faces_[i]];
+      glm::dvec2 t[3];
+      for (int k = 0; k < 3; ++k) {
+        const int w = corner_wedge_[3 * i + std::size_t(k)];
+        t[k] = glm::dvec2(wv[2 * w], wv[2 * w + 1]);
+      }
+      const glm::dvec2 a = t[1] - t[0], b = t[2] - t[0];
+      const bool folded = !(a.x * b.y - a.y * b.x > 1e-9 * 2.0 * fr.area * density * density);
+      for (int k = 0; k < 3; ++k) stuck[i] |= pinned[vertex_of(i, k)];
+      q.folds += folded;
+      q.stuck += stuck[i];
+      if (stuck[i]) stuck_faces.push_back(std::uint32_t(i));
+      if (folded) folded_faces.push_back(std::uint32_t(i));
+      const double weight = std::sqrt(fr.area);
+      const Eigen::Index r = Eigen::Index(4 * i);
+      const double ja = j[r] / weight, jb = j[r + 1] / weight, jc = j[r + 2] / weight, jd = j[r + 3] / weight;
+      const double tr = ja * ja + jb * jb + jc * jc + jd * jd, det = ja * jd - jb * jc;
+      const double disc = std::sqrt(std::max(0.0, 0.25 * tr * tr - det * det));
+      const double s1 = std::sqrt(std::max(0.0, 0.5 * tr + disc)), s2 = std::sqrt(std::max(0.0, 0.5 * tr - disc));
+      samples.emplace_back(s2 > 1e-12 * std::max(s1, 1e-300) ? s1 / s2 : 1e9, fr.area);
+      if (s2 > 1e-12 * std::max(s1, 1e-300) && std::abs(1.0 / std::sqrt(s1 * s2) - options_.tile_size) <= 0.2 * options_.tile_size)
+        q.within_20 += fr.area;
+      total += fr.area;
+    }
+    q.within_20 /= std::max(total, 1e-300);
+    std::sort(samples.begin(), samples.end());
+    double acc = 0;
+    for (const auto& [x, area] : samples) {
+      acc += area;
+      q.anisotropy_95 = x;
+      if (acc >= 0.95 * total) break;
+    }
+    // The faces whose corners the next try should move: the stuck ones while there are any.
+    if (bad) *bad = q.stuck > 0 ? std::move(stuck_faces) : std::move(folded_faces);
+    return q;
+  }
+
+  // Neighbouring cones kept on distinct lattice points. A cone's position is a function of the
+  // m's alone (its rotation fixes it), so the greedy rounding can put two cones a ring or two
+  // apart on one lattice point, and the triangles between them fold or lose their area in a way
+  // no move of the free vertices undoes (injective.cpp can only report them). MIQ (Bommes,
+  // Zimmer, Kobbelt 2009, section 4.2) rounds each variable to its nearest integer and relies on
+  // the re-solve to absorb the change; it has no test of the result. Ours: where the rounded
+  // coordinates have stuck triangles (rounding_quality; else folded ones), the fixed m's are
+  // ranked by the sensitivity of those triangles' corners to them (the rows of P Z_F H_FF^-1, from
+  // the kept columns Z = A^-1 E_m, or one solve with the corners' rows where Z is not kept), and
+  // the first kCandidates are tried at their second-nearest integer (the other side of the value
+  // they were rounded from). With the same fixed set and the same targets the re-solve is linear
+  // in the fixed values, z + delta Z_F H_FF^-1 e_i, exactly what constrained_solve would return,
+  // so a try costs a column combination and one pass over the faces, no factorization. Of the
+  // tries with fewer stuck (else folded) triangles the one of least anisotropy p95 is kept, if
+  // that p95 is at most kTolerance above the rounding's and its area within 20% at most
+  // kScaleTolerance below; at most kRounds rounds, each m moved once. Nothing runs where nothing
+  // folds. parametrize() then judges the result after the post-process (docs/TILING.md).
+  bool separate_cones(const SparseMatrix& p, const SparseMatrix& d, Eigen::VectorXd& z, const Eigen::MatrixXd& z_m, bool keep_z,
+                      int root_cols, const std::vector<int>& fixed_m, const std::vector<double>& rounded_from,
+                      const Eigen::LLT<Eigen::MatrixXd>& h_ff, const Cholesky& solver) const {
+    std::vector<std::uint32_t> folded;
+    RoundingQuality now = rounding_quality(p, d, z, &folded);
+    if (now.folds == 0 && now.stuck == 0) return false;
+    // Measured on every model of docs/TILING.md's table: a 2% allowance raised Spot's p95 from
+    // 1.477 to 1.494, 1% kept it at 1.477; without the scale allowance Spot lost 0.01 of its area
+    // within 20% of the tile size.
+    constexpr double kTolerance = 0.01, kScaleTolerance = 0.005;
+    constexpr int kRounds = 8, kCandidates = 8;
+    const RoundingQuality start = now;
+    const double limit = start.anisotropy_95 * (1.0 + kTolerance);
+    const Eigen::Index cols = z.size(), nf = Eigen::Index(fixed_m.size());
+    // Z_F c: the kept columns, or one solve.
+    auto z_columns = [&](const Eigen::VectorXd& c) -> Eigen::VectorXd {
+      if (keep_z) {
+        Eigen::VectorXd out = Eigen::VectorXd::Zero(cols);
+        for (Eigen::Index k = 0; k < nf; ++k) out += c[k] * z_m.col(fixed_m[std::size_t(k)] - root_cols);
+        return out;
+      }
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(cols);
+      for (Eigen::Index k = 0; k < nf; ++k) e[fixed_m[std::size_t(k)]] = c[k];
+      return solver.solve(e);
+    };
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> p_rows(p);
+    std::vector<char> changed(fixed_m.size(), 0);
+    std::size_t trials = 0;
+    for (int round = 0; round < kRounds && (now.folds > 0 || now.stuck > 0); ++round) {
+      // The ranked triangles' corner rows of P Z_F H_FF^-1: d(corner)/d(fixed value). Without
+      // the kept columns each four triangles cost a solve, so at most kRankedFaces of them
+      // there (with them, ranking every one measured better: Spot at 94k, 13 folds left with the
+      // first 32, 2 with all).
+      constexpr std::size_t kRankedFaces = 32;
+      if (!keep_z && folded.size() > kRankedFaces) folded.resize(kRankedFaces);
+      const Eigen::Index nr = Eigen::Index(6 * folded.size());
+      Eigen::MatrixXd rows(nr, nf);  // P_W Z_F
+      if (keep_z) {
+        rows.setZero();
+        for (std::size_t f = 0; f < folded.size(); ++f)
+          for (int k = 0; k < 3; ++k)
+            for (int c = 0; c < 2; ++c) {
+              const int row = 2 * corner_wedge_[3 * std::size_t(folded[f]) + std::size_t(k)] + c;
+              for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(p_rows, row); it; ++it)
+                for (Eigen::Index i = 0; i < nf; ++i)
+                  rows(Eigen::Index(6 * f) + 2 * k + c, i) += it.value() * z_m(it.col(), fixed_m[std::size_t(i)] - root_cols);
+            }
+      } else {
+        // A^-1 P_W^T, whose fixed rows are (P_W Z_F)^T, four triangles (24 columns) per solve.
+        constexpr std::size_t kBlock = 4;
+        for (std::size_t f0 = 0; f0 < folded.size(); f0 += kBlock) {
+          const std::size_t nb = std::min(kBlock, folded.size() - f0);
+          Eigen::MatrixXd pt = Eigen::MatrixXd::Zero(cols, Eigen::Index(6 * nb));
+          for (std::size_t f = 0; f < nb; ++f)
+            for (int k = 0; k < 3; ++k)
+              for (int c = 0; c < 2; ++c) {
+                const int row = 2 * corner_wedge_[3 * std::size_t(folded[f0 + f]) + std::size_t(k)] + c;
+                for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(p_rows, row); it; ++it)
+                  pt(it.col(), Eigen::Index(6 * f) + 2 * k + c) = it.value();
+              }
+          const Eigen::MatrixXd x = solver.solve(pt);
+          for (Eigen::Index i = 0; i < nf; ++i)
+            rows.block(Eigen::Index(6 * f0), i, Eigen::Index(6 * nb), 1) = x.row(fixed_m[std::size_t(i)]).transpose();
+        }
+      }
+      const Eigen::MatrixXd sens = h_ff.solve(rows.transpose()).transpose();  // H_FF symmetric
+      std::vector<std::pair<double, int>> rank;
+      for (Eigen::Index i = 0; i < nf; ++i) {
+        if (changed[std::size_t(i)]) continue;
+        double s = 0;
+        for (std::size_t f = 0; f < folded.size(); ++f)
+          for (int k = 1; k < 3; ++k)
+            s += std::hypot(sens(Eigen::Index(6 * f) + 2 * k, i) - sens(Eigen::Index(6 * f), i),
+                            sens(Eigen::Index(6 * f) + 2 * k + 1, i) - sens(Eigen::Index(6 * f) + 1, i));
+        if (s > 1e-9) rank.emplace_back(-s, int(i));
+      }
+      std::sort(rank.begin(), rank.end());
+      if (rank.size() > std::size_t(kCandidates)) rank.resize(std::size_t(kCandidates));
+      RoundingQuality best = now;
+      int best_i = -1;
+      Eigen::VectorXd best_z;
+      for (const auto& [score, i] : rank) {
+        const int col = fixed_m[std::size_t(i)];
+        const double from = rounded_from[std::size_t(col)], r = std::round(from);
+        const double alt = from >= r ? r + 1 : r - 1;  // the second-nearest integer
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(nf);
+        e[i] = 1.0;
+        Eigen::VectorXd trial = z + (alt - z[col]) * z_columns(h_ff.solve(e));
+        for (int j : fixed_m) trial[j] = z[j];
+        trial[col] = alt;
+        ++trials;
+        const RoundingQuality q = rounding_quality(p, d, trial, nullptr);
+        // Of the tries that leave fewer stuck (or, with none stuck, fewer folded) triangles, the
+        // one of least anisotropy: taking the largest drop instead raised Spot's p95 to 1.499.
+        const bool take = q.better_than(now) && (best_i < 0 || q.anisotropy_95 < best.anisotropy_95);
+        if (take && q.anisotropy_95 <= limit && q.within_20 >= start.within_20 - kScaleTolerance) {
+          best = q;
+          best_i = i;
+          best_z = std::move(trial);
+        }
+      }
+      if (best_i < 0) break;
+      log::debug(what_, ": translation ", fixed_m[std::size_t(best_i)], " rounded to its second-nearest integer ",
+                 best_z[fixed_m[std::size_t(best_i)]], " (from ", rounded_from[std::size_t(fixed_m[std::size_t(best_i)])],
+                 "): stuck ", now.stuck, " -> ", best.stuck, ", folded ", now.folds, " -> ", best.folds, ", anisotropy p95 ",
+                 now.anisotropy_95, " -> ", best.anisotropy_95);
+      changed[std::size_t(best_i)] = 1;
+      z = std::move(best_z);
+      folded.clear();
+      now = rounding_quality(p, d, z, &folded);
+    }
+    log::debug(what_, ": rounding left ", start.stuck, " stuck and ", start.folds, " folded triangles, ", now.stuck, " and ", now.folds,
+               " after separating cones (", trials,
+               " trials), anisotropy p95 ", start.anisotropy_95, " -> ", now.anisotropy_95);
+    return std::find(changed.begin(), changed.end(), 1) != changed.end();
+  }
+
   // The unknowns: a root position per vertex (its first wedge), two per segment translation.
   void solve_positions() {
     const std::size_t nv = vertices_.size(), ns = segments_.size(), nw = wedges_.size();
@@ -1072,6 +1311,8 @@ class ComponentSolver {
       return out;
     };
     constexpr int kBatches = 4;
+    std::vector<double> rounded_from(std::size_t(cols), 0.0);  // each m's value when it was rounded
+    Eigen::LLT<Eigen::MatrixXd> h_ff_factor;
     for (int batch = 0; batch < kBatches && !open_m.empty(); ++batch) {
       std::sort(open_m.begin(), open_m.end(), [&](int x, int y) {
         const double fx = std::abs(z[x] - std::round(z[x])), fy = std::abs(z[y] - std::round(z[y]));
@@ -1079,6 +1320,7 @@ class ComponentSolver {
       });
       const std::size_t take = batch + 1 == kBatches ? open_m.size() : (open_m.size() + std::size_t(kBatches - batch) - 1) / std::size_t(kBatches - batch);
       for (std::size_t i = 0; i < take; ++i) {
+        rounded_from[std::size_t(open_m[i])] = z[open_m[i]];
         z[open_m[i]] = std::round(z[open_m[i]]);
         fixed_m.push_back(open_m[i]);
       }
@@ -1087,7 +1329,7 @@ class ComponentSolver {
       for (std::size_t a = 0; a < fixed_m.size(); ++a)
         for (std::size_t b = 0; b < fixed_m.size(); ++b)
           h_ff(Eigen::Index(a), Eigen::Index(b)) = 0.5 * (h(fixed_m[a] - root_cols, fixed_m[b] - root_cols) + h(fixed_m[b] - root_cols, fixed_m[a] - root_cols));
-      const Eigen::LLT<Eigen::MatrixXd> h_ff_factor(h_ff);
+      h_ff_factor.compute(h_ff);
       if (h_ff_factor.info() != Eigen::Success)
         throw Error(ErrorId::MeshInvalid, what_, "the rounded translations' system could not be factored");
       timer_.mark("pos:round-other");
@@ -1097,12 +1339,19 @@ class ComponentSolver {
       }
       timer_.mark("pos:round-solve");
     }
+    // The rounding as the greedy batches left it, kept for parametrize()'s comparison after the
+    // injective post-process (separate_cones judges the coordinates before it).
+    const Eigen::VectorXd greedy_values = p * z;
+    if (!fixed_m.empty() && separate_cones(p, d, z, z_m, keep_z, root_cols, fixed_m, rounded_from, h_ff_factor, solver))
+      separated_ = true;
+    timer_.mark("pos:separate-cones");
     const Eigen::VectorXd wedge_values = p * z;
     for (std::size_t i = 0; i < faces_.size(); ++i)
       for (int corner = 0; corner < 3; ++corner) {
         const int w = corner_wedge_[3 * i + std::size_t(corner)];
         out_.corner_tiles[3 * std::size_t(faces_[i]) + std::size_t(corner)] =
             glm::vec2(float(wedge_values[2 * w]), float(wedge_values[2 * w + 1]));
+        greedy_tiles_[3 * std::size_t(faces_[i]) + std::size_t(corner)] = glm::vec2(float(greedy_values[2 * w]), float(greedy_values[2 * w + 1]));
       }
     timer_.mark("pos:write");
   }
@@ -1271,30 +1520,57 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   if (mesh_components > 1)
     result.warnings.push_back(what + ": " + std::to_string(mesh_components) +
                               " separate components, each tiled on its own (the pattern does not continue from one to another)");
+  std::vector<glm::vec2> greedy_tiles(mesh.indices.size(), glm::vec2(0.0f));
+  bool separated = false;
   for (const auto& faces : components) {
-    ComponentSolver solver(g, frames, faces, options, aligned ? &targets : nullptr, aligned ? &confidence : nullptr, result, what, timer);
+    ComponentSolver solver(g, frames, faces, options, aligned ? &targets : nullptr, aligned ? &confidence : nullptr, result,
+                           greedy_tiles, what, timer);
     solver.run();
+    separated |= solver.separated();
   }
   timer.mark("free");
-  detail::make_injective(g, frames, result, what);  // folds removed, transitions and cones kept (injective.h)
-  // Degenerate triangles: each corner takes the coordinates a neighbouring corner of its vertex has.
-  if (degenerate > 0) {
-    std::vector<std::int64_t> any_corner(g.positions.size(), -1);
-    for (std::size_t f = 0; f < g.faces.size(); ++f)
-      if (!g.degenerate[f])
-        for (int i = 0; i < 3; ++i) any_corner[g.faces[f][std::size_t(i)]] = std::int64_t(3 * f) + i;
-    for (std::size_t f = 0; f < g.faces.size(); ++f)
-      if (g.degenerate[f])
-        for (int i = 0; i < 3; ++i) {
-          const std::int64_t c = any_corner[g.faces[f][std::size_t(i)]];
-          if (c >= 0) result.corner_tiles[3 * f + std::size_t(i)] = result.corner_tiles[std::size_t(c)];
-        }
+  auto finish = [&](TileParametrization& r) {
+    detail::make_injective(g, frames, r, what);  // folds removed, transitions and cones kept (injective.h)
+    // Degenerate triangles: each corner takes the coordinates a neighbouring corner of its vertex has.
+    if (degenerate > 0) {
+      std::vector<std::int64_t> any_corner(g.positions.size(), -1);
+      for (std::size_t f = 0; f < g.faces.size(); ++f)
+        if (!g.degenerate[f])
+          for (int i = 0; i < 3; ++i) any_corner[g.faces[f][std::size_t(i)]] = std::int64_t(3 * f) + i;
+      for (std::size_t f = 0; f < g.faces.size(); ++f)
+        if (g.degenerate[f])
+          for (int i = 0; i < 3; ++i) {
+            const std::int64_t c = any_corner[g.faces[f][std::size_t(i)]];
+            if (c >= 0) r.corner_tiles[3 * f + std::size_t(i)] = r.corner_tiles[std::size_t(c)];
+          }
+    }
+    r.stats = detail::measure_graph(g, frames, r.corner_tiles, options, &r.defect_edges);
+  };
+  // Where separate_cones changed a translation (it judges the coordinates before the post-process
+  // unfolds what it can), both roundings go through the post-process, and the separated one is
+  // kept only with no more flipped and no more zero-area triangles after it (on a tie, with no
+  // higher anisotropy p95 and no less area within 20%). Fox at 10 units: a looser separation
+  // (2% of p95) left 22 folds the post-process gave up on, 17 flipped against the greedy 6.
+  TileParametrization greedy;
+  if (separated) {
+    greedy = result;
+    greedy.corner_tiles = std::move(greedy_tiles);
+  }
+  finish(result);
+  if (separated) {
+    finish(greedy);
+    const auto folds = [](const TilingStats& s) { return s.flipped_faces + s.degenerate_faces; };
+    const TilingStats &a = result.stats, &b = greedy.stats;
+    const bool no_worse = a.flipped_faces <= b.flipped_faces && a.degenerate_faces <= b.degenerate_faces;
+    const bool keep_greedy =
+        !no_worse || (folds(a) == folds(b) && (b.anisotropy_95 < a.anisotropy_95 || b.scale_within_20 > a.scale_within_20));
+    log::debug(what, ": cones separated: ", folds(result.stats), " folds, anisotropy p95 ", result.stats.anisotropy_95,
+               "; greedy rounding: ", folds(greedy.stats), ", ", greedy.stats.anisotropy_95, keep_greedy ? "; greedy kept" : "; separated kept");
+    if (keep_greedy) result = std::move(greedy);
   }
   std::sort(result.cones.begin(), result.cones.end(), [](const Cone& a, const Cone& b) { return a.vertex < b.vertex; });
   for (const auto& w : result.warnings) log::warn(w);
-  timer.mark("injective+fill");
-  result.stats = detail::measure_graph(g, frames, result.corner_tiles, options, &result.defect_edges);
-  timer.mark("measure");
+  timer.mark("injective+fill+measure");
   // A branch point whose constraint had no +-1 pivot can leave a translation off the lattice:
   // measured, not guessed, and said only when it happened.
   if (result.stats.defect_edges > 0) {

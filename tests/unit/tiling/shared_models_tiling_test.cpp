@@ -3,7 +3,8 @@
 //   continuity: no defect edge (every interior edge agrees up to a lattice symmetry within 1e-4
 //   tiles); cones: Poincare-Hopf (indices add up to the Euler characteristic); scale, anisotropy
 //   and folds: at least the values measured (2026-12-15; folds and anisotropy 2026-12-21, after the
-//   injective post-process of injective.h), which are
+//   injective post-process of injective.h; Spot, the torus knot and genus2 2026-12-21b, with the
+//   rounding that keeps neighbouring cones on distinct lattice points), which are
 //   what docs/TILING.md reports against the targets (scale within 20% of tile_size on 95%
 //   of the area, anisotropy <= 1.3 on 95%, no fold). A change that makes a model worse fails here.
 #include <mesotile/core/paths.h>
@@ -56,9 +57,11 @@ TEST(TilingSharedModels, EveryModelTilesSeamlessly) {
     const char* file;
     Expectation e;
   } cases[] = {
-      {"models/spot/spot_triangulated.gltf", {"spot", 0.1, 0.98, 1.50, 2}  /* 2 pinned between cones: docs/TILING.md */},
+      // Spot's area within 20% went from 0.986 to 0.980 when the rounding began to keep neighbouring
+      // cones apart (2026-12-21b: 2 folds to 0, anisotropy p95 1.477 unchanged): docs/TILING.md.
+      {"models/spot/spot_triangulated.gltf", {"spot", 0.1, 0.975, 1.50, 0}},
       {"models/geosphere.gltf", {"geosphere", 2.5, 0.98, 1.36, 0}},
-      {"models/torusknot.gltf", {"torusknot", 3.0, 0.98, 1.42, 0}},
+      {"models/torusknot.gltf", {"torusknot", 3.0, 0.98, 1.40, 0}},
       {"models/ClearcoatWicker.glb", {"wicker", 0.06, 0.98, 1.30, 0}},
       {"models/Fox.glb", {"fox", 10.0, 0.90, 3.0, 6}  /* 576 triangles for 55 cones, cones on one lattice point: docs/TILING.md */},
       {"models/Box.glb", {"box", 0.1, 1.0, 1.001, 0}},
@@ -93,7 +96,7 @@ TEST(TilingSharedModels, TorusKnotAlignedToCurvatureHasNoCones) {
 TEST(TilingGeneratedMeshes, EveryGeneratedMeshTilesSeamlessly) {
   const Expectation expectations[] = {
       {"uv_sphere.glb", 0.1, 0.98, 1.55, 0},      {"torus.glb", 0.1, 0.99, 1.30, 0},
-      {"torus_knot.glb", 0.1, 0.99, 1.25, 0},     {"genus2.glb", 0.1, 0.97, 1.30, 1},
+      {"torus_knot.glb", 0.1, 0.99, 1.25, 0},     {"genus2.glb", 0.1, 0.97, 1.29, 0},
       {"rounded_box.glb", 0.1, 0.99, 1.12, 0},    {"capsule.glb", 0.1, 0.14, 1.86, 0},
       {"gallery_floor.glb", 0.1, 0.99, 1.01, 0},  {"gallery_wall.glb", 0.1, 0.99, 1.03, 0},
       {"pedestal.glb", 0.1, 0.99, 1.10, 0},

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -380,6 +381,74 @@ std::vector<EdgeTransition> transitions(const detail::SurfaceGraph& g, const std
 }
 
 }  // namespace
+
+// The greedy rounding of the cut paths' translations (MIQ, section 4.2) put two cones of the
+// generated genus-2 mesh on one lattice point with free vertices between them, whose one-rings
+// then pass twice through that point: a fold no move of the free vertices undoes (docs/TILING.md,
+// "Folds"; 1 fold left before 2026-12-21b). The rounding now keeps neighbouring cones on distinct
+// lattice points. Checked from the coordinates alone, as the post-process reads them: no two cones
+// of one triangle on one point, and no free vertex with two different cones on one point of its
+// one-ring's chart; and no fold.
+TEST(Tiling, RoundingKeepsNeighbouringConesOnDistinctLatticePoints) {
+  const auto assets = geometry::procedural_assets();
+  const geometry::TriangleMesh* mesh = nullptr;
+  for (const auto& a : assets)
+    if (a.file_name == "genus2.glb") mesh = &a.mesh;
+  ASSERT_NE(mesh, nullptr);
+  const auto t = parametrize(*mesh, kSquare, "genus2");
+  EXPECT_EQ(t.stats.flipped_faces, 0u);
+  EXPECT_EQ(t.stats.degenerate_faces, 0u);
+  EXPECT_EQ(t.stats.defect_edges, 0u);
+  EXPECT_EQ(t.stats.cone_index_sum_quarters, 4 * t.stats.euler_characteristic);
+  ASSERT_GE(t.cones.size(), 2u);
+  const detail::SurfaceGraph g = detail::build_surface_graph(*mesh);
+  const std::vector<glm::dvec2> corners(t.corner_tiles.begin(), t.corner_tiles.end());
+  std::vector<std::uint32_t> cones;
+  std::vector<char> is_cone(g.positions.size(), 0);
+  for (const Cone& c : t.cones) {
+    cones.push_back(c.vertex);
+    is_cone[c.vertex] = 1;
+  }
+  std::sort(cones.begin(), cones.end());
+  const detail::TileStructure st = detail::recover_structure(g, corners, 4, cones);
+  auto turn_back = [](int q, glm::dvec2 v) {  // by -q quarter turns
+    for (int i = 0; i < ((q % 4) + 4) % 4; ++i) v = glm::dvec2(v.y, -v.x);
+    return v;
+  };
+  // Per free vertex, each cone of its one-ring relative to it in the vertex's own chart.
+  std::vector<std::vector<std::pair<std::uint32_t, glm::dvec2>>> ring(g.positions.size());
+  std::size_t cone_edges = 0, near_cones = 0;
+  for (std::size_t f = 0; f < g.faces.size(); ++f) {
+    if (g.degenerate[f]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t c = 3 * f + std::size_t(k);
+      const std::uint32_t v = g.faces[f][std::size_t(k)];
+      for (int o = 1; o < 3; ++o) {
+        const std::size_t c2 = 3 * f + std::size_t((k + o) % 3);
+        const std::uint32_t n = g.faces[f][std::size_t((k + o) % 3)];
+        if (!is_cone[n]) continue;
+        if (is_cone[v]) {
+          ++cone_edges;
+          EXPECT_GT(glm::length(corners[c2] - corners[c]), 1e-6) << "cones " << v << " and " << n << " on one point";
+        } else {
+          ring[v].emplace_back(n, turn_back(int(st.corner_turn[c]), corners[c2] - corners[c]));
+        }
+      }
+    }
+  }
+  for (std::size_t v = 0; v < ring.size(); ++v)
+    for (std::size_t a = 0; a < ring[v].size(); ++a)
+      for (std::size_t b = a + 1; b < ring[v].size(); ++b)
+        if (ring[v][a].first != ring[v][b].first) {
+          ++near_cones;
+          EXPECT_GT(glm::length(ring[v][a].second - ring[v][b].second), 1e-6)
+              << "vertex " << v << " lies between cones " << ring[v][a].first << " and " << ring[v][b].first << ", on one point";
+        }
+  // The check saw cones a vertex apart (else it could not fail).
+  EXPECT_GT(near_cones, 0u);
+  std::printf("genus2: %zu cones, %zu cone-cone triangle edges, %zu cone pairs around a free vertex checked\n", t.cones.size(),
+              cone_edges / 2, near_cones);
+}
 
 TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept) {
   // A sphere's tiling (8 cones, turning seams). Its coordinates are made exact in double (each

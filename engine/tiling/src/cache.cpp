@@ -23,7 +23,9 @@ namespace {
 // exactly instead of held by springs (coordinates differ in the last digits). 5: folds removed
 // after the solve (injective.h). 6: neighbouring cones kept on distinct lattice points (a
 // rounded translation moved to its second-nearest integer where the greedy rounding stuck them).
-constexpr std::uint32_t kTilingVersion = 6;
+// 7: the post-process keeps the clusters of unfolded vertices that stay within its anisotropy
+// bound when the whole untangled result does not.
+constexpr std::uint32_t kTilingVersion = 7;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);
 

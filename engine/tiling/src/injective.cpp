@@ -526,6 +526,106 @@ TileStructure recover_structure(const SurfaceGraph& g, const std::vector<glm::dv
   return s;
 }
 
+namespace {
+
+// The do-no-harm rule, cluster by cluster (docs/TILING.md, "Folds", step 4). `pb.position` holds
+// the input; `result` the untangled positions; `moved` the nodes the untangler moved, cleared
+// for every node of a cluster that is not kept. A cluster's harm is the area of its faces whose
+// anisotropy is above the input's p95 after the move, less the same before; clusters that remove
+// no fold are dropped, the rest taken in order of harm per fold removed, each kept where the
+// whole map then has its anisotropy p95 at most `p95_limit` (at most 64 tries).
+template <class QualityFn>
+void keep_clusters(Problem& pb, const TileStructure& st, const std::vector<glm::dvec2>& result, std::vector<char>& moved,
+                   std::size_t folded_input, double p95_input, double p95_limit, QualityFn& quality, InjectiveReport& report) {
+  const std::size_t nn = moved.size(), nf = pb.active.size();
+  // Union-find over the moved nodes, joined through the faces they share.
+  std::vector<std::uint32_t> parent(nn);
+  for (std::size_t n = 0; n < nn; ++n) parent[n] = std::uint32_t(n);
+  auto root = [&](std::uint32_t n) {
+    while (parent[n] != n) n = parent[n] = parent[parent[n]];
+    return n;
+  };
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (!pb.active[f]) continue;
+    std::int64_t first = -1;
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t n = std::uint32_t(st.corner_node[3 * f + std::size_t(i)]);
+      if (!moved[n]) continue;
+      if (first < 0) first = std::int64_t(root(n));
+      else parent[root(n)] = std::uint32_t(first);
+    }
+  }
+  // Per cluster: its nodes, and its faces (those with a moved corner: only it decides them).
+  std::vector<std::int32_t> cluster_of(nn, -1);
+  std::vector<std::vector<std::uint32_t>> nodes;
+  for (std::size_t n = 0; n < nn; ++n) {
+    if (!moved[n]) continue;
+    const std::uint32_t r = root(std::uint32_t(n));
+    if (cluster_of[r] < 0) {
+      cluster_of[r] = std::int32_t(nodes.size());
+      nodes.emplace_back();
+    }
+    nodes[std::size_t(cluster_of[r])].push_back(std::uint32_t(n));
+  }
+  struct Cluster {
+    double harm = 0;
+    std::int64_t unfolded = 0;
+  };
+  std::vector<Cluster> clusters(nodes.size());
+  auto anisotropy = [&](std::size_t f) {
+    const Svd2 d = svd2(pb.jacobian(f));
+    return d.s2 > 1e-12 * d.s1 ? d.s1 / d.s2 : 1e9;  // folded or of no area: worst
+  };
+  const std::vector<glm::dvec2> input(pb.position);
+  std::vector<double> before(nf, 0);
+  std::vector<char> folded_before(nf, 0);
+  for (std::size_t f = 0; f < nf; ++f)
+    if (pb.active[f]) {
+      before[f] = anisotropy(f);
+      folded_before[f] = !(pb.jacobian(f).det() > 0);
+    }
+  pb.position = result;
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (!pb.active[f]) continue;
+    std::int32_t c = -1;
+    for (int i = 0; i < 3 && c < 0; ++i) {
+      const std::uint32_t n = std::uint32_t(st.corner_node[3 * f + std::size_t(i)]);
+      if (moved[n]) c = cluster_of[root(n)];
+    }
+    if (c < 0) continue;
+    const double after = anisotropy(f);
+    Cluster& k = clusters[std::size_t(c)];
+    k.harm += pb.area[f] * (double(after > p95_input) - double(before[f] > p95_input));
+    k.unfolded += std::int64_t(folded_before[f]) - std::int64_t(!(pb.jacobian(f).det() > 0));
+  }
+  pb.position = input;
+  std::vector<std::uint32_t> order;
+  for (std::size_t c = 0; c < clusters.size(); ++c)
+    if (clusters[c].unfolded > 0) order.push_back(std::uint32_t(c));
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return clusters[a].harm / double(clusters[a].unfolded) < clusters[b].harm / double(clusters[b].unfolded);
+  });
+  // Each try costs one quality(): a pass of SVDs and a sort over the faces.
+  constexpr std::size_t kMaxTries = 64;
+  if (order.size() > kMaxTries) order.resize(kMaxTries);
+  std::vector<char> kept(nodes.size(), 0);
+  for (std::uint32_t c : order) {
+    ++report.clusters_tried;
+    for (std::uint32_t n : nodes[c]) pb.position[n] = result[n];
+    const auto q = quality();
+    if (q.folded < folded_input && q.p95 <= p95_limit) {
+      kept[c] = 1;
+      ++report.clusters_kept;
+    } else {
+      for (std::uint32_t n : nodes[c]) pb.position[n] = input[n];
+    }
+  }
+  for (std::size_t n = 0; n < nn; ++n)
+    if (moved[n] && !kept[std::size_t(cluster_of[root(std::uint32_t(n))])]) moved[n] = 0;
+}
+
+}  // namespace
+
 InjectiveReport make_injective(const SurfaceGraph& g, const std::vector<FaceFrame>& frames, std::vector<glm::dvec2>& corners,
                                const std::vector<std::uint32_t>& cone_vertices, const TilingOptions& options,
                                const InjectiveOptions& how) {
@@ -991,8 +1091,11 @@ InjectiveReport make_injective(const SurfaceGraph& g, const std::vector<FaceFram
   if (keep) {
     pb.position = result_positions;
   } else {
-    std::fill(moved.begin(), moved.end(), 0);
-    report.reverted = true;
+    // Unfold locally: the moves fall apart into clusters (moved nodes that share a face), each
+    // deciding its own faces' folds. Taken one at a time, least harm per fold removed first, each
+    // kept where the whole map still meets the rule above (pb.position holds the input here).
+    keep_clusters(pb, st, result_positions, moved, folded_input, p95_input, kWorstAnisotropyGrowth * p95_input, quality, report);
+    report.reverted = report.clusters_kept == 0;
   }
   // Write the moved nodes' corners: R(q_c) p + s_c exactly, so every transition is the one found.
   for (std::size_t c = 0; c < corners.size(); ++c) {
@@ -1042,18 +1145,29 @@ void make_injective(const SurfaceGraph& g, const std::vector<FaceFrame>& frames,
                   r.folded_before, r.anisotropy_before, r.anisotropy_after);
     result.warnings.push_back(what + ": " + numbers + " (cones the rounding put too close; docs/TILING.md)");
   } else if (!r.unresolved.empty()) {
-    std::string text = what + ": " + std::to_string(r.unresolved.size()) +
-                       " triangles stay folded next to cones the rounding put on one lattice point or too close to "
-                       "their neighbours for any move of the free vertices: " + r.unresolved.front();
+    std::string text = what + ": " + std::to_string(r.unresolved.size());
+    if (r.clusters_tried > r.clusters_kept) {
+      // Some of them could move, but not within the anisotropy limit.
+      char numbers[240];
+      std::snprintf(numbers, sizeof numbers,
+                    " folded triangles are left as the solve made them: unfolding all %zu raised the anisotropy p95 from "
+                    "%.2f to %.2f, so they were unfolded cluster by cluster (%zu of %zu clusters kept within 10%%): ",
+                    r.folded_before, r.anisotropy_before, r.anisotropy_after, r.clusters_kept, r.clusters_tried);
+      text += numbers;
+    } else {
+      text += " triangles stay folded next to cones the rounding put on one lattice point or too close to "
+              "their neighbours for any move of the free vertices: ";
+    }
+    text += r.unresolved.front();
     if (r.unresolved.size() > 1) text += " (and " + std::to_string(r.unresolved.size() - 1) + " more)";
     result.warnings.push_back(std::move(text));
   }
-  char line[400];
+  char line[480];
   std::snprintf(line, sizeof line,
                 ": folded %zu -> %zu, moved %zu nodes, %zu untangle rounds, %zu relax iterations on %zu faces, "
-                "symmetric Dirichlet %.4f -> %.4f, anisotropy p95 %.3f -> %.3f%s, %.3f s (structure and untangling %.3f, relaxation %.3f)",
+                "symmetric Dirichlet %.4f -> %.4f, anisotropy p95 %.3f -> %.3f%s, clusters kept %zu of %zu, %.3f s (structure and untangling %.3f, relaxation %.3f)",
                 r.folded_before, r.folded_after, r.moved_nodes, r.untangle_rounds, r.relax_iterations, r.relaxed_faces,
-                r.energy_before, r.energy_after, r.anisotropy_before, r.anisotropy_after, r.reverted ? " (worse: given up)" : "", r.seconds,
+                r.energy_before, r.energy_after, r.anisotropy_before, r.anisotropy_after, r.reverted ? " (worse: given up)" : "", r.clusters_kept, r.clusters_tried, r.seconds,
                 r.seconds_untangle, r.seconds_relax);
   log::debug(what, line);
   for (const auto& u : r.unresolved) log::debug(what, ": ", u);

@@ -26,7 +26,10 @@
 //      flip-preventing line search of Smith and Schaefer, "Bijective Parameterization with Free
 //      Boundaries" (SIGGRAPH 2015, section 4: the largest step before a determinant reaches 0),
 //      then backtracking on the energy; kept only where it lowers the anisotropy p95.
-// The result is kept only with fewer folds and an anisotropy p95 at most 10% worse than the input.
+// The result is kept only with fewer folds and an anisotropy p95 at most 10% worse than the input;
+// where the whole result is not, its moved vertices are taken cluster by cluster (those that share
+// a triangle), least harm per fold removed first, each kept where the whole map still meets that
+// rule (docs/TILING.md, "Folds", step 4).
 // A fold whose triangle has no free vertex (every corner a cone) cannot be removed by moving
 // vertices: it is reported with the cones' vertices and tile positions.
 #pragma once
@@ -64,7 +67,8 @@ struct InjectiveReport {
   std::size_t untangle_rounds = 0, relax_iterations = 0, relaxed_faces = 0;
   double energy_before = 0, energy_after = 0;
   double anisotropy_before = 0, anisotropy_after = 0;  // area 95th percentile of sigma_max / sigma_min, whole mesh
-  bool reverted = false;
+  bool reverted = false;        // nothing of the untangling was kept: the input stays
+  std::size_t clusters_tried = 0, clusters_kept = 0;  // where the whole result broke the rule: its clusters, one at a time
   bool relax_kept = false;  // the relaxation lowered the anisotropy p95 (else its result was dropped)  // the result was no better than the input (folds, anisotropy): the input is kept  // area-mean symmetric Dirichlet on the relaxed faces (4 = isometry)
   std::vector<std::string> unresolved;         // folds no free vertex could remove, each described
   std::vector<std::string> pinned;             // free vertices between two cones rounded to one lattice point

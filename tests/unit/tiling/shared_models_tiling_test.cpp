@@ -63,7 +63,9 @@ TEST(TilingSharedModels, EveryModelTilesSeamlessly) {
       {"models/geosphere.gltf", {"geosphere", 2.5, 0.98, 1.36, 0}},
       {"models/torusknot.gltf", {"torusknot", 3.0, 0.98, 1.40, 0}},
       {"models/ClearcoatWicker.glb", {"wicker", 0.06, 0.98, 1.30, 0}},
-      {"models/Fox.glb", {"fox", 10.0, 0.90, 3.0, 6}  /* 576 triangles for 55 cones, cones on one lattice point: docs/TILING.md */},
+      // Fox: 6 folds to 5 when the post-process began to unfold cluster by cluster (2026-12-21c; within
+      // 20% 0.903 -> 0.902, anisotropy p95 2.983 -> 2.994, both inside these bounds): docs/TILING.md.
+      {"models/Fox.glb", {"fox", 10.0, 0.90, 3.0, 5}  /* 576 triangles for 55 cones, cones on one lattice point: docs/TILING.md */},
       {"models/Box.glb", {"box", 0.1, 1.0, 1.001, 0}},
   };
   scene::GltfOptions go;
@@ -75,6 +77,34 @@ TEST(TilingSharedModels, EveryModelTilesSeamlessly) {
     // Every primitive of the model (ClearcoatWicker has several): each must tile.
     for (const auto& m : s.meshes) check(m.mesh, c.e, m.surface.topology.closed());
   }
+}
+
+// Spot with the shipped bricks' settings (materials/bricks.toml: 0.30 m, symmetry 2, up; the
+// bricks-spot frame test): 28 triangles folded next to single cones, none stuck, and unfolding
+// them all raised the anisotropy p95 from 2.42 to 2.74, past the post-process's 10%, so all 28
+// stayed. Taken cluster by cluster (docs/TILING.md, "Folds", step 4) 9 of the 10 clusters are
+// kept within the same 10%: 3 flipped, p95 2.632, within 20% 0.827 (measured 2026-12-21c).
+// Bounds: the folds as measured; p95 the rule's own limit (1.1 x 2.406 = 2.647), rounded up;
+// within 20% 0.005 below the measured value.
+TEST(TilingSharedModels, SpotWithShippedBricksSettingsUnfoldsClusterByCluster) {
+  const auto dir = paths::shared_asset_dir();
+  if (!dir) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
+  scene::GltfOptions go;
+  go.load_images = false;
+  go.surface.warn = false;
+  const scene::Scene s = scene::load_gltf(*dir / "models/spot/spot_triangulated.gltf", go);
+  TilingOptions o;
+  o.tile_size = 0.30;
+  o.symmetry = 2;
+  o.align = Alignment::Up;
+  const TileParametrization t = parametrize(s.meshes.at(0).mesh, o, "spot-bricks");
+  std::printf("spot-bricks      %6zu faces %3zu cones  within20 %.3f  aniso95 %.3f  folds %zu\n", t.stats.faces, t.cones.size(),
+              t.stats.scale_within_20, t.stats.anisotropy_95, t.stats.flipped_faces);
+  EXPECT_EQ(t.stats.defect_edges, 0u);
+  EXPECT_EQ(t.stats.cone_index_sum_quarters, 4 * t.stats.euler_characteristic);
+  EXPECT_LE(t.stats.flipped_faces, 3u);  // 28 with the whole-map rule alone
+  EXPECT_LE(t.stats.anisotropy_95, 2.65);
+  EXPECT_GE(t.stats.scale_within_20, 0.822);
 }
 
 TEST(TilingSharedModels, TorusKnotAlignedToCurvatureHasNoCones) {

@@ -524,6 +524,30 @@ TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept)
   EXPECT_GE(s.scale_within_20, 0.9);
 }
 
+// The post-process's do-no-harm rule judged cluster by cluster (docs/TILING.md, "Folds", step 4).
+// The generated genus-2 mesh at a coarse tile (0.3 m, about five tiles across) folds 20 triangles
+// next to its cones; unfolding them all at once raises the anisotropy p95 past the rule's 10%, so
+// with the whole-map rule alone all 20 stayed. Taken cluster by cluster, 6 of 7 clusters are kept
+// and 4 folds stay (measured 2026-12-21c: within 20% 0.946 -> 0.948, p95 1.658 -> 1.814, that is
+// +9.4%, inside the rule). Bounds: the folds as measured; the warning must say why the rest stay.
+TEST(TilingInjective, FoldsAreUnfoldedClusterByClusterWhereAllAtOnceStretchesTooMuch) {
+  const auto assets = geometry::procedural_assets();
+  const geometry::TriangleMesh* mesh = nullptr;
+  for (const auto& a : assets)
+    if (a.file_name == "genus2.glb") mesh = &a.mesh;
+  ASSERT_NE(mesh, nullptr);
+  const auto t = parametrize(*mesh, with(0.3, 4, Alignment::Smooth), "genus2");
+  std::printf("genus2 at 0.3 m: %zu flipped, within20 %.3f, aniso95 %.3f\n", t.stats.flipped_faces, t.stats.scale_within_20,
+              t.stats.anisotropy_95);
+  EXPECT_EQ(t.stats.defect_edges, 0u);
+  EXPECT_LE(t.stats.flipped_faces, 4u);  // 20 with the whole-map rule alone
+  EXPECT_GE(t.stats.scale_within_20, 0.94);
+  EXPECT_LE(t.stats.anisotropy_95, 1.1 * 1.66);  // the rule's own limit on the input's p95 (1.658)
+  bool said = false;
+  for (const auto& w : t.warnings) said |= w.find("cluster by cluster") != std::string::npos;
+  EXPECT_TRUE(said) << "the folds left must be reported with why they stay";
+}
+
 TEST(TilingInjective, AFoldWithNoFreeVertexIsReportedNamingItsCones) {
   // A flat open grid whose coordinates are its positions (one tile per unit): every transition is
   // the identity. One triangle's three vertices are declared cones (fixed) and one of them is

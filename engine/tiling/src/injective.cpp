@@ -892,15 +892,21 @@ InjectiveReport make_injective(const SurfaceGraph& g, const std::vector<FaceFram
       std::vector<Eigen::Triplet<double>> pattern;
       pattern.reserve(faces.size() * 36 + std::size_t(unknowns));
       for (int k = 0; k < unknowns; ++k) pattern.emplace_back(k, k, 1.0);
-      for (std::uint32_t f : faces)
+      // Calls visit(i, j, ci, cj) for each pair of face f's corners whose nodes are both free
+      // (ci, cj: their columns): the 2x2 blocks of its 6x6 block that reach the matrix.
+      auto for_free_corner_pairs = [&](std::uint32_t f, auto&& visit) {
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j) {
             const int ci = column[std::size_t(st.corner_node[3 * f + std::size_t(i)])];
             const int cj = column[std::size_t(st.corner_node[3 * f + std::size_t(j)])];
-            if (ci < 0 || cj < 0) continue;
-            for (int a = 0; a < 2; ++a)
-              for (int b = 0; b < 2; ++b) pattern.emplace_back(2 * ci + a, 2 * cj + b, 1.0);
+            if (ci >= 0 && cj >= 0) visit(i, j, ci, cj);
           }
+      };
+      for (std::uint32_t f : faces)
+        for_free_corner_pairs(f, [&](int, int, int ci, int cj) {
+          for (int a = 0; a < 2; ++a)
+            for (int b = 0; b < 2; ++b) pattern.emplace_back(2 * ci + a, 2 * cj + b, 1.0);
+        });
       SparseMatrix h(unknowns, unknowns);
       h.setFromTriplets(pattern.begin(), pattern.end());
       h.makeCompressed();
@@ -915,14 +921,10 @@ InjectiveReport make_injective(const SurfaceGraph& g, const std::vector<FaceFram
       for (std::size_t x = 0; x < faces.size(); ++x) {
         const std::uint32_t f = faces[x];
         face_slot[x].fill(-1);
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) {
-            const int ci = column[std::size_t(st.corner_node[3 * f + std::size_t(i)])];
-            const int cj = column[std::size_t(st.corner_node[3 * f + std::size_t(j)])];
-            if (ci < 0 || cj < 0) continue;
-            for (int a = 0; a < 2; ++a)
-              for (int b = 0; b < 2; ++b) face_slot[x][std::size_t((2 * i + a) * 6 + 2 * j + b)] = slot(2 * ci + a, 2 * cj + b);
-          }
+        for_free_corner_pairs(f, [&](int i, int j, int ci, int cj) {
+          for (int a = 0; a < 2; ++a)
+            for (int b = 0; b < 2; ++b) face_slot[x][std::size_t((2 * i + a) * 6 + 2 * j + b)] = slot(2 * ci + a, 2 * cj + b);
+        });
       }
       Eigen::CholmodSupernodalLLT<SparseMatrix> solver;
       solver.analyzePattern(h);

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <unistd.h>
 
@@ -380,6 +381,37 @@ std::vector<EdgeTransition> transitions(const detail::SurfaceGraph& g, const std
   return out;
 }
 
+// One of the project's generated meshes (assets/meshes), by file name.
+std::optional<geometry::TriangleMesh> procedural_mesh(const std::string& file_name) {
+  for (auto& a : geometry::procedural_assets())
+    if (a.file_name == file_name) return std::move(a.mesh);
+  return std::nullopt;
+}
+
+// A sphere's tiling (8 cones, turning seams) with its corner coordinates made exact in double:
+// each corner R(q) p + s of its node, as recovered from the float coordinates.
+struct ExactSphereTiling {
+  geometry::TriangleMesh m;
+  detail::SurfaceGraph g;
+  std::vector<detail::FaceFrame> frames;
+  std::vector<std::uint32_t> cones;
+  detail::TileStructure st;
+  std::vector<glm::dvec2> corners;
+};
+ExactSphereTiling exact_sphere_tiling() {
+  ExactSphereTiling x;
+  x.m = geometry::make_uv_sphere(1.0f, 48, 24);
+  const auto t = parametrize(x.m, kSquare, "sphere");
+  x.g = detail::build_surface_graph(x.m);
+  x.frames = detail::face_frames(x.g);
+  for (const Cone& c : t.cones) x.cones.push_back(c.vertex);
+  x.corners.assign(t.corner_tiles.begin(), t.corner_tiles.end());
+  x.st = detail::recover_structure(x.g, x.corners, 4, x.cones);
+  for (std::size_t c = 0; c < x.corners.size(); ++c)
+    x.corners[c] = quarter(x.st.corner_turn[c], x.st.node_position[std::size_t(x.st.corner_node[c])]) + x.st.corner_shift[c];
+  return x;
+}
+
 }  // namespace
 
 // The greedy rounding of the cut paths' translations (MIQ, section 4.2) put two cones of the
@@ -390,11 +422,9 @@ std::vector<EdgeTransition> transitions(const detail::SurfaceGraph& g, const std
 // of one triangle on one point, and no free vertex with two different cones on one point of its
 // one-ring's chart; and no fold.
 TEST(Tiling, RoundingKeepsNeighbouringConesOnDistinctLatticePoints) {
-  const auto assets = geometry::procedural_assets();
-  const geometry::TriangleMesh* mesh = nullptr;
-  for (const auto& a : assets)
-    if (a.file_name == "genus2.glb") mesh = &a.mesh;
-  ASSERT_NE(mesh, nullptr);
+  const std::optional<geometry::TriangleMesh> genus2 = procedural_mesh("genus2.glb");
+  ASSERT_TRUE(genus2);
+  const geometry::TriangleMesh* mesh = &*genus2;
   const auto t = parametrize(*mesh, kSquare, "genus2");
   EXPECT_EQ(t.stats.flipped_faces, 0u);
   EXPECT_EQ(t.stats.degenerate_faces, 0u);
@@ -456,17 +486,14 @@ TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept)
   // a neighbour, which folds their fans without touching any transition. The untangler must
   // remove every fold, keep every edge's (q, m) with a residual below 1e-9 tiles, and leave the
   // cones where they were.
-  const auto m = geometry::make_uv_sphere(1.0f, 48, 24);
-  const auto t = parametrize(m, kSquare, "sphere");
-  const detail::SurfaceGraph g = detail::build_surface_graph(m);
-  const auto frames = detail::face_frames(g);
-  std::vector<std::uint32_t> cones;
-  for (const Cone& c : t.cones) cones.push_back(c.vertex);
-  std::vector<glm::dvec2> corners(t.corner_tiles.begin(), t.corner_tiles.end());
-  const detail::TileStructure st = detail::recover_structure(g, corners, 4, cones);
+  ExactSphereTiling x = exact_sphere_tiling();
+  const geometry::TriangleMesh& m = x.m;
+  const detail::SurfaceGraph& g = x.g;
+  const auto& frames = x.frames;
+  const auto& cones = x.cones;
+  const detail::TileStructure& st = x.st;
+  std::vector<glm::dvec2>& corners = x.corners;
   EXPECT_EQ(st.defect_edges, 0u);
-  for (std::size_t c = 0; c < corners.size(); ++c)
-    corners[c] = quarter(st.corner_turn[c], st.node_position[std::size_t(st.corner_node[c])]) + st.corner_shift[c];
   const std::vector<EdgeTransition> before = transitions(g, corners);
   for (const auto& e : before) ASSERT_LT(e.residual, 1e-9);
 
@@ -531,11 +558,9 @@ TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept)
 // and 4 folds stay (measured 2026-12-21c: within 20% 0.946 -> 0.948, p95 1.658 -> 1.814, that is
 // +9.4%, inside the rule). Bounds: the folds as measured; the warning must say why the rest stay.
 TEST(TilingInjective, FoldsAreUnfoldedClusterByClusterWhereAllAtOnceStretchesTooMuch) {
-  const auto assets = geometry::procedural_assets();
-  const geometry::TriangleMesh* mesh = nullptr;
-  for (const auto& a : assets)
-    if (a.file_name == "genus2.glb") mesh = &a.mesh;
-  ASSERT_NE(mesh, nullptr);
+  const std::optional<geometry::TriangleMesh> genus2 = procedural_mesh("genus2.glb");
+  ASSERT_TRUE(genus2);
+  const geometry::TriangleMesh* mesh = &*genus2;
   const auto t = parametrize(*mesh, with(0.3, 4, Alignment::Smooth), "genus2");
   std::printf("genus2 at 0.3 m: %zu flipped, within20 %.3f, aniso95 %.3f\n", t.stats.flipped_faces, t.stats.scale_within_20,
               t.stats.anisotropy_95);
@@ -603,16 +628,11 @@ TEST(TilingInjective, RelaxationLowersTheEnergyWithoutAFoldOrATransitionChange) 
   // The optional SLIM relaxation (off in parametrize: docs/TILING.md has why) on a sphere's
   // tiling: the symmetric Dirichlet energy of the relaxed faces goes down, no triangle folds on
   // the way (the flip-preventing line search), every transition stays within 1e-9 tiles.
-  const auto m = geometry::make_uv_sphere(1.0f, 48, 24);
-  const auto t = parametrize(m, kSquare, "sphere");
-  const detail::SurfaceGraph g = detail::build_surface_graph(m);
-  const auto frames = detail::face_frames(g);
-  std::vector<std::uint32_t> cones;
-  for (const Cone& c : t.cones) cones.push_back(c.vertex);
-  std::vector<glm::dvec2> corners(t.corner_tiles.begin(), t.corner_tiles.end());
-  const detail::TileStructure st = detail::recover_structure(g, corners, 4, cones);
-  for (std::size_t c = 0; c < corners.size(); ++c)
-    corners[c] = quarter(st.corner_turn[c], st.node_position[std::size_t(st.corner_node[c])]) + st.corner_shift[c];
+  ExactSphereTiling x = exact_sphere_tiling();
+  const detail::SurfaceGraph& g = x.g;
+  const auto& frames = x.frames;
+  const auto& cones = x.cones;
+  std::vector<glm::dvec2>& corners = x.corners;
   const std::vector<EdgeTransition> before = transitions(g, corners);
   detail::InjectiveOptions how;
   how.relax = true;

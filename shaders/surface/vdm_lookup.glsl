@@ -65,52 +65,57 @@ struct VdmSample {
 };
 
 #ifndef MT_VDM_COMPRESSED
+// Where a ray's lookup reads the raw table: the texel in the tile (wrapped), the mip level for the
+// screen derivatives dx, dy of the unwrapped tile coordinates, and the polar and azimuth samples
+// around (theta, phi) with their weights.
+struct VdmCell {
+  vec2 texel;
+  float lod;
+  int t0, t1;  // polar samples, weight ft on t1
+  float ft;
+  ivec2 p;     // azimuth samples, weight fp on p.y
+  float fp;
+};
+
+VdmCell vdm_cell(vec2 tile, float theta, float phi, vec2 dx, vec2 dy) {
+  VdmCell cell;
+  vec2 texel_scale = vec2(u_vdm_dims.x, u_vdm_dims.y / u_vdm_sampling.w);  // texels per tile unit
+  vec2 wrapped = tile / vec2(1.0, u_vdm_sampling.w);
+  cell.texel = (wrapped - floor(wrapped)) * vec2(u_vdm_dims.x, u_vdm_dims.y);
+  cell.lod = vdm_mip_level(dx, dy, texel_scale);
+  float ti = vdm_theta_index(theta);
+  cell.t0 = int(floor(ti));
+  cell.t1 = min(cell.t0 + 1, int(u_vdm_dims.z) - 1);
+  cell.ft = ti - float(cell.t0);
+  float pj = vdm_phi_index(phi);
+  cell.p = vdm_phi_pair(pj);
+  cell.fp = pj - floor(pj);
+  return cell;
+}
+
+// The curvature slice cs of the cell: bilinear in (x, y), linear in theta and phi (4 fetches).
+vec2 vdm_slice(VdmCell cell, int cs) {
+  return mix(mix(vdm_patch(cell.texel, cell.t0, cell.p.x, cs, cell.lod), vdm_patch(cell.texel, cell.t1, cell.p.x, cs, cell.lod), cell.ft),
+             mix(vdm_patch(cell.texel, cell.t0, cell.p.y, cs, cell.lod), vdm_patch(cell.texel, cell.t1, cell.p.y, cs, cell.lod), cell.ft),
+             cell.fp);
+}
+
 // d and coverage at tile point `tile` for a ray of polar angle theta, azimuth phi and curvature c
 // (tile units), interpolating bilinearly in (x, y) and linearly in theta, phi (periodic) and c:
 // 8 bilinear fetches. dx, dy: screen derivatives of the unwrapped tile coordinates.
 VdmSample vdm_lookup(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 dy) {
-  vec2 texel_scale = vec2(u_vdm_dims.x, u_vdm_dims.y / u_vdm_sampling.w);  // texels per tile unit
-  vec2 wrapped = tile / vec2(1.0, u_vdm_sampling.w);
-  vec2 texel = (wrapped - floor(wrapped)) * vec2(u_vdm_dims.x, u_vdm_dims.y);
-  float lod = vdm_mip_level(dx, dy, texel_scale);
-
-  float ti = vdm_theta_index(theta);
-  int t0 = int(floor(ti));
-  int t1 = min(t0 + 1, int(u_vdm_dims.z) - 1);
-  float ft = ti - float(t0);
-  float pj = vdm_phi_index(phi);
-  ivec2 p = vdm_phi_pair(pj);
-  int p0 = p.x, p1 = p.y;
-  float fp = pj - floor(pj);
+  VdmCell cell = vdm_cell(tile, theta, phi, dx, dy);
   float ck = vdm_curvature_index(c);
   int c0 = int(floor(ck));
   int c1 = min(c0 + 1, int(u_vdm_sampling.x) - 1);
-  float fc = ck - float(c0);
-
-  vec2 s = mix(mix(mix(vdm_patch(texel, t0, p0, c0, lod), vdm_patch(texel, t1, p0, c0, lod), ft),
-                   mix(vdm_patch(texel, t0, p1, c0, lod), vdm_patch(texel, t1, p1, c0, lod), ft), fp),
-               mix(mix(vdm_patch(texel, t0, p0, c1, lod), vdm_patch(texel, t1, p0, c1, lod), ft),
-                   mix(vdm_patch(texel, t0, p1, c1, lod), vdm_patch(texel, t1, p1, c1, lod), ft), fp),
-               fc);
+  vec2 s = mix(vdm_slice(cell, c0), vdm_slice(cell, c1), ck - float(c0));
   return VdmSample(s.x, s.y);
 }
 
 // The same on the nearest curvature slice: 4 bilinear fetches.
 VdmSample vdm_lookup_nearest_c(vec2 tile, float theta, float phi, float c, vec2 dx, vec2 dy) {
-  vec2 texel_scale = vec2(u_vdm_dims.x, u_vdm_dims.y / u_vdm_sampling.w);  // texels per tile unit
-  vec2 wrapped = tile / vec2(1.0, u_vdm_sampling.w);
-  vec2 texel = (wrapped - floor(wrapped)) * vec2(u_vdm_dims.x, u_vdm_dims.y);
-  float lod = vdm_mip_level(dx, dy, texel_scale);
-  float ti = vdm_theta_index(theta);
-  int t0 = int(floor(ti));
-  int t1 = min(t0 + 1, int(u_vdm_dims.z) - 1);
-  float ft = ti - float(t0);
-  float pj = vdm_phi_index(phi);
-  ivec2 p = vdm_phi_pair(pj);
-  float fp = pj - floor(pj);
-  int cn = min(int(vdm_curvature_index(c) + 0.5), int(u_vdm_sampling.x) - 1);
-  vec2 s = mix(mix(vdm_patch(texel, t0, p.x, cn, lod), vdm_patch(texel, t1, p.x, cn, lod), ft),
-               mix(vdm_patch(texel, t0, p.y, cn, lod), vdm_patch(texel, t1, p.y, cn, lod), ft), fp);
+  VdmCell cell = vdm_cell(tile, theta, phi, dx, dy);
+  vec2 s = vdm_slice(cell, min(int(vdm_curvature_index(c) + 0.5), int(u_vdm_sampling.x) - 1));
   return VdmSample(s.x, s.y);
 }
 #else

@@ -108,6 +108,31 @@ float vdm_refine_shadow(vec2 entry, vec2 azimuth, vec2 sc, float c, float d_l, f
   return worst - u_surface_debug.y;
 }
 
+// The curvature a convex ray meets on its way out of the shell (docs/VDM.md "Where the curvature
+// ends"). DESIGN 3's circle holds the fragment's normal curvature c along the whole path, so where
+// the surface flattens ahead (a bevel running into a flat face, a ridge into a saddle) a grazing ray
+// left the shell under it while the real surface came back up to meet it: slits of background
+// inside the outline (the rounded box's creases, Spot's head). With the curvature changing
+// linearly along the path, c(t) = c + g t (g per tile), the surface falls c t^2 / 2 + g t^3 / 6
+// below the tangent plane, and the ray, t cos(theta) deep, comes back out where
+// g t^2 / 6 + c t / 2 = cos(theta): t = 2 cos(theta) / (c / 2 + sqrt(c^2 / 4 + 2 g cos(theta) / 3)).
+// Returned: the curvature of the circle that leaves the shell at that t, 2 cos(theta) / t, or 0
+// where the ray never comes out (the surface turns back first). Only a flattening surface (g < 0)
+// counts: extrapolating a steepening one added misses (Spot's ear) and gained nothing measurable.
+float vdm_path_curvature(float c, float g, float cos_theta) {
+  float disc = 0.25 * c * c + (2.0 / 3.0) * min(g, 0.0) * cos_theta;
+  return disc > 0.0 ? 0.5 * c + sqrt(disc) : 0.0;
+}
+
+// The rate of change per tile, along the unit tile-space direction `along`, of a quantity whose
+// screen derivatives are `dq` (dFdx, dFdy), at a fragment whose tile coordinates change by dx, dy
+// per pixel: the tile-space gradient solves (dx . grad, dy . grad) = dq.
+float vdm_rate_along(vec2 dq, vec2 dx, vec2 dy, vec2 along) {
+  mat2 jt = transpose(mat2(dx, dy));
+  float det = determinant(jt);
+  return abs(det) > 1e-20 ? dot(inverse(jt) * dq, along) : 0.0;
+}
+
 void main() {
   TangentFrame f = surface_frame();
   vec2 tile0 = v_in.uv * REPEAT;
@@ -127,6 +152,7 @@ void main() {
   float r_xy = length(r.xy);
   vec2 azimuth = r_xy > 1e-7 ? r.xy / r_xy : vec2(1.0, 0.0);
   float c = u_vdm_options.y > 0.5 ? normal_curvature_along(v_in.curvature, azimuth) * tile_length : 0.0;
+  vec2 dc = vec2(dFdx(c), dFdy(c));  // (uniform control flow) the curvature's change across pixels
 
   // Minification (DESIGN 5.8): where a tile covers few pixels along either screen axis its
   // mesostructure is sub-pixel and the lookups alias, so VDM fades to (mipmapped) normal mapping:
@@ -139,6 +165,12 @@ void main() {
   if (u_vdm_options.z > 0.0)
     fade = max(fade, clamp((distance_to_eye - u_vdm_options.z) / max(u_vdm_options.w, 1e-3), 0.0, 1.0));
   bool may_miss = u_vdm_options.x > 0.5 && c > 0.0 && theta > asin(clamp(1.0 - DEPTH * c, 0.0, 1.0)) - 0.05;
+  // A ray that may leave the shell follows the curvature it meets on the way (vdm_path_curvature);
+  // the others keep the fragment's (their hit is near, and the interiors measured no better).
+  if (may_miss) {
+    c = vdm_path_curvature(c, vdm_rate_along(dc, dx, dy, azimuth), cos_theta);
+    may_miss = c > 0.0 && theta > asin(clamp(1.0 - DEPTH * c, 0.0, 1.0)) - 0.05;
+  }
   // Fully faded pixels that cannot miss stay on the reference surface (d = 0, covered). One code
   // path rather than an early return: llvmpipe runs both sides of every branch (masked SIMD lanes,
   // measured in docs/perf/shader-cost.md), so a second shading path cost 11 more fetches per pixel.

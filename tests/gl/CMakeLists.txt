@@ -4,7 +4,7 @@ mesotile_add_test(mesotile-gl-tests LABEL gl
   DEPS mesotile::render PkgConfig::EPOXY)
 # The fidelity cases need the baked atlases of materials/ (the build step bakes them).
 mesotile_add_test(mesotile-gl-fidelity LABEL gl
-  SOURCES fidelity_test.cpp reference_test.cpp seams_test.cpp intersection_test.cpp pipeline_test.cpp vdm_fade_shadow_test.cpp
+  SOURCES fidelity_test.cpp reference_test.cpp seams_test.cpp intersection_test.cpp pipeline_test.cpp vdm_fade_shadow_test.cpp vdm_outline_test.cpp
   DEPS mesotile::render)
 add_dependencies(mesotile-gl-fidelity mesotile-atlases)
 # Compressed against raw renders of the fidelity cases (issue 14): bytes against image change.

@@ -26,15 +26,17 @@ struct Measured {
   double iou, color, interior, rim;  // vdm's, as measured (colour in levels)
 };
 
-// mesotile-fidelity on this machine (docs/FIDELITY.md, 2026-12-20: vdm refined with the
-// silhouette march, the per-sample reference).
+// mesotile-fidelity on this machine (docs/FIDELITY.md, 2026-12-21: vdm refined with the
+// silhouette march, its convex rays following the curvature along their path, the per-sample
+// reference). pebbles-genus2-grazing's IoU and rim fail on the shaders before that last change
+// (0.9933, 10.00).
 constexpr Measured kMeasured[] = {
-    {"bricks-uv_sphere-grazing", 0.9922, 5.17, 4.67, 15.41},
-    {"weave-torus-front", 0.9969, 4.52, 4.31, 7.44},
-    {"pebbles-genus2-grazing", 0.9933, 6.15, 5.86, 9.92},
-    {"rivets-capsule-close", 0.9955, 3.63, 3.29, 8.53},
-    {"rivets-rounded_box-close", 0.9935, 3.55, 3.16, 15.28},
-    {"bricks-torus_knot-front", 0.9900, 5.65, 5.32, 7.84},
+    {"bricks-uv_sphere-grazing", 0.9923, 5.15, 4.68, 14.85},
+    {"weave-torus-front", 0.9972, 4.54, 4.32, 7.71},
+    {"pebbles-genus2-grazing", 0.9957, 5.95, 5.86, 7.18},
+    {"rivets-capsule-close", 0.9952, 3.63, 3.29, 8.59},
+    {"rivets-rounded_box-close", 0.9946, 3.50, 3.19, 15.09},
+    {"bricks-torus_knot-front", 0.9912, 5.63, 5.32, 7.72},
 };
 
 std::vector<render::FidelityCase> test_cases() {

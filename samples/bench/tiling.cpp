@@ -1,7 +1,8 @@
 // mesotile-bench tiling: the cost of engine-made tile coordinates (tiling::parametrize, DESIGN 6)
 // and how it grows with the mesh, issue 12's target being at most 2 s for 100k triangles on the
 // project's 2-core machine. parametrize's sparse factorizations (CHOLMOD on OpenBLAS) use both
-// cores for their dense blocks; the rest of it is single-threaded.
+// cores for their dense blocks, and so do the rounding's tries of separate_cones and the two
+// post-processes when both roundings are judged; the rest of it is single-threaded.
 #include "tiling.h"
 
 #include <mesotile/core/log.h>
@@ -15,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <set>
 #include <vector>
@@ -83,8 +85,11 @@ nlohmann::ordered_json run_tiling(bool quick) {
   tiling::TilingOptions options;
   options.tile_size = 0.1;  // metres, on objects about 1 to 2 m across (mesotile-inspect's default)
 
-  std::printf("\ntiling::parametrize (tile %.2f m, symmetry %d, align %s; CHOLMOD on OpenBLAS threads; %d run%s each)\n", options.tile_size,
-              options.symmetry, tiling::alignment_name(options.align), repetitions, repetitions == 1 ? "" : "s");
+  // The BLAS thread count changes the factorizations' time most: printed with the table.
+  const char* blas_threads = std::getenv("OPENBLAS_NUM_THREADS");
+  std::printf("\ntiling::parametrize (tile %.2f m, symmetry %d, align %s; CHOLMOD on OpenBLAS, OPENBLAS_NUM_THREADS=%s; %d run%s each)\n",
+              options.tile_size, options.symmetry, tiling::alignment_name(options.align), blas_threads ? blas_threads : "unset (every core)",
+              repetitions, repetitions == 1 ? "" : "s");
   std::printf("%-12s %9s %8s %8s %8s %6s %6s %6s %6s %6s %6s %8s %8s %5s\n", "mesh", "triangles", "median s", "min s", "max s", "growth",
               "cones", "cut", "defect", "flip", "degen", "in 20%", "aniso95", "warn");
   // parametrize logs its warnings; in a table of 20 runs they would bury it, so they are listed

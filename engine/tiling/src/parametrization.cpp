@@ -32,15 +32,19 @@
 #include <Eigen/CholmodSupport>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <complex>
 #include <ctime>
+#include <functional>
+#include <future>
 #include <map>
 #include <memory>
 #include <numeric>
 #include <queue>
 #include <sstream>
+#include <thread>
 
 namespace mesotile::tiling {
 namespace {
@@ -59,9 +63,104 @@ using ComplexMatrix = Eigen::SparseMatrix<std::complex<double>>;
 using ComplexCholesky = Eigen::CholmodSupernodalLLT<ComplexMatrix>;
 // CHOLMOD's default ordering (AMD, then METIS where AMD fills much) measured best overall on
 // the 90k torus with five factorizations: AMD alone factors faster but solves slower, METIS
-// alone is slower at both. With one factorization the position system takes AMD alone
-// (solve_positions); the field keeps the default (AMD or METIS alone measured no better).
-using Cholesky = CholeskyBase;
+// alone is slower at both. With one factorization the position system takes AMD alone, now
+// CAMD with the translations last (PositionCholesky); the field keeps the default (AMD or METIS
+// alone measured no better).
+
+// The position system's factor P A P^T = L L^T, opened up for the rounding's exactly fixed
+// translations (solve_positions): analysed with the translation columns constrained to the end
+// of the ordering (CAMD), so that a unit vector of a translation has its forward solve L^-1 P e_m
+// inside L's dense trailing block T, and the two half-solves apart. With those,
+// (A^-1)_mm = (L_TT L_TT^T)^-1 at the m's (the inverse of the Schur complement of the roots) and
+// a solve with fixed m's is one forward and one backward half-solve with a small dense step
+// between them, instead of a multi-column solve for A^-1 E_m.
+class PositionCholesky : public CholeskyBase {
+ public:
+  // Orders `a` (lower triangle used) with CAMD, the columns from `first_last` on in a last
+  // constraint set, and analyses it with that ordering. CHOLMOD's postorder of the elimination
+  // tree (better supernodes) is kept unless it moved a column before the last set into it;
+  // then the analysis is redone without it, so that the trailing block holds the last set
+  // alone. Against AMD alone (measured 2026-12-21, the bench's 100k meshes): the same factor
+  // on the torus, the sphere and the knot, 3% more nonzeros and 11% more flops on Spot (94k).
+  void analyze_with_last(const SparseMatrix& a, int first_last) {
+    if (m_cholmodFactor) cholmod_free_factor(&m_cholmodFactor, &common());
+    cholmod_sparse view = Eigen::viewAsCholmod(a.selfadjointView<Eigen::Lower>());
+    const int n = int(a.cols());
+    std::vector<int> member(static_cast<std::size_t>(n)), perm(static_cast<std::size_t>(n));
+    cholmod_common& c = common();
+    for (int j = 0; j < n; ++j) member[std::size_t(j)] = j >= first_last ? 1 : 0;
+    if (!cholmod_camd(&view, nullptr, 0, member.data(), perm.data(), &c))
+      throw Error(ErrorId::MeshInvalid, "tiling", "the tile coordinates' system could not be ordered (CAMD: out of memory?)");
+    const int nmethods = c.nmethods, ordering = c.method[0].ordering, postorder = c.postorder;
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    m_cholmodFactor = cholmod_analyze_p(&view, perm.data(), nullptr, 0, &c);
+    if (m_cholmodFactor && n - trailing_start(first_last) > n - first_last) {
+      cholmod_free_factor(&m_cholmodFactor, &c);
+      c.postorder = 0;
+      m_cholmodFactor = cholmod_analyze_p(&view, perm.data(), nullptr, 0, &c);
+    }
+    c.nmethods = nmethods;
+    c.method[0].ordering = ordering;
+    c.postorder = postorder;
+    this->m_isInitialized = true;
+    this->m_info = m_cholmodFactor ? Eigen::Success : Eigen::NumericalIssue;
+    this->m_analysisIsOk = m_cholmodFactor != nullptr;
+    this->m_factorizationIsOk = false;
+  }
+
+  // The first position in the factor's ordering of a column from `first_last` on.
+  int trailing_start(int first_last) const {
+    const int* perm = static_cast<const int*>(m_cholmodFactor->Perm);
+    const int n = int(m_cholmodFactor->n);
+    for (int k = 0; k < n; ++k)
+      if (perm[k] >= first_last) return k;
+    return n;
+  }
+
+  // Position in the factor's ordering of each column.
+  std::vector<int> positions() const {
+    const int* perm = static_cast<const int*>(m_cholmodFactor->Perm);
+    std::vector<int> at(m_cholmodFactor->n);
+    for (std::size_t k = 0; k < at.size(); ++k) at[std::size_t(perm[k])] = int(k);
+    return at;
+  }
+
+  // L's rows and columns from `first` on, dense (lower triangular), from the supernodes.
+  Eigen::MatrixXd trailing_block(int first) const {
+    const cholmod_factor& f = *m_cholmodFactor;
+    MESOTILE_ASSERT(f.is_super && f.is_ll, "the position factor is not a supernodal LL^T");
+    const int n = int(f.n), k = n - first;
+    const int *super = static_cast<const int*>(f.super), *pi = static_cast<const int*>(f.pi), *px = static_cast<const int*>(f.px),
+              *rows = static_cast<const int*>(f.s);
+    const double* x = static_cast<const double*>(f.x);
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(k, k);
+    for (std::size_t s = f.nsuper; s-- > 0;) {
+      const int k1 = super[s], k2 = super[s + 1], nrow = pi[s + 1] - pi[s];
+      if (k2 <= first) break;  // supernodes are in column order
+      for (int j = std::max(k1, first); j < k2; ++j)
+        for (int r = j - k1; r < nrow; ++r)  // rows of column j from its diagonal down
+          out(rows[pi[s] + r] - first, j - first) = x[px[s] + std::ptrdiff_t(j - k1) * nrow + r];
+    }
+    return out;
+  }
+
+  // y = L^-1 P b and x = P^T L^-T y: the two halves of solve().
+  Eigen::MatrixXd forward(const Eigen::MatrixXd& b) const { return half_solve(half_solve(b, CHOLMOD_P), CHOLMOD_L); }
+  Eigen::MatrixXd backward(const Eigen::MatrixXd& y) const { return half_solve(half_solve(y, CHOLMOD_Lt), CHOLMOD_Pt); }
+
+ private:
+  // CHOLMOD's workspace and settings; its solves write statistics into it even when const.
+  cholmod_common& common() const { return const_cast<PositionCholesky*>(this)->cholmod(); }
+  Eigen::MatrixXd half_solve(const Eigen::MatrixXd& b, int system) const {
+    cholmod_dense view = Eigen::viewAsCholmod(const_cast<Eigen::MatrixXd&>(b));
+    cholmod_dense* x = cholmod_solve(system, m_cholmodFactor, &view, &common());
+    if (!x) throw Error(ErrorId::MeshInvalid, "tiling", "the tile coordinates' system could not be solved");
+    Eigen::MatrixXd out = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x), b.rows(), b.cols());
+    cholmod_free_dense(&x, &common());
+    return out;
+  }
+};
 using Triplet = Eigen::Triplet<double>;
 using Mat2 = Eigen::Matrix2d;
 constexpr double kPi = 3.14159265358979323846;
@@ -126,6 +225,20 @@ class PhaseTimer {
   double last_cpu_ = process_cpu();
   std::vector<Phase> phases_;
 };
+
+// Runs body(0) .. body(n - 1), on every core when `threads` (this thread one of them; the
+// order of the calls is not defined), else here in order.
+void for_each_index(std::size_t n, bool threads, const std::function<void(std::size_t)>& body) {
+  const std::size_t workers = threads ? std::min<std::size_t>(n, std::max(1u, std::thread::hardware_concurrency())) : 1;
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i = next++; i < n; i = next++) body(i);
+  };
+  std::vector<std::future<void>> others;
+  for (std::size_t w = 1; w < workers; ++w) others.push_back(std::async(std::launch::async, work));
+  work();
+  for (auto& f : others) f.get();
+}
 
 // A linear form over the solve's unknowns.
 using Form = std::vector<std::pair<int, double>>;
@@ -749,6 +862,74 @@ class ComponentSolver {
     wedges_.assign(wedge_vertex_.size(), {});
   }
 
+  // The position factor with what the rounding needs of it: the translations' place in its
+  // ordering (from `first` on: the trailing block T) and W = L_TT^-1 (P E_m)_T, one column per
+  // translation, so that H = (A^-1)_mm = W^T W and A^-1 E_m c = P^T L^-T [0; W c].
+  struct Translations {
+    const PositionCholesky& factor;
+    int root_cols = 0, first = 0;  // columns before the translations; T's first position
+    std::vector<int> position;     // per column, its position in the factor's ordering
+    Eigen::MatrixXd l_tt, w;
+
+    Translations(const PositionCholesky& f, int roots, int cols) : factor(f), root_cols(roots), position(f.positions()) {
+      first = factor.trailing_start(root_cols);
+      MESOTILE_ASSERT(first == root_cols, "the translations are not the last block of the position factor");
+      l_tt = factor.trailing_block(first);
+      w = Eigen::MatrixXd::Zero(cols - first, cols - root_cols);
+      for (int j = root_cols; j < cols; ++j) w(position[std::size_t(j)] - first, j - root_cols) = 1.0;
+      l_tt.triangularView<Eigen::Lower>().solveInPlace(w);
+    }
+    Eigen::Index cols() const { return Eigen::Index(position.size()); }
+    // Z = A^-1 E_m is kept (separate_cones) while it fits kKeptEntries doubles; past that, each
+    // Z_F c costs a backward half-solve.
+    bool keep_z() const {
+      constexpr double kKeptEntries = 16e6;  // 128 MB
+      return double(cols()) * double(w.cols()) <= kKeptEntries;
+    }
+    // A^-1 E_m c for the columns of c (one entry per translation): a backward half-solve.
+    Eigen::MatrixXd columns(const Eigen::MatrixXd& c) const {
+      Eigen::MatrixXd y = Eigen::MatrixXd::Zero(cols(), c.cols());
+      y.bottomRows(w.rows()) = w * c;
+      return factor.backward(y);
+    }
+    // (A^-1 b)'s rows of the translations (one per translation, in column order) for the
+    // columns of b: a forward half-solve and the trailing block's backward step.
+    Eigen::MatrixXd translation_rows(const Eigen::MatrixXd& b) const {
+      const Eigen::MatrixXd on_t = l_tt.triangularView<Eigen::Lower>().transpose().solve(factor.forward(b).bottomRows(w.rows()));
+      Eigen::MatrixXd out(w.cols(), b.cols());
+      for (Eigen::Index j = 0; j < w.cols(); ++j) out.row(j) = on_t.row(position[std::size_t(root_cols + j)] - first);
+      return out;
+    }
+    // Z itself, in blocks of columns (the blocked half-solve runs at matrix-matrix speed).
+    Eigen::MatrixXd all_columns() const {
+      const Eigen::Index m = w.cols();
+      Eigen::MatrixXd z(cols(), m);
+      constexpr Eigen::Index kColumnBlock = 32;
+      for (Eigen::Index k0 = 0; k0 < m; k0 += kColumnBlock) {
+        const Eigen::Index nb = std::min(kColumnBlock, m - k0);
+        z.middleCols(k0, nb) = columns(Eigen::MatrixXd::Identity(m, m).middleCols(k0, nb));
+      }
+      return z;
+    }
+    // The minimiser of the system with right-hand side `rhs` whose translations `fixed` hold the
+    // values they have in `values`: A z = rhs + E_F lambda with H_FF lambda = v - (A^-1 rhs)_F,
+    // as one forward half-solve, the small dense step on T, one backward half-solve.
+    Eigen::VectorXd constrained_solve(const Eigen::VectorXd& rhs, const std::vector<int>& fixed, const Eigen::VectorXd& values,
+                                      const Eigen::LLT<Eigen::MatrixXd>& h_ff) const {
+      Eigen::VectorXd y = factor.forward(rhs);
+      if (!fixed.empty()) {
+        const Eigen::VectorXd x_t = l_tt.triangularView<Eigen::Lower>().transpose().solve(y.tail(w.rows()));  // (A^-1 rhs) on T
+        Eigen::VectorXd r(Eigen::Index(fixed.size()));
+        for (std::size_t i = 0; i < fixed.size(); ++i) r[Eigen::Index(i)] = values[fixed[i]] - x_t[position[std::size_t(fixed[i])] - first];
+        const Eigen::VectorXd lambda = h_ff.solve(r);
+        for (std::size_t i = 0; i < fixed.size(); ++i) y.tail(w.rows()) += lambda[Eigen::Index(i)] * w.col(fixed[i] - root_cols);
+      }
+      Eigen::VectorXd out = factor.backward(y);
+      for (int j : fixed) out[j] = values[j];  // exactly whole
+      return out;
+    }
+  };
+
   // What the rounding left, for separate_cones: triangles no move of the free vertices can unfold
   // (as injective.cpp finds them: two cones on one point of a triangle, or a free vertex with two
   // cones on one point of its one-ring's chart), folded triangles (a triangle of no area in tile
@@ -834,11 +1015,24 @@ class ComponentSolver {
       total += fr.area;
     }
     q.within_20 /= std::max(total, 1e-300);
-    std::sort(samples.begin(), samples.end());
+    // The area's 95th percentile: the samples sorted only above a split whose smaller samples
+    // hold less than 95% of the area (the 85th count percentile, lowered by a fifth while they
+    // hold more). A whole sort took a third of this function (a call per try of separate_cones).
+    std::size_t below = samples.size() * 17 / 20;
+    std::nth_element(samples.begin(), samples.begin() + std::ptrdiff_t(below), samples.end());
     double acc = 0;
-    for (const auto& [x, area] : samples) {
-      acc += area;
-      q.anisotropy_95 = x;
+    for (std::size_t i = 0; i < below; ++i) acc += samples[i].second;
+    while (below > 0 && acc >= 0.95 * total) {
+      const std::size_t lower = below * 4 / 5;
+      std::nth_element(samples.begin(), samples.begin() + std::ptrdiff_t(lower), samples.begin() + std::ptrdiff_t(below));
+      acc = 0;
+      for (std::size_t i = 0; i < lower; ++i) acc += samples[i].second;
+      below = lower;
+    }
+    std::sort(samples.begin() + std::ptrdiff_t(below), samples.end());
+    for (std::size_t i = below; i < samples.size(); ++i) {
+      acc += samples[i].second;
+      q.anisotropy_95 = samples[i].first;
       if (acc >= 0.95 * total) break;
     }
     // The faces whose corners the next try should move: the stuck ones while there are any.
@@ -863,12 +1057,16 @@ class ComponentSolver {
   // that p95 is at most kTolerance above the rounding's and its area within 20% at most
   // kScaleTolerance below; at most kRounds rounds, each m moved once. Nothing runs where nothing
   // folds. parametrize() then judges the result after the post-process (docs/TILING.md).
-  bool separate_cones(const SparseMatrix& p, const SparseMatrix& d, Eigen::VectorXd& z, const Eigen::MatrixXd& z_m, bool keep_z,
-                      int root_cols, const std::vector<int>& fixed_m, const std::vector<double>& rounded_from,
-                      const Eigen::LLT<Eigen::MatrixXd>& h_ff, const Cholesky& solver) const {
+  bool separate_cones(const SparseMatrix& p, const SparseMatrix& d, Eigen::VectorXd& z, const Translations& tr,
+                      const std::vector<int>& fixed_m, const std::vector<double>& rounded_from,
+                      const Eigen::LLT<Eigen::MatrixXd>& h_ff) const {
     std::vector<std::uint32_t> folded;
     RoundingQuality now = rounding_quality(p, d, z, &folded);
     if (now.folds == 0 && now.stuck == 0) return false;
+    const int root_cols = tr.root_cols;
+    const bool keep_z = tr.keep_z();
+    const Eigen::MatrixXd z_m = keep_z ? tr.all_columns() : Eigen::MatrixXd();
+    timer_.mark("pos:separate-cones:z");
     // Measured on every model of docs/TILING.md's table: a 2% allowance raised Spot's p95 from
     // 1.477 to 1.494, 1% kept it at 1.477; without the scale allowance Spot lost 0.01 of its area
     // within 20% of the tile size.
@@ -884,9 +1082,9 @@ class ComponentSolver {
         for (Eigen::Index k = 0; k < nf; ++k) out += c[k] * z_m.col(fixed_m[std::size_t(k)] - root_cols);
         return out;
       }
-      Eigen::VectorXd e = Eigen::VectorXd::Zero(cols);
-      for (Eigen::Index k = 0; k < nf; ++k) e[fixed_m[std::size_t(k)]] = c[k];
-      return solver.solve(e);
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(tr.w.cols());
+      for (Eigen::Index k = 0; k < nf; ++k) e[fixed_m[std::size_t(k)] - root_cols] = c[k];
+      return tr.columns(e);
     };
     const Eigen::SparseMatrix<double, Eigen::RowMajor> p_rows(p);
     std::vector<char> changed(fixed_m.size(), 0);
@@ -911,7 +1109,8 @@ class ComponentSolver {
                   rows(Eigen::Index(6 * f) + 2 * k + c, i) += it.value() * z_m(it.col(), fixed_m[std::size_t(i)] - root_cols);
             }
       } else {
-        // A^-1 P_W^T, whose fixed rows are (P_W Z_F)^T, four triangles (24 columns) per solve.
+        // A^-1 P_W^T, whose fixed rows are (P_W Z_F)^T, four triangles (24 columns) per forward
+        // half-solve (only the translations' rows are needed: Translations::translation_rows).
         constexpr std::size_t kBlock = 4;
         for (std::size_t f0 = 0; f0 < folded.size(); f0 += kBlock) {
           const std::size_t nb = std::min(kBlock, folded.size() - f0);
@@ -923,9 +1122,9 @@ class ComponentSolver {
                 for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(p_rows, row); it; ++it)
                   pt(it.col(), Eigen::Index(6 * f) + 2 * k + c) = it.value();
               }
-          const Eigen::MatrixXd x = solver.solve(pt);
+          const Eigen::MatrixXd x = tr.translation_rows(pt);
           for (Eigen::Index i = 0; i < nf; ++i)
-            rows.block(Eigen::Index(6 * f0), i, Eigen::Index(6 * nb), 1) = x.row(fixed_m[std::size_t(i)]).transpose();
+            rows.block(Eigen::Index(6 * f0), i, Eigen::Index(6 * nb), 1) = x.row(fixed_m[std::size_t(i)] - root_cols).transpose();
         }
       }
       const Eigen::MatrixXd sens = h_ff.solve(rows.transpose()).transpose();  // H_FF symmetric
@@ -941,27 +1140,35 @@ class ComponentSolver {
       }
       std::sort(rank.begin(), rank.end());
       if (rank.size() > std::size_t(kCandidates)) rank.resize(std::size_t(kCandidates));
-      RoundingQuality best = now;
-      int best_i = -1;
-      Eigen::VectorXd best_z;
-      for (const auto& [score, i] : rank) {
-        const int col = fixed_m[std::size_t(i)];
+      // The tries are independent: made and judged on every core where Z is kept (pure Eigen;
+      // the half-solves share CHOLMOD's workspace and stay on this thread), then taken in rank
+      // order, so the choice is the sequential one.
+      std::vector<Eigen::VectorXd> tries(rank.size());
+      std::vector<RoundingQuality> judged(rank.size());
+      for_each_index(rank.size(), keep_z, [&](std::size_t t) {
+        const int i = rank[t].second, col = fixed_m[std::size_t(i)];
         const double from = rounded_from[std::size_t(col)], r = std::round(from);
         const double alt = from >= r ? r + 1 : r - 1;  // the second-nearest integer
         Eigen::VectorXd e = Eigen::VectorXd::Zero(nf);
         e[i] = 1.0;
-        Eigen::VectorXd trial = z + (alt - z[col]) * z_columns(h_ff.solve(e));
-        for (int j : fixed_m) trial[j] = z[j];
-        trial[col] = alt;
-        ++trials;
-        const RoundingQuality q = rounding_quality(p, d, trial, nullptr);
+        tries[t] = z + (alt - z[col]) * z_columns(h_ff.solve(e));
+        for (int j : fixed_m) tries[t][j] = z[j];
+        tries[t][col] = alt;
+        judged[t] = rounding_quality(p, d, tries[t], nullptr);
+      });
+      trials += rank.size();
+      RoundingQuality best = now;
+      int best_i = -1;
+      Eigen::VectorXd best_z;
+      for (std::size_t t = 0; t < rank.size(); ++t) {
+        const RoundingQuality& q = judged[t];
         // Of the tries that leave fewer stuck (or, with none stuck, fewer folded) triangles, the
         // one of least anisotropy: taking the largest drop instead raised Spot's p95 to 1.499.
         const bool take = q.better_than(now) && (best_i < 0 || q.anisotropy_95 < best.anisotropy_95);
         if (take && q.anisotropy_95 <= limit && q.within_20 >= start.within_20 - kScaleTolerance) {
           best = q;
-          best_i = i;
-          best_z = std::move(trial);
+          best_i = rank[t].second;
+          best_z = std::move(tries[t]);
         }
       }
       if (best_i < 0) break;
@@ -1210,16 +1417,15 @@ class ComponentSolver {
     // A whisper of regularisation for columns the energy does not see (an m no face uses).
     for (int j = 0; j < cols; ++j) normal.coeffRef(j, j) += 1e-10;
     timer_.mark("pos:assemble");
-    Cholesky solver;
-    // AMD alone. CHOLMOD's default also tries METIS where AMD fills much (the torus, Spot),
-    // which was worth it with five factorizations but not with one: measured 2026-12-21
-    // (process CPU time, interleaved, loaded machine) 0.87x on the 100k torus, 0.95x on the
-    // 400k torus, 0.89x on Spot at 375k, unchanged on the sphere, the knot and Spot at 94k
-    // (where the default stops at AMD or METIS saves as much as it costs). METIS's factor is
-    // half as costly at 400k, so past a few million triangles the default would win again.
-    solver.cholmod().nmethods = 1;
-    solver.cholmod().method[0].ordering = CHOLMOD_AMD;
-    solver.analyzePattern(normal);
+    PositionCholesky solver;
+    // CAMD (AMD with the translations constrained last: PositionCholesky), one method alone.
+    // CHOLMOD's default also tries METIS where AMD fills much (the torus, Spot), which was worth
+    // it with five factorizations but not with one: measured 2026-12-21 (process CPU time,
+    // interleaved, loaded machine) 0.87x on the 100k torus, 0.95x on the 400k torus, 0.89x on
+    // Spot at 375k, unchanged on the sphere, the knot and Spot at 94k (where the default stops
+    // at AMD or METIS saves as much as it costs). METIS's factor is half as costly at 400k, so
+    // past a few million triangles the default would win again.
+    solver.analyze_with_last(normal, root_cols);
     timer_.mark("pos:analyze");
     solver.factorize(normal);
     if (solver.info() != Eigen::Success)
@@ -1276,39 +1482,17 @@ class ComponentSolver {
     // identity), so z = z0 + Z_F lambda with z0 = A^-1 b, Z = A^-1 E_m (every translation
     // column) and H_FF lambda = v - z0_F, H = E_m^T Z = (A^-1)_mm: a dense system of the m's
     // alone, a few per cut path (10 to 102 on the bench's meshes, the same at every
-    // resolution). One multi-column solve for Z replaces a numeric factorization per batch (the
-    // stiff springs on the diagonal of the first version: four refactorizations, a third of the
-    // 100k torus's time); the results agree to the digits the tests print. Z is kept while it
-    // fits kKeptEntries doubles; past that, Z_F lambda costs one more solve.
-    constexpr double kKeptEntries = 16e6;  // 128 MB
-    const bool keep_z = double(cols) * double(m_cols) <= kKeptEntries;
-    Eigen::MatrixXd z_m(keep_z ? cols : 0, keep_z ? m_cols : 0);
-    Eigen::MatrixXd h(m_cols, m_cols);  // (A^-1)_mm
-    constexpr int kColumnBlock = 32;
-    for (int k0 = 0; k0 < m_cols; k0 += kColumnBlock) {
-      const int nb = std::min(kColumnBlock, m_cols - k0);
-      Eigen::MatrixXd e = Eigen::MatrixXd::Zero(cols, nb);
-      for (int k = 0; k < nb; ++k) e(root_cols + k0 + k, k) = 1.0;
-      const Eigen::MatrixXd y = solver.solve(e);
-      h.middleCols(k0, nb) = y.bottomRows(m_cols);
-      if (keep_z) z_m.middleCols(k0, nb) = y;
-    }
+    // resolution). This replaced a numeric factorization per batch (the stiff springs on the
+    // diagonal of the first version: four refactorizations, a third of the 100k torus's time).
+    // With the translations last in the factor's ordering, H comes from L's trailing block and a
+    // constrained solve costs one solve (Translations), so Z itself is formed only where
+    // separate_cones needs it (a multi-column solve for it took 0.9 of Spot's 4 CPU seconds).
+    const Translations translations(solver, root_cols, cols);
+    const Eigen::MatrixXd h = translations.w.transpose() * translations.w;  // (A^-1)_mm
+    log::debug(what_, ": the translations' trailing block ", translations.w.rows(), " of ", cols, " columns");
     timer_.mark("pos:round-columns");
     auto constrained_solve = [&](const Eigen::VectorXd& rhs, const Eigen::LLT<Eigen::MatrixXd>& h_ff) {
-      Eigen::VectorXd out = solver.solve(rhs);
-      if (fixed_m.empty()) return out;
-      Eigen::VectorXd r(Eigen::Index(fixed_m.size()));
-      for (std::size_t i = 0; i < fixed_m.size(); ++i) r[Eigen::Index(i)] = z[fixed_m[i]] - out[fixed_m[i]];
-      const Eigen::VectorXd lambda = h_ff.solve(r);
-      if (keep_z) {
-        for (std::size_t i = 0; i < fixed_m.size(); ++i) out += lambda[Eigen::Index(i)] * z_m.col(fixed_m[i] - root_cols);
-      } else {
-        Eigen::VectorXd e = Eigen::VectorXd::Zero(cols);
-        for (std::size_t i = 0; i < fixed_m.size(); ++i) e[fixed_m[i]] = lambda[Eigen::Index(i)];
-        out += solver.solve(e);
-      }
-      for (int j : fixed_m) out[j] = z[j];  // exactly whole
-      return out;
+      return translations.constrained_solve(rhs, fixed_m, z, h_ff);
     };
     constexpr int kBatches = 4;
     std::vector<double> rounded_from(std::size_t(cols), 0.0);  // each m's value when it was rounded
@@ -1342,7 +1526,7 @@ class ComponentSolver {
     // The rounding as the greedy batches left it, kept for parametrize()'s comparison after the
     // injective post-process (separate_cones judges the coordinates before it).
     const Eigen::VectorXd greedy_values = p * z;
-    if (!fixed_m.empty() && separate_cones(p, d, z, z_m, keep_z, root_cols, fixed_m, rounded_from, h_ff_factor, solver))
+    if (!fixed_m.empty() && separate_cones(p, d, z, translations, fixed_m, rounded_from, h_ff_factor))
       separated_ = true;
     timer_.mark("pos:separate-cones");
     const Eigen::VectorXd wedge_values = p * z;
@@ -1551,14 +1735,15 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   // kept only with no more flipped and no more zero-area triangles after it (on a tie, with no
   // higher anisotropy p95 and no less area within 20%). Fox at 10 units: a looser separation
   // (2% of p95) left 22 folds the post-process gave up on, 17 flipped against the greedy 6.
-  TileParametrization greedy;
-  if (separated) {
-    greedy = result;
+  if (!separated) {
+    finish(result);
+  } else {
+    TileParametrization greedy = result;
     greedy.corner_tiles = std::move(greedy_tiles);
-  }
-  finish(result);
-  if (separated) {
-    finish(greedy);
+    // The two post-processes are independent: the greedy rounding's on a second thread.
+    auto other = std::async(std::launch::async, [&] { finish(greedy); });
+    finish(result);
+    other.get();
     const auto folds = [](const TilingStats& s) { return s.flipped_faces + s.degenerate_faces; };
     const TilingStats &a = result.stats, &b = greedy.stats;
     const bool no_worse = a.flipped_faces <= b.flipped_faces && a.degenerate_faces <= b.degenerate_faces;

@@ -480,6 +480,20 @@ TEST(Tiling, RoundingKeepsNeighbouringConesOnDistinctLatticePoints) {
               cone_edges / 2, near_cones);
 }
 
+// genus2's rounding leaves stuck triangles, so separate_cones makes its tries on every core and
+// both roundings go through the post-process, one on a second thread (MESOTILE_LOG=debug shows
+// "16 trials" and "cones separated"): which thread finishes first must not change a bit.
+TEST(Tiling, ConcurrentTriesAndPostProcessesAreDeterministic) {
+  const std::optional<geometry::TriangleMesh> genus2 = procedural_mesh("genus2.glb");
+  ASSERT_TRUE(genus2);
+  const auto a = parametrize(*genus2, kSquare, "genus2");
+  for (int run = 0; run < 2; ++run) {
+    const auto b = parametrize(*genus2, kSquare, "genus2");
+    ASSERT_EQ(a.corner_tiles.size(), b.corner_tiles.size());
+    EXPECT_EQ(std::memcmp(a.corner_tiles.data(), b.corner_tiles.data(), a.corner_tiles.size() * sizeof(glm::vec2)), 0) << "run " << run;
+  }
+}
+
 TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept) {
   // A sphere's tiling (8 cones, turning seams). Its coordinates are made exact in double (each
   // corner R(q) p + s of its node), then free vertices, some on turning seams, are thrown across

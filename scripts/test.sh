@@ -54,9 +54,9 @@ echo "mesotile: build took $(( $(date +%s) - start )) s"
 [[ $build_only -eq 1 ]] && exit 0
 start=$(date +%s)
 status=0
-# ctest runs nproc tests at once: one BLAS thread each (CHOLMOD's dense blocks in the tiling),
-# since OpenBLAS's waiting threads spin and two per test on two cores slow everything down.
-export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
+# ctest runs nproc tests at once; the tiling pins OpenBLAS (CHOLMOD's dense blocks) to one thread
+# itself (engine/tiling/src/parametrization.cpp), so nothing is set here: the test that checks
+# the pin must see the environment a user has.
 if [[ $sanitize -eq 1 ]]; then
   # GL tests without leak detection: Mesa's driver is unloaded before LeakSanitizer runs, so its
   # allocations show as leaks from an unknown module that no suppression can name. ASan's other

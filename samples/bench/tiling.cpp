@@ -85,10 +85,12 @@ nlohmann::ordered_json run_tiling(bool quick) {
   tiling::TilingOptions options;
   options.tile_size = 0.1;  // metres, on objects about 1 to 2 m across (mesotile-inspect's default)
 
-  // The BLAS thread count changes the factorizations' time most: printed with the table.
+  // The BLAS thread count changes the factorizations' time most: printed with the table. Unset
+  // (and OMP_NUM_THREADS unset), the tiling pins OpenBLAS to one thread (parametrization.cpp).
   const char* blas_threads = std::getenv("OPENBLAS_NUM_THREADS");
+  if (!blas_threads && std::getenv("OMP_NUM_THREADS")) blas_threads = "unset, OMP_NUM_THREADS set";
   std::printf("\ntiling::parametrize (tile %.2f m, symmetry %d, align %s; CHOLMOD on OpenBLAS, OPENBLAS_NUM_THREADS=%s; %d run%s each)\n",
-              options.tile_size, options.symmetry, tiling::alignment_name(options.align), blas_threads ? blas_threads : "unset (every core)",
+              options.tile_size, options.symmetry, tiling::alignment_name(options.align), blas_threads ? blas_threads : "unset: 1, as the tiling pins it",
               repetitions, repetitions == 1 ? "" : "s");
   std::printf("%-12s %9s %8s %8s %8s %6s %6s %6s %6s %6s %6s %8s %8s %5s\n", "mesh", "triangles", "median s", "min s", "max s", "growth",
               "cones", "cut", "defect", "flip", "degen", "in 20%", "aniso95", "warn");

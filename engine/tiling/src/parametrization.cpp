@@ -36,11 +36,13 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <cstdlib>
 #include <ctime>
 #include <functional>
 #include <future>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <queue>
 #include <sstream>
@@ -1599,8 +1601,32 @@ void alignment_targets(const geometry::TriangleMesh& mesh, const SurfaceGraph& g
 
 }  // namespace
 
+// OpenBLAS's own thread count (declared weak: CHOLMOD may run on another BLAS, which lacks it).
+extern "C" void openblas_set_num_threads(int) __attribute__((weak));
+
+namespace {
+
+// CHOLMOD's supernodal factorizations call the BLAS, and OpenBLAS starts a thread per core. On
+// these systems (factors of a few million nonzeros, supernodes of tens of columns) the second
+// thread costs more than it gives: at 100k triangles on 2 cores, nearly idle, the bench's tiling
+// took 40 CPU s against 22 with one thread, 15 s of it in the kernel, and no less wall time
+// (docs/TILING.md "Time"). So the tiling pins OpenBLAS to one thread once, unless the user chose
+// a count (OPENBLAS_NUM_THREADS, or OMP_NUM_THREADS, which OpenBLAS also reads); its own
+// concurrent parts use the cores instead. Process-wide, and the tiling is OpenBLAS's only user
+// in the engine.
+void pin_blas_threads() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (openblas_set_num_threads && !std::getenv("OPENBLAS_NUM_THREADS") && !std::getenv("OMP_NUM_THREADS"))
+      openblas_set_num_threads(1);
+  });
+}
+
+}  // namespace
+
 TileParametrization parametrize(const geometry::TriangleMesh& mesh, const TilingOptions& options, const std::string& what) {
   const auto start = std::chrono::steady_clock::now();
+  pin_blas_threads();
   if (options.symmetry != 1 && options.symmetry != 2 && options.symmetry != 4)
     throw Error(ErrorId::InvalidValue, what, "tiling symmetry " + std::to_string(options.symmetry) + " is not supported", "1, 2 or 4");
   if (!(options.tile_size > 0) || !std::isfinite(options.tile_size))

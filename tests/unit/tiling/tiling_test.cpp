@@ -15,10 +15,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <optional>
 #include <random>
+#include <thread>
 #include <unistd.h>
 
 using namespace mesotile;
@@ -492,6 +494,18 @@ TEST(Tiling, ConcurrentTriesAndPostProcessesAreDeterministic) {
     ASSERT_EQ(a.corner_tiles.size(), b.corner_tiles.size());
     EXPECT_EQ(std::memcmp(a.corner_tiles.data(), b.corner_tiles.data(), a.corner_tiles.size() * sizeof(glm::vec2)), 0) << "run " << run;
   }
+}
+
+// OpenBLAS's second thread doubled the tiling's CPU time for no wall time at 100k triangles
+// (docs/TILING.md "Time"), so parametrize pins it to one thread unless the user set a count.
+extern "C" int openblas_get_num_threads() __attribute__((weak));
+TEST(Tiling, PinsOpenBlasToOneThreadUnlessTheUserChoseACount) {
+  if (!openblas_get_num_threads) GTEST_SKIP() << "the BLAS CHOLMOD runs on is not OpenBLAS";
+  if (std::getenv("OPENBLAS_NUM_THREADS") || std::getenv("OMP_NUM_THREADS")) GTEST_SKIP() << "the environment sets the BLAS thread count";
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: OpenBLAS starts one thread anyway";
+  const auto sphere = parametrize(geometry::make_uv_sphere(1.0f, 16, 8), kSquare, "sphere");
+  ASSERT_GT(sphere.stats.faces, 0u);
+  EXPECT_EQ(openblas_get_num_threads(), 1);
 }
 
 TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept) {

@@ -14,6 +14,7 @@
 #include "theta_max_search.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -27,6 +28,9 @@
 
 #if defined(__linux__)
 #include <sys/mman.h>
+#endif
+#if defined(__SSE2__)
+#include <emmintrin.h>
 #endif
 
 namespace mesotile::vdm {
@@ -422,6 +426,32 @@ struct Walker {
     return double((1.0f - cd) * sl.sin_a[a]) / double(sl.vers_a[a] + cd * sl.cos_a[a]);
   }
 
+  // The first k in [k, stop] where the field reaches the ray, delta[k] <= row[k]; stop + 1 if none.
+  // The walks' scans of the search's samples were most of their time (issue 14, HB3's profile), a
+  // scalar compare and branch per sample: with SSE2 (x86-64's baseline) eight samples, then four,
+  // take packed compares, one branch and a bit scan for the first one; the same k either way (the
+  // same ordered <=).
+  static int first_reaching(const float* delta, const float* row, int k, int stop) {
+#if defined(__SSE2__)
+    for (; k + 7 <= stop; k += 8) {
+      const int reached = _mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(delta + k), _mm_loadu_ps(row + k))) |
+                          _mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(delta + k + 4), _mm_loadu_ps(row + k + 4))) << 4;
+      if (reached != 0) return k + std::countr_zero(unsigned(reached));
+    }
+    for (; k + 3 <= stop; k += 4) {
+      const int reached = _mm_movemask_ps(_mm_cmple_ps(_mm_loadu_ps(delta + k), _mm_loadu_ps(row + k)));
+      if (reached != 0) return k + std::countr_zero(unsigned(reached));
+    }
+#else
+    while (k + 3 <= stop &&
+           !((delta[k] <= row[k]) | (delta[k + 1] <= row[k + 1]) | (delta[k + 2] <= row[k + 2]) | (delta[k + 3] <= row[k + 3])))
+      k += 4;
+#endif
+    for (; k <= stop; ++k)
+      if (delta[k] <= row[k]) break;
+    return k;
+  }
+
   // Samples of a walk's line taken already (by the SIMD theta_max search, the same float
   // operations): delta of sample k at delta[k], k = 1 .. end.
   struct Taken {
@@ -495,13 +525,8 @@ struct Walker {
       const float* const dl = taken.delta;
       int k = 1;
       while (i < n && k <= taken.end && k <= last_i) {
-        // Four samples at a time while none reaches the row (branch-free compares), then one by one.
         const int stop = std::min(taken.end, last_i);
-        while (k + 3 <= stop && !((dl[k] <= rows_i[k]) | (dl[k + 1] <= rows_i[k + 1]) | (dl[k + 2] <= rows_i[k + 2]) |
-                                  (dl[k + 3] <= rows_i[k + 3])))
-          k += 4;
-        for (; k <= stop; ++k)
-          if (dl[k] <= rows_i[k]) break;
+        k = first_reaching(dl, rows_i, k, stop);
         if (k > stop) break;
         const float dk = dl[k];
         while (dk <= rows_i[std::size_t(k)]) {  // angle i hits between samples k - 1 and k, maybe the next ones too

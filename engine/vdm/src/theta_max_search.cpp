@@ -48,7 +48,7 @@ int SearchThetaMax(const SearchField& f, const SearchSlice* slices, int n_slices
   constexpr int kMaxLanes = 64;
   HWY_ALIGN float bx[kMaxLanes], by[kMaxLanes];
   // Per slice: the best tangent, its sample and the active lanes (a mask as a vector of all-ones
-  // lanes), kept in memory between steps (more slices than vector registers).
+  // lanes), kept in memory between blocks of steps (more slices than vector registers).
   const std::size_t states = std::size_t(n_slices) * std::size_t(lanes);
   const auto best_buffer = hwy::AllocateAligned<float>(states), active_buffer = hwy::AllocateAligned<float>(states);
   const auto k_buffer = hwy::AllocateAligned<std::int32_t>(states);
@@ -63,6 +63,12 @@ int SearchThetaMax(const SearchField& f, const SearchSlice* slices, int n_slices
   const auto mask_x = hn::Set(di, f.mask_x), mask_y = hn::Set(di, f.mask_y), stride = hn::Set(di, f.stride);
   const auto ione = hn::Set(di, 1);
   HWY_ALIGN float lane_delta[kMaxLanes];
+  // Steps a block: 64 of 16 / 32 / 64 (callgrind, bricks, 128 texels x 1 azimuth x 8 x 32: the
+  // search 1.75 / 1.70 / 1.68 G instructions, 2.8 / 1.5 / 0.9 M branch misses; each slice's loop
+  // over a block ends once, mispredicted); the unused steps at a search's end are few of its
+  // thousands.
+  constexpr int kBlock = 64;
+  HWY_ALIGN float block_delta[kBlock * kMaxLanes];
   int kept_end = 0;
   for (int base = 0; base < count; base += lanes) {
     const int used = std::min(lanes, count - base);
@@ -75,7 +81,6 @@ int SearchThetaMax(const SearchField& f, const SearchSlice* slices, int n_slices
     // and the last lane bound the pixels a step reads.
     bool row = true;
     for (int i = 1; i < lanes; ++i) row = row && by[i] == by[0] && bx[i] >= bx[i - 1];
-    const float row_x0 = bx[0], row_x1 = bx[lanes - 1], row_y = by[0];
     const auto vx0 = hn::Load(df, bx), vy0 = hn::Load(df, by);
     int n_live = 0;
     for (int j = 0; j < n_slices; ++j) {
@@ -85,89 +90,116 @@ int SearchThetaMax(const SearchField& f, const SearchSlice* slices, int n_slices
       hn::Store(hn::VecFromMask(df, hn::FirstN(df, std::size_t(used))), df, state_active + std::size_t(j) * lanes);
       if (slices[j].search_end >= 1) live[std::size_t(n_live++)] = j;
     }
-    for (int k = 1; k <= k_end && n_live > 0; ++k) {
-      const auto fk = hn::Set(df, float(k));
-      const auto px = hn::Add(vx0, hn::Mul(fk, vsx)), py = hn::Add(vy0, hn::Mul(fk, vsy));
-      // floor as the scalar walk does it: truncation, minus one below zero.
-      const auto ix = hn::Sub(hn::ConvertTo(di, px), hn::IfThenElseZero(hn::RebindMask(di, hn::Lt(px, zero)), ione));
-      const auto iy = hn::Sub(hn::ConvertTo(di, py), hn::IfThenElseZero(hn::RebindMask(di, hn::Lt(py, zero)), ione));
-      const auto ax = hn::Sub(px, hn::ConvertTo(df, ix)), ay = hn::Sub(py, hn::ConvertTo(df, iy));
-      auto r00 = zero, r01 = zero, r10 = zero, r11 = zero;
-      // The row case: the first and last lane's pixel, by the same float operations as the lanes'.
-      bool loaded = false;
-      if (row) {
-        const float pa = row_x0 + float(k) * step_x, pb = row_x1 + float(k) * step_x, pc = row_y + float(k) * step_y;
-        const int ia = int(pa) - (pa < 0.0f), ib = int(pb) - (pb < 0.0f), jc = int(pc) - (pc < 0.0f);
-        // Lane i reads columns ix_i and ix_i + 1, at offsets o_i = ix_i - ia <= ib + 1 - ia from the
-        // first lane's wrapped column (ia & mask_x): two vectors hold them, inside the row's
-        // appended wrapped columns.
-        const int column = ia & f.mask_x;
-        const int span = ib + 1 - ia;
-        const float* p0 = f.values + std::size_t(jc & f.mask_y) * std::size_t(f.stride) + std::size_t(column);
-        const float* p1 = p0 + f.stride;
-        const auto o0 = hn::Sub(ix, hn::Set(di, ia)), o1 = hn::Add(o0, ione);
-        if (span < 2 * lanes && column + 2 * lanes <= f.stride) {
-          const auto a0 = hn::LoadU(df, p0), a1 = hn::LoadU(df, p0 + lanes);
-          const auto b0 = hn::LoadU(df, p1), b1 = hn::LoadU(df, p1 + lanes);
-          r00 = LookupTwo(df, a0, a1, o0);
-          r01 = LookupTwo(df, a0, a1, o1);
-          r10 = LookupTwo(df, b0, b1, o0);
-          r11 = LookupTwo(df, b0, b1, o1);
-          loaded = true;
-        } else if (span < 4 * lanes && column + 4 * lanes <= f.stride) {  // texels 3-4 pixels apart
-          const auto a0 = hn::LoadU(df, p0), a1 = hn::LoadU(df, p0 + lanes), a2 = hn::LoadU(df, p0 + 2 * lanes),
-                     a3 = hn::LoadU(df, p0 + 3 * lanes);
-          const auto b0 = hn::LoadU(df, p1), b1 = hn::LoadU(df, p1 + lanes), b2 = hn::LoadU(df, p1 + 2 * lanes),
-                     b3 = hn::LoadU(df, p1 + 3 * lanes);
-          r00 = LookupFour(df, a0, a1, a2, a3, o0);
-          r01 = LookupFour(df, a0, a1, a2, a3, o1);
-          r10 = LookupFour(df, b0, b1, b2, b3, o0);
-          r11 = LookupFour(df, b0, b1, b2, b3, o1);
-          loaded = true;
+    // Blocks of kBlock steps: first every step's sample, then each live slice's tests of the
+    // block's samples with its state in registers (loaded and stored once a block, not once a
+    // step). A slice's tests see the same samples in the same order as step by step; the samples
+    // of a block's steps after the last slice is done are taken but unused (kept for the walks).
+    for (int k0 = 1; k0 <= k_end && n_live > 0; k0 += kBlock) {
+      const int k1 = std::min(k_end, k0 + kBlock - 1);
+      for (int k = k0; k <= k1; ++k) {
+        const auto fk = hn::Set(df, float(k));
+        const auto px = hn::Add(vx0, hn::Mul(fk, vsx)), py = hn::Add(vy0, hn::Mul(fk, vsy));
+        // floor as the scalar walk does it: truncation, minus one below zero.
+        const auto ix = hn::Sub(hn::ConvertTo(di, px), hn::IfThenElseZero(hn::RebindMask(di, hn::Lt(px, zero)), ione));
+        const auto iy = hn::Sub(hn::ConvertTo(di, py), hn::IfThenElseZero(hn::RebindMask(di, hn::Lt(py, zero)), ione));
+        const auto ax = hn::Sub(px, hn::ConvertTo(df, ix)), ay = hn::Sub(py, hn::ConvertTo(df, iy));
+        auto r00 = zero, r01 = zero, r10 = zero, r11 = zero;
+        // The row case: the first and last lane's pixel, read from the lanes' own floor (scalar
+        // float operations and conversions to get them were 5% of the search's instructions).
+        bool loaded = false;
+        if (row) {
+          const int ia = hn::GetLane(ix), ib = hn::ExtractLane(ix, std::size_t(lanes) - 1), jc = hn::GetLane(iy);
+          // Lane i reads columns ix_i and ix_i + 1, at offsets o_i = ix_i - ia <= ib + 1 - ia from the
+          // first lane's wrapped column (ia & mask_x): two vectors hold them, inside the row's
+          // appended wrapped columns.
+          const int column = ia & f.mask_x;
+          const int span = ib + 1 - ia;
+          const float* p0 = f.values + std::size_t(jc & f.mask_y) * std::size_t(f.stride) + std::size_t(column);
+          const float* p1 = p0 + f.stride;
+          const auto o0 = hn::Sub(ix, hn::Set(di, ia)), o1 = hn::Add(o0, ione);
+          if (span < 2 * lanes && column + 2 * lanes <= f.stride) {
+            const auto a0 = hn::LoadU(df, p0), a1 = hn::LoadU(df, p0 + lanes);
+            const auto b0 = hn::LoadU(df, p1), b1 = hn::LoadU(df, p1 + lanes);
+            r00 = LookupTwo(df, a0, a1, o0);
+            r01 = LookupTwo(df, a0, a1, o1);
+            r10 = LookupTwo(df, b0, b1, o0);
+            r11 = LookupTwo(df, b0, b1, o1);
+            loaded = true;
+          } else if (span < 4 * lanes && column + 4 * lanes <= f.stride) {  // texels 3-4 pixels apart
+            const auto a0 = hn::LoadU(df, p0), a1 = hn::LoadU(df, p0 + lanes), a2 = hn::LoadU(df, p0 + 2 * lanes),
+                       a3 = hn::LoadU(df, p0 + 3 * lanes);
+            const auto b0 = hn::LoadU(df, p1), b1 = hn::LoadU(df, p1 + lanes), b2 = hn::LoadU(df, p1 + 2 * lanes),
+                       b3 = hn::LoadU(df, p1 + 3 * lanes);
+            r00 = LookupFour(df, a0, a1, a2, a3, o0);
+            r01 = LookupFour(df, a0, a1, a2, a3, o1);
+            r10 = LookupFour(df, b0, b1, b2, b3, o0);
+            r11 = LookupFour(df, b0, b1, b2, b3, o1);
+            loaded = true;
+          }
         }
-      }
-      if (!loaded) {
-        const auto index = hn::Add(hn::Mul(hn::And(iy, mask_y), stride), hn::And(ix, mask_x));
-        r00 = hn::GatherIndex(df, f.values, index);
-        r01 = hn::GatherIndex(df, f.values + 1, index);
-        r10 = hn::GatherIndex(df, f.values + f.stride, index);
-        r11 = hn::GatherIndex(df, f.values + f.stride + 1, index);
-      }
-      const auto top = hn::Add(r00, hn::Mul(ax, hn::Sub(r01, r00)));
-      const auto bottom = hn::Add(r10, hn::Mul(ax, hn::Sub(r11, r10)));
-      const auto dk = hn::Add(top, hn::Mul(ay, hn::Sub(bottom, top)));
-      if (keep && std::size_t(k) < keep->stride) {
-        // The walks' own view of this sample, lane by lane (each walk scans its own row).
-        hn::Store(dk, df, lane_delta);
-        for (int i = 0; i < used; ++i) keep->delta[std::size_t(i) * keep->stride + std::size_t(k)] = lane_delta[i];
-        kept_end = k;
+        if (!loaded) {
+          const auto index = hn::Add(hn::Mul(hn::And(iy, mask_y), stride), hn::And(ix, mask_x));
+          r00 = hn::GatherIndex(df, f.values, index);
+          r01 = hn::GatherIndex(df, f.values + 1, index);
+          r10 = hn::GatherIndex(df, f.values + f.stride, index);
+          r11 = hn::GatherIndex(df, f.values + f.stride + 1, index);
+        }
+        const auto top = hn::Add(r00, hn::Mul(ax, hn::Sub(r01, r00)));
+        const auto bottom = hn::Add(r10, hn::Mul(ax, hn::Sub(r11, r10)));
+        const auto dk = hn::Add(top, hn::Mul(ay, hn::Sub(bottom, top)));
+        hn::Store(dk, df, block_delta + std::size_t(k - k0) * std::size_t(lanes));
+        if (keep && std::size_t(k) < keep->stride) {
+          // The walks' own view of this sample, lane by lane (each walk scans its own row).
+          // A full vector's lanes by constant index (unrolled: 80 M of 2.3 G instructions fewer in
+          // the search of a 128-texel test table than the loop through memory, callgrind), a
+          // partly filled one by the loop.
+          float* const out = keep->delta + std::size_t(k);
+          if (used == int(hn::MaxLanes(df))) {
+            for (std::size_t i = 0; i < hn::MaxLanes(df); ++i) out[i * keep->stride] = hn::ExtractLane(dk, i);
+          } else {
+            hn::Store(dk, df, lane_delta);
+            for (int i = 0; i < used; ++i) out[std::size_t(i) * keep->stride] = lane_delta[i];
+          }
+          kept_end = k;
+        }
       }
       // Per slice: a lane is done once no point from here on can be seen above its best, a slice
-      // once all its lanes are (or its samples end); the others test this sample.
-      int kept = 0;
-      for (int n = 0; n < n_live; ++n) {
+      // once all its lanes are (or its samples end); the others test this block's samples. A
+      // slice that is done leaves the list in place of the last one (the order of the slices is
+      // free: their states are apart).
+      for (int n = 0; n < n_live;) {
         const int j = live[std::size_t(n)];
         const SearchSlice& s = slices[j];
-        if (k > s.search_end) continue;
         const std::size_t o = std::size_t(j) * lanes;
-        const auto best = hn::Load(df, state_best + o);
-        const auto active = hn::AndNot(hn::Le(hn::Set(df, s.bound_tan[k]), best), hn::MaskFromVec(hn::Load(df, state_active + o)));
-        if (hn::AllFalse(df, active)) continue;
-        hn::Store(hn::VecFromMask(df, active), df, state_active + o);
-        live[std::size_t(kept++)] = j;
-        const auto cd = hn::Mul(hn::Set(df, s.c), dk);
-        const auto num = hn::Mul(hn::Sub(one, cd), hn::Set(df, s.sin_a[k]));
-        const auto den = hn::Add(hn::Set(df, s.vers_a[k]), hn::Mul(cd, hn::Set(df, s.cos_a[k])));
-        const auto improve = hn::And(active, hn::Gt(num, hn::Mul(best, den)));
-        // Improvements thin out along a line: divide only on the steps that have one (same lanes,
-        // same quotient).
-        if (!hn::AllFalse(df, improve)) {
-          hn::Store(hn::IfThenElse(improve, hn::Div(num, den), best), df, state_best + o);
-          std::int32_t* kb = state_k + o;
-          hn::Store(hn::IfThenElse(hn::RebindMask(di, improve), hn::Set(di, k), hn::Load(di, kb)), di, kb);
+        auto best = hn::Load(df, state_best + o);
+        auto active = hn::MaskFromVec(hn::Load(df, state_active + o));
+        auto kb = hn::Load(di, state_k + o);
+        const auto c = hn::Set(df, s.c);
+        const int last = std::min(k1, s.search_end);
+        int k = k0;
+        for (; k <= last; ++k) {
+          active = hn::AndNot(hn::Le(hn::Set(df, s.bound_tan[k]), best), active);
+          if (hn::AllFalse(df, active)) break;
+          const auto cd = hn::Mul(c, hn::Load(df, block_delta + std::size_t(k - k0) * std::size_t(lanes)));
+          const auto num = hn::Mul(hn::Sub(one, cd), hn::Set(df, s.sin_a[k]));
+          const auto den = hn::Add(hn::Set(df, s.vers_a[k]), hn::Mul(cd, hn::Set(df, s.cos_a[k])));
+          const auto improve = hn::And(active, hn::Gt(num, hn::Mul(best, den)));
+          // Improvements thin out along a line: divide only on the steps that have one (same
+          // lanes, same quotient).
+          if (!hn::AllFalse(df, improve)) {
+            best = hn::IfThenElse(improve, hn::Div(num, den), best);
+            kb = hn::IfThenElse(hn::RebindMask(di, improve), hn::Set(di, k), kb);
+          }
         }
+        hn::Store(best, df, state_best + o);
+        hn::Store(kb, di, state_k + o);
+        if (k <= k1) {  // done within the block (all lanes, or its samples ended)
+          live[std::size_t(n)] = live[std::size_t(--n_live)];
+          continue;
+        }
+        hn::Store(hn::VecFromMask(df, active), df, state_active + o);
+        ++n;
       }
-      n_live = kept;
     }
     for (int j = 0; j < n_slices; ++j)
       for (int i = 0; i < used; ++i) {

@@ -4,11 +4,17 @@
 #include <mesotile/core/error.h>
 #include <mesotile/vdm/bake.h>
 
+#include "test_search_slices.h"
+#include "theta_max_search.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
+#include <string>
+#include <vector>
 
 using namespace mesotile;
 using namespace mesotile::vdm;
@@ -245,4 +251,40 @@ TEST(Bake, ProgressReachesTheTotal) {
   bake_table(test::wavy_field(16, 16), small_params(), options);
   EXPECT_EQ(last, total);
   EXPECT_EQ(total, 8u * 8 * 6 * 8);
+}
+
+TEST(FastBake, SearchedSlicesDropOutInAnyOrder) {
+  // The SIMD theta_max search of several convex slices at once drops a slice from its list when
+  // all its lanes are done, putting the list's last slice in its place (theta_max_search.cpp). In
+  // the bake the slices come in rising curvature, so the last ones end first; here the first
+  // ones end first (the shortest searches listed first), and each slice's best tangent and sample
+  // must still be those of its own search. (Dropping the slices after a finished one instead of
+  // moving the last one made this fail, checked, then undone.)
+  using namespace mesotile::vdm::detail;
+  constexpr int n = 64, stride = n + 65;  // the bake's DeltaField layout: 65 wrapped columns, one row
+  const double depth = 0.05, ds = 0.5 / n;
+  std::vector<float> values(std::size_t(stride) * (n + 1));
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i < stride; ++i) {
+      const int x = i % n, y = j % n;
+      const double h = ((x / 16 + y / 16) % 2 == 0 ? 0.8 : 0.2) + 0.15 * std::sin(0.9 * x) * std::cos(1.3 * y);
+      values[std::size_t(j) * stride + std::size_t(i)] = float(depth * (1.0 - h));
+    }
+  const SearchField f{values.data(), stride, n - 1, n - 1};
+  const test::TestSearchSlices built = test::search_slices({2.0, 1.0, 0.5, 0.06, 0.2}, depth, ds);  // search lengths: short first, the longest fourth
+  const std::vector<SearchSlice>& slices = built.slices;
+  constexpr int count = 21;  // full vectors and a partly filled one on every vector target (4, 8, 16 lanes)
+  std::size_t found = 0;
+  for (const double phi : {0.3, 2.0, 4.4}) {
+    SCOPED_TRACE("phi " + std::to_string(phi));
+    const float step_x = float(std::cos(phi) * n * ds), step_y = float(std::sin(phi) * n * ds);
+    std::vector<float> x0(count), y0(count);
+    for (int i = 0; i < count; ++i) x0[std::size_t(i)] = float(2.5 * i + 0.25), y0[std::size_t(i)] = 17.5f;
+    std::vector<float> together_tan(slices.size() * count);
+    std::vector<int> together_k(together_tan.size());
+    search_theta_max(f, slices.data(), int(slices.size()), x0.data(), y0.data(), step_x, step_y, count, together_tan.data(),
+                     together_k.data());
+    found += test::expect_each_slice_alone_gives(f, slices, x0, y0, step_x, step_y, count, together_tan, together_k);
+  }
+  EXPECT_GT(found, 3 * slices.size() * count / 2);  // most searches found a point above tan_lo
 }

@@ -5,6 +5,7 @@
 #include <mesotile/vdm/bake.h>
 #include <mesotile/vdm/compression.h>
 
+#include "test_search_slices.h"
 #include "theta_max_search.h"
 
 #include <gtest/gtest.h>
@@ -192,28 +193,8 @@ TEST(FastBake, SearchOfAllConvexSlicesAtOnceGivesEachSlicesOwnSearchAndItsSample
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i < stride; ++i) values[std::size_t(j) * stride + i] = float(depth * (1.0 - double(field.at(i, j))));
   const SearchField f{values.data(), stride, n - 1, n - 1};
-  struct Tables {
-    std::vector<float> sin_a, cos_a, vers_a, bound;
-  };
-  std::vector<Tables> tables;
-  std::vector<SearchSlice> slices;
-  for (const double c : {0.06, 0.5, 2.0}) {
-    const double theta_lo = std::asin(1.0 - depth * c);
-    const int end = int(std::ceil((std::numbers::pi - 2.0 * theta_lo) / c / ds));
-    Tables t;
-    for (int k = 0; k <= end; ++k) {
-      const double a = k * ds * c, h = std::sin(0.5 * a);
-      t.sin_a.push_back(float(std::sin(a)));
-      t.cos_a.push_back(float(std::cos(a)));
-      t.vers_a.push_back(float(2.0 * h * h));
-      t.bound.push_back(k == 0 ? std::numeric_limits<float>::infinity() : std::nextafter(float(1.0 / std::tan(0.5 * a)), 1e30f));
-    }
-    tables.push_back(std::move(t));
-    slices.push_back({nullptr, nullptr, nullptr, nullptr, end, float(c), float(std::tan(theta_lo))});
-  }
-  for (std::size_t q = 0; q < slices.size(); ++q)
-    slices[q].sin_a = tables[q].sin_a.data(), slices[q].cos_a = tables[q].cos_a.data(), slices[q].vers_a = tables[q].vers_a.data(),
-    slices[q].bound_tan = tables[q].bound.data();
+  const test::TestSearchSlices built = test::search_slices({0.06, 0.5, 2.0}, depth, ds);
+  const std::vector<SearchSlice>& slices = built.slices;
   ASSERT_GT(slices[0].search_end, 2 * slices[1].search_end);  // lengths differ: slices drop out at different steps
   constexpr int count = 13;
   for (const double phi : {0.3, 2.0, 4.4}) {
@@ -255,17 +236,7 @@ TEST(FastBake, SearchOfAllConvexSlicesAtOnceGivesEachSlicesOwnSearchAndItsSample
         }
     }
     EXPECT_GT(checked_samples, count * 50);
-    std::size_t improved = 0;
-    for (std::size_t q = 0; q < slices.size(); ++q) {
-      std::vector<float> alone_tan(count);
-      std::vector<int> alone_k(count);
-      search_theta_max(f, slices[q], x0.data(), y0.data(), step_x, step_y, count, alone_tan.data(), alone_k.data());
-      for (int i = 0; i < count; ++i) {
-        EXPECT_EQ(together_tan[q * count + std::size_t(i)], alone_tan[std::size_t(i)]) << "slice " << q << " walk " << i;
-        EXPECT_EQ(together_k[q * count + std::size_t(i)], alone_k[std::size_t(i)]) << "slice " << q << " walk " << i;
-        improved += alone_k[std::size_t(i)] >= 1;
-      }
-    }
+    const std::size_t improved = test::expect_each_slice_alone_gives(f, slices, x0, y0, step_x, step_y, count, together_tan, together_k);
     EXPECT_GT(improved, slices.size() * count / 2);  // most searches found a point above tan_lo
   }
 }

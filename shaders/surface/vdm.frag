@@ -181,8 +181,11 @@ void main() {
   // measurably (docs/VDM.md "Fade band, cast shadows and frame cost"). Not only with refinement:
   // llvmpipe runs both sides of a branch on a uniform, so choosing by refine_steps cost what the
   // nearest slice saves (vdm/pom-16 1.32-1.53 instead of 0.83-0.92, interleaved, 2026-12-21).
+  // The camera's pass chooses at compile time instead (a second program, MT_VDM_TABLE_ONLY for
+  // refine_steps 0): refined, its hit too starts from the nearest slice (docs/VDM.md "The view
+  // ray's nearest slice"); the table alone, the paper's method, interpolates the slices.
   int refine_steps = int(u_surface_debug.z);
-#ifdef MT_SHADOW_PASS
+#if defined(MT_SHADOW_PASS) || !defined(MT_VDM_TABLE_ONLY)
   VdmSample hit = vdm_lookup_nearest_c(tile0, theta, phi, c, dx, dy);
 #else
   VdmSample hit = vdm_lookup(tile0, theta, phi, c, dx, dy);

@@ -27,16 +27,16 @@ struct Measured {
 };
 
 // mesotile-fidelity on this machine (docs/FIDELITY.md, 2026-12-21: vdm refined with the
-// silhouette march, its convex rays following the curvature along their path, the per-sample
-// reference). pebbles-genus2-grazing's IoU and rim fail on the shaders before that last change
-// (0.9933, 10.00).
+// silhouette march, its convex rays following the curvature along their path, its view ray from
+// the nearest curvature slice; the per-sample reference). pebbles-genus2-grazing's IoU and rim
+// fail on the shaders before the curvature along the path (0.9933, 10.00).
 constexpr Measured kMeasured[] = {
-    {"bricks-uv_sphere-grazing", 0.9923, 5.15, 4.68, 14.85},
-    {"weave-torus-front", 0.9972, 4.54, 4.32, 7.71},
-    {"pebbles-genus2-grazing", 0.9957, 5.95, 5.86, 7.18},
+    {"bricks-uv_sphere-grazing", 0.9923, 5.15, 4.68, 14.95},
+    {"weave-torus-front", 0.9972, 4.54, 4.32, 7.70},
+    {"pebbles-genus2-grazing", 0.9957, 5.95, 5.86, 7.17},
     {"rivets-capsule-close", 0.9952, 3.63, 3.29, 8.59},
-    {"rivets-rounded_box-close", 0.9946, 3.50, 3.19, 15.09},
-    {"bricks-torus_knot-front", 0.9912, 5.63, 5.32, 7.72},
+    {"rivets-rounded_box-close", 0.9945, 3.51, 3.19, 14.79},
+    {"bricks-torus_knot-front", 0.9912, 5.63, 5.32, 7.71},
 };
 
 std::vector<render::FidelityCase> test_cases() {

@@ -10,10 +10,11 @@ namespace mesotile::render {
 namespace {
 
 std::unique_ptr<ShaderProgram> surface_program(const char* name, const char* fragment, bool caster = false,
-                                               bool compressed = false) {
+                                               bool compressed = false, bool table_only = false) {
   std::vector<std::string> defines;
   if (caster) defines.push_back("MT_SHADOW_PASS 1");
   if (compressed) defines.push_back("MT_VDM_COMPRESSED 1");
+  if (table_only) defines.push_back("MT_VDM_TABLE_ONLY 1");
   return std::make_unique<ShaderProgram>(ShaderProgramDesc{
       name, {{ShaderStage::Vertex, "surface/surface.vert"}, {ShaderStage::Fragment, fragment}}, defines});
 }
@@ -85,6 +86,7 @@ SurfaceRenderer::SurfaceRenderer()
     : normal_(surface_program("surface/normal", "surface/normal.frag")),
       pom_(surface_program("surface/pom", "surface/pom.frag")),
       vdm_(surface_program("surface/vdm", "surface/vdm.frag")),
+      vdm_table_only_(surface_program("surface/vdm, the table alone (refine_steps 0)", "surface/vdm.frag", false, false, true)),
       reference_(surface_program("surface/reference", "surface/reference.frag")),
       vdm_compressed_(surface_program("surface/vdm-compressed", "surface/vdm.frag", false, true)),
       depth_caster_(surface_program("surface/depth (shadow caster)", "surface/depth.frag", true)),
@@ -107,11 +109,11 @@ SurfaceRenderer::SurfaceRenderer()
   cone_ubo_.update(ConeUniforms{});
 }
 
-ShaderProgram& SurfaceRenderer::program(SurfaceMode mode, Pass pass) {
+ShaderProgram& SurfaceRenderer::program(SurfaceMode mode, Pass pass, bool table_only) {
   const bool caster = pass == Pass::Shadow;
   switch (mode) {
     case SurfaceMode::Pom: return caster ? *pom_caster_ : *pom_;
-    case SurfaceMode::Vdm: return caster ? *vdm_caster_ : *vdm_;
+    case SurfaceMode::Vdm: return caster ? *vdm_caster_ : table_only ? *vdm_table_only_ : *vdm_;
     case SurfaceMode::VdmCompressed: return caster ? *vdm_compressed_caster_ : *vdm_compressed_;
     case SurfaceMode::Reference: return caster ? *depth_caster_ : *reference_;
     default: return caster ? *depth_caster_ : *normal_;
@@ -120,7 +122,7 @@ ShaderProgram& SurfaceRenderer::program(SurfaceMode mode, Pass pass) {
 
 bool SurfaceRenderer::reload_shaders() {
   bool ok = true;  // every program is tried, even after one fails
-  for (ShaderProgram* p : {normal_.get(), pom_.get(), vdm_.get(), reference_.get(), vdm_compressed_.get(),
+  for (ShaderProgram* p : {normal_.get(), pom_.get(), vdm_.get(), vdm_table_only_.get(), reference_.get(), vdm_compressed_.get(),
                            depth_caster_.get(), pom_caster_.get(), vdm_caster_.get(), vdm_compressed_caster_.get(),
                            reference_tessellated_.get(), reference_tessellated_caster_.get()})
     ok = p->reload() && ok;
@@ -135,7 +137,7 @@ void SurfaceRenderer::begin_frame(const FrameUniforms& frame) { frame_ubo_.updat
 
 void SurfaceRenderer::draw(const GpuMesh& mesh, const glm::mat4& model, const SurfaceMaps& maps, const SurfaceParams& p,
                            SurfaceMode mode, DebugView debug, Pass pass, std::span<const glm::vec3> cones) {
-  draw_with([&] { mesh.draw(); }, program(mode, pass), model, maps, p, mode, debug, pass, cones);
+  draw_with([&] { mesh.draw(); }, program(mode, pass, p.refine_steps == 0), model, maps, p, mode, debug, pass, cones);
 }
 
 void SurfaceRenderer::draw(const GpuReferenceMesh& mesh, const ReferenceUniforms& camera, const glm::mat4& model,

@@ -59,7 +59,8 @@ class GpuViewDependentTable {
   std::size_t gpu_bytes() const;
   bool compressed() const { return components_ != nullptr; }
   int rank() const { return rank_; }
-  // Texture fetches of one lookup (raw: 8; compressed: 3 per W layer).
+  // Texture fetches of one lookup interpolating every axis (raw: 8, or 4 for the nearest curvature
+  // slice, which the refined view ray, the light ray and the casters read; compressed: 3 per W layer).
   int fetches_per_lookup() const;
 
  private:

@@ -95,7 +95,12 @@ class SurfaceRenderer {
             std::span<const glm::vec3> cones = {});
   // Rebuilds every program from disk; failed ones keep their last good version.
   bool reload_shaders();
-  ShaderProgram& program(SurfaceMode mode, Pass pass = Pass::Color);
+  // The program of a mode and pass. Vdm's colour pass has two: refined (features.refine_steps
+  // > 0: the view ray's lookup reads the nearest curvature slice, the refinement on the height map
+  // finds the hit) and `table_only` (refine_steps 0, the paper's method: the lookup interpolates
+  // the curvature slices too). Chosen at compile time, since llvmpipe runs both sides of a branch
+  // on a uniform (docs/VDM.md "The view ray's nearest slice").
+  ShaderProgram& program(SurfaceMode mode, Pass pass = Pass::Color, bool table_only = false);
 
  private:
   // Sets the blocks and maps of one draw, then runs `draw_call` with `shader`.
@@ -103,7 +108,7 @@ class SurfaceRenderer {
                  const SurfaceMaps& maps, const SurfaceParams& params, SurfaceMode mode, DebugView debug, Pass pass,
                  std::span<const glm::vec3> cones);
 
-  std::unique_ptr<ShaderProgram> normal_, pom_, vdm_, reference_, vdm_compressed_;
+  std::unique_ptr<ShaderProgram> normal_, pom_, vdm_, vdm_table_only_, reference_, vdm_compressed_;
   std::unique_ptr<ShaderProgram> depth_caster_, pom_caster_, vdm_caster_, vdm_compressed_caster_;
   std::unique_ptr<ShaderProgram> reference_tessellated_, reference_tessellated_caster_;
   UniformBuffer frame_ubo_, object_ubo_, surface_ubo_, vdm_ubo_, cone_ubo_, reference_ubo_;

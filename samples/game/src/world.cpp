@@ -370,11 +370,12 @@ void World::poll() {
       using render::SurfaceMode;
       using Pass = render::SurfaceRenderer::Pass;
       for (SurfaceMode m : {SurfaceMode::Normal, SurfaceMode::Pom, SurfaceMode::Vdm, SurfaceMode::VdmCompressed, SurfaceMode::Reference})
-        for (Pass p : {Pass::Color, Pass::Shadow}) {
-          const std::string& e = surfaces.program(m, p).last_error();
-          if (!e.empty() && std::find(shader_errors_.begin(), shader_errors_.end(), e) == shader_errors_.end())
-            shader_errors_.push_back(e);
-        }
+        for (Pass p : {Pass::Color, Pass::Shadow})
+          for (bool table_only : {false, true}) {  // vdm's colour pass has a program for refine_steps 0
+            const std::string& e = surfaces.program(m, p, table_only).last_error();
+            if (!e.empty() && std::find(shader_errors_.begin(), shader_errors_.end(), e) == shader_errors_.end())
+              shader_errors_.push_back(e);
+          }
       for (const auto& e : shader_errors_) log::error("shader reload: ", e, " (keeping the last good program)");
     } else {
       log::info("shader reload: all programs rebuilt");

@@ -65,6 +65,13 @@ for t in "${targets[@]}"; do
     tiling) max_len=4096 ;;  # 256 vertices and 1024 triangles of a soup fit in 3.9 kB
     *) max_len=8192 ;;
   esac
+  # A unit running past `timeout` seconds is a finding (a hang). Slower units under it are not:
+  # libFuzzer would write them as slow-unit artifacts (over 10 s by default), and the count of
+  # artifacts below would call them findings. The tiling gets 60 s: its solves and post-process
+  # run 100 to 150 times slower under ASan + UBSan than in the release build (a coarse torus at
+  # symmetry 1, 3 bytes of input: 0.2 s released, 11-36 s sanitized, 2026-12-21).
+  timeout=20
+  [[ $t == tiling ]] && timeout=60
   dict=()
   case $t in
     gltf) dict=(-dict="$root/tests/fuzz/gltf.dict") ;;
@@ -75,7 +82,7 @@ for t in "${targets[@]}"; do
   rc=0
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1} UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
     LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp:print_suppressions=0} \
-    "$build/bin/mesotile-fuzz-$t" "$corpus" -max_total_time="$seconds" -max_len=$max_len -timeout=20 -rss_limit_mb=3072 \
+    "$build/bin/mesotile-fuzz-$t" "$corpus" -max_total_time="$seconds" -max_len=$max_len -timeout=$timeout -report_slow_units=$timeout -rss_limit_mb=3072 \
     -artifact_prefix="$artifacts/" -print_final_stats=1 "${dict[@]}" >"$log" 2>&1 || rc=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+' "$log" | tail -1 || true)

@@ -7,7 +7,8 @@
 # --sanitize: the same tests built with clang, AddressSanitizer and UndefinedBehaviorSanitizer
 # (and libFuzzer's coverage, so the fuzz replays run in libFuzzer itself) in their own folder,
 # build-sanitize/ (MESOTILE_SANITIZE_BUILD_DIR); any sanitizer report fails its test. Only the
-# test programs are built. --build-only [TARGET...]: configure and build, run nothing
+# test programs are built; the shipped materials' atlases are taken from the gcc build
+# (MESOTILE_BUILD_DIR, default build/) where it has baked them. --build-only [TARGET...]: configure and build, run nothing
 # (scripts/fuzz.sh uses it).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -22,8 +23,24 @@ done
 "$root/scripts/deps.sh"
 start=$(date +%s)
 if [[ $sanitize -eq 1 ]]; then
+  gcc_build=${MESOTILE_BUILD_DIR:-$root/build}
   export MESOTILE_BUILD_DIR=${MESOTILE_SANITIZE_BUILD_DIR:-$root/build-sanitize}
   build=$MESOTILE_BUILD_DIR
+  # The build step bakes the shipped materials (cmake/MesotileBake.cmake), one at a time; the
+  # sanitized baker takes 14 to 170 s a material (9 minutes in all, a third of CI), the gcc
+  # build's 1 to 5 s. Where the gcc build has baked them (CI runs it first), its atlases are
+  # copied in: the sanitized baker then finds each up to date by its cache key (the height map's
+  # content, the parameters, the baker's version) and reads it back with every checksum, 2 s a
+  # material. The bake itself runs under the sanitizers in mesotile-unit-vdm and -material.
+  # Only the atlases of the build step (those with a stamp), not the ones tests bake.
+  if [[ -d $gcc_build/atlas ]]; then
+    mkdir -p "$build/atlas"
+    for stamp in "$gcc_build"/atlas/*.stamp; do
+      [[ -e $stamp ]] || continue
+      atlas=${stamp%.stamp}.vdm
+      if [[ -f $atlas && ! -e $build/atlas/${atlas##*/} ]]; then cp "$atlas" "$build/atlas/"; fi
+    done
+  fi
   # Flags through the environment (CMake reads CC, CXX, CXXFLAGS, LDFLAGS at the first
   # configure): build.sh splits MESOTILE_CMAKE_ARGS on spaces. -O2 rather than -O3: half the
   # compile time, about the same speed under ASan. Warnings are the gcc build's job, so no

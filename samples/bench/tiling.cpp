@@ -95,7 +95,8 @@ nlohmann::ordered_json run_tiling(bool quick) {
   std::printf("%-12s %9s %8s %8s %8s %6s %6s %6s %6s %6s %6s %8s %8s %5s\n", "mesh", "triangles", "median s", "min s", "max s", "growth",
               "cones", "cut", "defect", "flip", "degen", "in 20%", "aniso95", "warn");
   // parametrize logs its warnings; in a table of 20 runs they would bury it, so they are listed
-  // once per mesh below the table instead.
+  // once per mesh below the table instead. Unless MESOTILE_LOG=debug asks for everything: then
+  // parametrize's time per phase (docs/TILING.md "Time") is printed with each run.
   struct Skipped {
     std::string family;
     int triangles;
@@ -103,7 +104,7 @@ nlohmann::ordered_json run_tiling(bool quick) {
   };
   std::vector<Skipped> skipped;
   const log::Level previous_threshold = log::threshold();
-  log::set_threshold(log::Level::Error);
+  if (previous_threshold != log::Level::Debug) log::set_threshold(log::Level::Error);
   std::vector<Row> rows;
   auto run = [&](const std::string& family, const geometry::TriangleMesh& mesh) {
     Row row;

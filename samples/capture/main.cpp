@@ -18,6 +18,7 @@
 
 #include <cstdio>
 #include <regex>
+#include <sstream>
 
 using namespace mesotile;
 
@@ -59,6 +60,29 @@ Image coverage_mask(const Image& color) {
   for (int y = 0; y < color.height; ++y)
     for (int x = 0; x < color.width; ++x) mask.at(x, y, 0) = color.at(x, y, 3) > 0.5f ? 1.0f : 0.0f;
   return mask;
+}
+
+// A frame with nothing in it says why it may be empty (a glTF file's own camera inside the model,
+// as the shared geosphere's is, or looking away from it), instead of leaving a blank image to guess at.
+void warn_if_empty(const Image& color, const scene::Camera& camera, const geometry::Bounds& bounds) {
+  for (int y = 0; y < color.height; ++y)
+    for (int x = 0; x < color.width; ++x)
+      if (color.at(x, y, 3) > 0.5f) return;
+  std::ostringstream why;
+  why.precision(3);
+  const auto point = [&why](const glm::vec3& p) { why << "(" << p.x << ", " << p.y << ", " << p.z << ")"; };
+  why << "no surface in the frame: the camera at ";
+  point(camera.eye);
+  why << " looks at ";
+  point(camera.target);
+  if (!bounds.empty()) {
+    why << "; the scene's bounding sphere has its centre at ";
+    point(bounds.center());
+    why << " and radius " << bounds.radius();
+    if (glm::length(camera.eye - bounds.center()) < bounds.radius()) why << ", so the camera is inside it";
+  }
+  why << " (--orbit AZ,EL,DIST looks at the scene's centre from DIST)";
+  log::warn(why.str());
 }
 
 }  // namespace
@@ -112,11 +136,13 @@ int main(int argc, char** argv) {
     auto context = render::GLContext::create({.kind = render::ContextKind::Headless, .width = width, .height = height});
     render::CapturedFrame frame;
     scene::Camera camera;
-    auto orbit_or = [&](const geometry::Bounds& bounds, const scene::Camera& fallback) {
+    geometry::Bounds bounds;
+    auto orbit_or = [&](const geometry::Bounds& b, const scene::Camera& fallback) {
+      bounds = b;
       if (orbit.empty()) return fallback;
       const auto v = parse_numbers("--orbit", orbit, 3, "AZ,EL,DIST with DIST > 0, for example 30,25,6");
       if (v[2] <= 0.0f) throw Error(ErrorId::CommandLine, "", "--orbit '" + orbit + "'", "DIST > 0");
-      return scene::orbit_camera(bounds, v[0], v[1], v[2]);
+      return scene::orbit_camera(b, v[0], v[1], v[2]);
     };
 
     if (scene_file.empty() && gltf.empty()) {
@@ -135,6 +161,7 @@ int main(int argc, char** argv) {
       frame = render::capture_offscreen({width, height, msaa},
                                         [&] { loaded.renderer->render(camera, light, width, height, *mode); });
     }
+    warn_if_empty(frame.color, camera, bounds);
     render::write_color(out, frame.color);
     if (!depth_out.empty()) write_exr(depth_out, render::linear_view_depth(frame.depth, camera));
     if (!mask_out.empty()) write_png8(mask_out, coverage_mask(frame.color));

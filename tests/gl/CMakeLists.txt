@@ -22,4 +22,12 @@ add_test(NAME gl.capture_bad_size_is_a_clear_error
   COMMAND sh -c "\"$0\" --size 12 --out x.png 2>&1; test $? -eq 1" $<TARGET_FILE:mesotile-capture>)
 set_tests_properties(gl.capture_bad_size_is_a_clear_error PROPERTIES
   PASS_REGULAR_EXPRESSION "error\\[command-line\\]: --size '12' \\(expected: WxH")
-set_tests_properties(gl.capture_headless_without_display gl.capture_bad_size_is_a_clear_error PROPERTIES LABELS gl)
+# A frame with nothing in it says why (here the camera inside a sphere whose faces look outward).
+add_test(NAME gl.capture_empty_frame_says_why
+  COMMAND $<TARGET_FILE:mesotile-capture> --gltf ${PROJECT_SOURCE_DIR}/assets/meshes/uv_sphere.glb
+          --material ${PROJECT_SOURCE_DIR}/materials/pebbles.toml --mode normal --orbit 30,20,0.1 --size 64x48
+          --out ${PROJECT_BINARY_DIR}/tests/scratch/capture/empty.png)
+set_tests_properties(gl.capture_empty_frame_says_why PROPERTIES
+  PASS_REGULAR_EXPRESSION "warning: no surface in the frame: the camera at \\([^)]*\\) looks at \\(0, 0, 0\\); .* radius 1\\.73, so the camera is inside it")
+set_tests_properties(gl.capture_headless_without_display gl.capture_bad_size_is_a_clear_error gl.capture_empty_frame_says_why
+  PROPERTIES LABELS gl)

@@ -9,6 +9,7 @@
 #include <mesotile/core/paths.h>
 #include <mesotile/render/capture.h>
 #include <mesotile/render/fidelity.h>
+#include <mesotile/render/gpu_reference_mesh.h>
 #include <mesotile/render/scene_loader.h>
 #include <mesotile/tiling/tiling.h>
 
@@ -69,6 +70,45 @@ TEST_F(ReferenceTest, SeamsOfEngineMadeCoordinatesNeverCrack) {
     ++views;
   }
   EXPECT_EQ(views, 4);
+}
+
+TEST_F(ReferenceTest, TriangleTessellationPointCounts) {
+  // OpenGL 4.5 core 11.2.2.1 with equal spacing and every level n: n = 1 is the patch's corners;
+  // n = 2 adds a point on each edge and the centre; n = 3 nine points round the edges and an
+  // inner triangle of three.
+  EXPECT_EQ(render::tessellated_vertex_bound(1), 3);
+  EXPECT_EQ(render::tessellated_vertex_bound(2), 7);
+  EXPECT_EQ(render::tessellated_vertex_bound(3), 12);
+  EXPECT_EQ(render::tessellated_vertex_bound(4), 19);  // 12 round the edges, 6 on the inner ring, the centre
+  EXPECT_EQ(render::tessellated_vertex_bound(64), 3169);
+  EXPECT_EQ(render::patches_per_draw(64), 20);  // 20 * 3169 = 63380 <= 65535 < 21 * 3169
+  EXPECT_EQ(render::patches_per_draw(1), 21845);
+  EXPECT_TRUE(render::uses_mesa_draw_module("llvmpipe (LLVM 15.0.6, 256 bits)"));
+  EXPECT_FALSE(render::uses_mesa_draw_module("NVIDIA GeForce RTX 4090/PCIe/SSE2"));
+}
+
+TEST_F(ReferenceTest, CloseUpsKeepEveryPatch) {
+  // Mesa's draw module drops a chunk of 1365 patches whose tessellation makes over 65535 points,
+  // so a close view with fine pieces lost whole groups of patches: background (or, in the shadow
+  // pass, light) through the surface. The weave on the torus seen from just outside its tube:
+  // where normal mapping covers the frame the reference must too, but for
+  // the few pixels its inward displacement takes off the outline, not the 20 % of the frame the
+  // dropped chunks left (measured 2026-12-21 before GpuReferenceMesh drew in batches).
+  auto loaded = render::load_scene(paths::asset_dir() / "scenes" / "weave-torus.toml");
+  scene::DirectionalLight light;
+  const auto camera = scene::orbit_camera(loaded.renderer->bounds(), 30.0f, 20.0f, 1.2f);
+  auto coverage = [&](const char* mode) {
+    const auto frame = render::capture_offscreen({320, 240, 1}, [&] {
+      loaded.renderer->render(camera, light, 320, 240, *render::parse_render_mode(mode));
+    });
+    int covered = 0;
+    for (int i = 0; i < 320 * 240; ++i) covered += frame.color.pixels[std::size_t(i) * 4 + 3] > 0.5f;
+    return covered;
+  };
+  const int normal = coverage("normal"), reference = coverage("reference");
+  std::printf("covered by normal mapping %d, by the reference %d of %d pixels\n", normal, reference, 320 * 240);
+  ASSERT_GT(normal, 320 * 240 * 3 / 4) << "the torus must fill the view";
+  EXPECT_GT(reference, normal * 99 / 100) << "patches missing from the reference";
 }
 
 TEST_F(ReferenceTest, OneMoreLevelBarelyChangesTheImage) {

@@ -6,7 +6,9 @@
 #include <common/bindings.h>
 #include <epoxy/gl.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <string>
 
 namespace mesotile::render {
 namespace {
@@ -36,7 +38,25 @@ ReferenceUniforms make_reference_uniforms(const glm::mat4& view_projection, cons
   return u;
 }
 
+int tessellated_vertex_bound(int n) {
+  MESOTILE_ASSERT(n >= 1 && n <= 64, "a tessellation level GL allows");
+  int points = 3 * n + (n % 2 == 0 ? 1 : 0);
+  for (int k = 1; n - 2 * k >= 1; ++k) points += 3 * (n - 2 * k);
+  return points;
+}
+
+int patches_per_draw(int most_pieces) {
+  constexpr int kMostTessellatedVertices = 65535;
+  return std::max(1, kMostTessellatedVertices / tessellated_vertex_bound(std::clamp(most_pieces, 1, 64)));
+}
+
+bool uses_mesa_draw_module(const char* gl_renderer) {
+  const std::string renderer = gl_renderer ? gl_renderer : "";
+  return renderer.find("llvmpipe") != std::string::npos || renderer.find("softpipe") != std::string::npos;
+}
+
 GpuReferenceMesh::GpuReferenceMesh(const ReferenceMesh& reference) : level_(reference.level) {
+  draw_module_ = uses_mesa_draw_module(reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
   const geometry::TriangleMesh& mesh = reference.mesh;
   bounds_ = mesh.bounds();
   const std::size_t n = mesh.vertex_count();
@@ -63,10 +83,14 @@ GpuReferenceMesh::GpuReferenceMesh(const ReferenceMesh& reference) : level_(refe
 
 GpuReferenceMesh::~GpuReferenceMesh() { delete_vertex_array(vao_, vertex_buffer_, index_buffer_); }
 
-void GpuReferenceMesh::draw() const {
+void GpuReferenceMesh::draw(int most_pieces) const {
   glBindVertexArray(vao_);
   glPatchParameteri(GL_PATCH_VERTICES, 3);
-  glDrawElements(GL_PATCHES, index_count_, GL_UNSIGNED_INT, nullptr);
+  const int batch = draw_module_ ? 3 * patches_per_draw(most_pieces) : index_count_;
+  if (batch <= 0) return;
+  for (int first = 0; first < index_count_; first += batch)
+    glDrawElements(GL_PATCHES, std::min(batch, index_count_ - first), GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(std::size_t(first) * sizeof(GLuint)));
 }
 
 }  // namespace mesotile::render

@@ -5,6 +5,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace mesotile::render {
 namespace {
@@ -148,7 +149,8 @@ void SurfaceRenderer::draw(const GpuReferenceMesh& mesh, const ReferenceUniforms
   if (pass == Pass::Shadow) reference.flags.x = 0.0f;  // every patch casts, seen by the camera or not
   reference_ubo_.update(reference);
   ShaderProgram& program = pass == Pass::Shadow ? *reference_tessellated_caster_ : *reference_tessellated_;
-  draw_with([&] { mesh.draw(); }, program, model, maps, p, SurfaceMode::Reference, debug, pass, cones);
+  const int most_pieces = int(std::ceil(reference.tessellation.z));
+  draw_with([&] { mesh.draw(most_pieces); }, program, model, maps, p, SurfaceMode::Reference, debug, pass, cones);
 }
 
 void SurfaceRenderer::draw_with(const std::function<void()>& draw_call, ShaderProgram& shader, const glm::mat4& model,

@@ -29,6 +29,22 @@ ReferenceUniforms make_reference_uniforms(const glm::mat4& view_projection, cons
                                           const glm::vec4& view_direction, float viewport_height,
                                           const ReferenceParams& params, int height_map_width);
 
+// The most domain points (tessellation evaluation invocations) of one triangle patch with
+// equal_spacing whose levels are at most n (1 <= n <= 64): the outer ring at most 3 n, inner rings
+// of 3 (n - 2 k) points for k = 1, 2, ... while n - 2 k >= 1, and the centre for even n (OpenGL 4.5
+// core, section 11.2.2.1, triangle tessellation).
+int tessellated_vertex_bound(int n);
+
+// Patches per draw call that Mesa's draw module (the vertex pipeline of llvmpipe and softpipe)
+// tessellates whole when no edge is cut into more than `most_pieces`: it drops every chunk of a
+// draw whose tessellated vertices exceed 65535 (its emit stage indexes them with 16 bits), and a
+// chunk holds up to 4096 input vertices, 1365 patches, so a close-up at 64 pieces an edge (3169
+// points a patch) lost whole groups of patches (holes in the reference, docs/FIDELITY.md).
+int patches_per_draw(int most_pieces);
+// Whether GL_RENDERER names a driver on Mesa's draw module (llvmpipe, softpipe); other drivers
+// draw every patch in one call.
+bool uses_mesa_draw_module(const char* gl_renderer);
+
 class GpuReferenceMesh {
  public:
   explicit GpuReferenceMesh(const ReferenceMesh& reference);
@@ -36,7 +52,10 @@ class GpuReferenceMesh {
   GpuReferenceMesh(const GpuReferenceMesh&) = delete;
   GpuReferenceMesh& operator=(const GpuReferenceMesh&) = delete;
 
-  void draw() const;  // GL_PATCHES of 3 vertices
+  // GL_PATCHES of 3 vertices, cut into at most `most_pieces` pieces an edge by the tessellation
+  // control shader; on Mesa's draw module (llvmpipe, softpipe) in batches it tessellates whole
+  // (tessellated_vertex_bound below).
+  void draw(int most_pieces) const;
   const geometry::Bounds& bounds() const { return bounds_; }
   std::size_t triangle_count() const { return std::size_t(index_count_) / 3; }
   int level() const { return level_; }
@@ -45,6 +64,7 @@ class GpuReferenceMesh {
   unsigned vao_ = 0, vertex_buffer_ = 0, index_buffer_ = 0;
   int index_count_ = 0;
   int level_ = 0;
+  bool draw_module_ = false;  // Mesa's llvmpipe or softpipe (patches_per_draw)
   geometry::Bounds bounds_;
 };
 

@@ -26,8 +26,9 @@ namespace {
 // 7: the post-process keeps the clusters of unfolded vertices that stay within its anisotropy
 // bound when the whole untangled result does not. 8: the position factor ordered with the
 // translations last (CAMD) and the fixed translations solved through its trailing block
-// (coordinates differ by at most one float ulp: 6 of Spot's 2.2M at 375k, none at 100k).
-constexpr std::uint32_t kTilingVersion = 8;
+// (coordinates differ by at most one float ulp: 6 of Spot's 2.2M at 375k, none at 100k). 9: the
+// Poisson target's smooth per-face scale in the relaxation (parametrization.cpp, ScaleSmoother).
+constexpr std::uint32_t kTilingVersion = 9;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);
 

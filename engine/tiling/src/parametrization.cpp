@@ -1189,6 +1189,101 @@ class ComponentSolver {
     return std::find(changed.begin(), changed.end(), 1) != changed.end();
   }
 
+  // The smooth scale of the Poisson energy's target (ours; docs/TILING.md, "The smooth scale"). With
+  // the map t fixed, the per-face scale psi of the target psi_f R_f / tile_size minimises
+  //   sum_f A_f [ 2 (psi_f - p_f)^2 + mu (psi_f - 1)^2 ] + (l tile_size)^2 sum_e w_e (psi_f - psi_g)^2,
+  // p_f = <J_f, R_f> / (2 / tile_size) the scale of the similarity closest to the face's Jacobian
+  // J_f with its rotation R_f (what the fit term sum_f A_f |J_f - psi_f R_f / tile_size|^2 leaves of
+  // psi, divided by tile_size^-2), w_e = 3 |e|^2 / (A_f + A_g) (edge_weight: the face graph's
+  // Laplacian, a Dirichlet energy of psi), so that psi follows what the map can integrate, pulled
+  // toward the tile size by mu and smooth over about l tiles. Normal equations
+  //   (diag(A (2 + mu)) + (l tile_size)^2 L) psi = A (2 p + mu),
+  // whose matrix depends on the mesh alone. It is solved by conjugate gradients (Jacobi
+  // preconditioned, to 1e-3 of the right-hand side: psi is clamped to a band 14% wide) from the
+  // previous local step's psi: a Cholesky factor of it cost 0.27 s on the bench's 100k torus, as
+  // much as the position factor; CG takes 61-436 iterations in all for the eight solves at 100k
+  // triangles (the uv sphere's pole fans the most), and gave the factor's table within 0.002 of
+  // p95 on every row but Fox (2.994 -> 2.621) and Spot (1.456 -> 1.442).
+  // Then psi is divided by its area-weighted geometric mean (the scale redistributes tiles, it
+  // does not shrink the map: without it psi drifts down, since a least-squares fit of a
+  // non-integrable target is smaller than its target) and clamped to [kLow, kHigh].
+  class ScaleSmoother {
+   public:
+    // Chosen by measurement over the 15 models of docs/TILING.md's table (symmetry 4, smooth,
+    // 2026-12-21d): mu 0.25 to 8, l 0.5 to 2 tiles, bands from [0.85, 1.18] to [1.0, 1.15]. A
+    // smaller mu or a symmetric band lowers the anisotropy further but takes the uv sphere's
+    // area within 20% of the tile size below 0.95 (its widths sit near the bound's wide end); the
+    // band is one-sided because the fit already leaves tiles 1-5% wider than the tile size (the
+    // area's median width), so tiles may become up to 11% narrower and at most 2% wider. Every
+    // neighbour of this point with mu 4-4.5, l 1-1.25, low 0.97-0.98, high 1.08-1.18 kept the
+    // same models within the bounds with psi solved exactly; with the CG below, 9 of 10
+    // neighbours (mu 4-5, l 0.75-1.25, low 0.97-0.98, high 1.08-1.18) did, and mu 4 with l 1 and
+    // low 0.98 left the geosphere at 1.313 (no scale lost, no fold in any of them).
+    static constexpr double kMu = 4.5, kLength = 1.0, kLow = 0.98, kHigh = 1.12;
+
+    explicit ScaleSmoother(const ComponentSolver& c) {
+      const int nf = int(c.faces_.size());
+      std::vector<Triplet> t;
+      const double l2 = (kLength * c.options_.tile_size) * (kLength * c.options_.tile_size);
+      area_.resize(std::size_t(nf));
+      for (int i = 0; i < nf; ++i) {
+        area_[std::size_t(i)] = c.frames_[c.faces_[std::size_t(i)]].area;
+        t.emplace_back(i, i, area_[std::size_t(i)] * (2.0 + kMu));
+      }
+      for (std::uint32_t e : c.edges_) {
+        const auto& ed = c.g_.edges[e];
+        if (!ed.interior()) continue;
+        const int a = c.local_[std::size_t(ed.f0)], b = c.local_[std::size_t(ed.f1)];
+        const double w = l2 * c.edge_weight(e);
+        t.emplace_back(a, a, w);
+        t.emplace_back(b, b, w);
+        t.emplace_back(a, b, -w);
+        t.emplace_back(b, a, -w);
+      }
+      matrix_.resize(nf, nf);
+      matrix_.setFromTriplets(t.begin(), t.end());
+      solver_.compute(matrix_);
+      solver_.setTolerance(kTolerance);
+      solver_.setMaxIterations(kMaxIterations);
+      guess_ = Eigen::VectorXd::Ones(nf);
+      ok_ = solver_.info() == Eigen::Success;
+    }
+
+    // CG iterations so far, summed over the solves (logged at debug level).
+    long iterations() const { return iterations_; }
+
+    // psi from the per-face projected scales p_f (1 everywhere where the set-up failed).
+    std::vector<double> solve(const std::vector<double>& projected) {
+      const std::size_t nf = projected.size();
+      std::vector<double> out(nf, 1.0);
+      if (!ok_) return out;
+      Eigen::VectorXd rhs(static_cast<Eigen::Index>(nf));
+      for (std::size_t i = 0; i < nf; ++i) rhs[Eigen::Index(i)] = area_[i] * (2.0 * projected[i] + kMu);
+      Eigen::VectorXd x = solver_.solveWithGuess(rhs, guess_);
+      guess_ = x;
+      iterations_ += long(solver_.iterations());
+      double log_sum = 0, area = 0;
+      for (std::size_t i = 0; i < nf; ++i)
+        if (x[Eigen::Index(i)] > 0) {
+          log_sum += area_[i] * std::log(x[Eigen::Index(i)]);
+          area += area_[i];
+        }
+      if (area > 0 && std::isfinite(log_sum)) x /= std::exp(log_sum / area);
+      for (std::size_t i = 0; i < nf; ++i) out[i] = std::isfinite(x[Eigen::Index(i)]) ? std::clamp(x[Eigen::Index(i)], kLow, kHigh) : 1.0;
+      return out;
+    }
+
+   private:
+    static constexpr double kTolerance = 1e-3;
+    static constexpr int kMaxIterations = 200;
+    std::vector<double> area_;
+    SparseMatrix matrix_;
+    Eigen::VectorXd guess_;
+    long iterations_ = 0;
+    Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> solver_;
+    bool ok_ = false;
+  };
+
   // The unknowns: a root position per vertex (its first wedge), two per segment translation.
   void solve_positions() {
     const std::size_t nv = vertices_.size(), ns = segments_.size(), nw = wedges_.size();
@@ -1440,12 +1535,21 @@ class ComponentSolver {
     // current one (blended half-way with the field's where the field was aligned to something)
     // times 1 / tile_size. The field's target alone is not integrable wherever the field turns,
     // and fitting it leaves shear; letting the frame turn trades that shear for a small turn of
-    // the tiles. Letting the scale vary too (measured with a band of +-8% and +-15%) lowers the
-    // anisotropy further but moves more area out of the 20% scale bound (docs/TILING.md).
+    // the tiles. Letting each face's scale vary freely too (measured with a band of +-8% and
+    // +-15%) lowers the anisotropy further but moves more area out of the 20% scale bound; a
+    // smooth scale pulled toward the tile size (ScaleSmoother) keeps that bound where it was met
+    // and lowers the anisotropy on most models (docs/TILING.md, "The smooth scale").
     const double turn_share = options_.align == Alignment::Smooth ? 1.0 : 0.5;
+    // The smooth scale (ScaleSmoother) is updated in the relaxation's local steps; the rounding's
+    // local steps keep its last value (updating it there too measured no better and moved folds).
+    ScaleSmoother smoother(*this);
+    timer_.mark("pos:scale-setup");
+    std::vector<double> psi(faces_.size(), 1.0);  // per face, in units of the tile size's density
+    bool update_scale = true;
     auto local_step = [&](const Eigen::VectorXd& z_now) {
       const Eigen::VectorXd j = d * (p * z_now);
       Eigen::VectorXd next(target.size());
+      std::vector<double> angles(faces_.size()), projected(update_scale ? faces_.size() : 0);
       for (std::size_t i = 0; i < faces_.size(); ++i) {
         const double weight = std::sqrt(frames_[faces_[i]].area);
         const Eigen::Index r = Eigen::Index(4 * i);
@@ -1454,8 +1558,16 @@ class ComponentSolver {
         const double closest = std::atan2(c - b, a + dd);
         const double field = -theta_[i];
         const double angle = field + turn_share * wrap(closest - field, 2.0 * kPi);
-        const double scale = density;
-        const double co = std::cos(angle) * scale, si = std::sin(angle) * scale;
+        angles[i] = angle;
+        // <J, R> / |R|^2 with R = density * rotation(angle), in units of the density.
+        if (update_scale) projected[i] = (std::cos(angle) * (a + dd) + std::sin(angle) * (c - b)) / (2.0 * density);
+      }
+      if (update_scale) psi = smoother.solve(projected);
+      for (std::size_t i = 0; i < faces_.size(); ++i) {
+        const double weight = std::sqrt(frames_[faces_[i]].area);
+        const Eigen::Index r = Eigen::Index(4 * i);
+        const double scale = density * psi[i];
+        const double co = std::cos(angles[i]) * scale, si = std::sin(angles[i]) * scale;
         next[r] = weight * co;
         next[r + 1] = weight * -si;
         next[r + 2] = weight * si;
@@ -1470,6 +1582,8 @@ class ComponentSolver {
       goal = local_step(z);
       z = solver.solve(gm_t * goal);
     }
+    update_scale = false;
+    log::debug(what_, ": smooth scale, ", smoother.iterations(), " CG iterations");
     timer_.mark("pos:relax");
     // Whole tiles for every translation, rounded progressively as in Bommes et al. 2009 (section
     // 4.2, greedy rounding, here in four batches): the m's nearest to whole numbers first, then

@@ -263,6 +263,7 @@ struct Slice {
   std::vector<float> sin_a, cos_a, vers_a;  // per sample: sin, cos and 1 - cos of alpha
   std::vector<double> bound_tan;            // per sample: tan(pi/2 - alpha/2), the most a point there can be seen under
   std::vector<float> bound_tan_up;          // the same rounded up to float (the SIMD search)
+  std::vector<float> group_bounds;          // the SIMD search's (theta_max_search.h)
   std::vector<std::vector<float>> search_rows;
   std::vector<int> search_apex;
   std::vector<double> search_tan;  // tan of the search rays' angles
@@ -317,6 +318,10 @@ Slice make_slice(const std::vector<double>& thetas, double c, double m, double d
       const float up = float(sl.bound_tan.back());
       sl.bound_tan_up.push_back(double(up) < sl.bound_tan.back() ? std::nextafter(up, kFloatInf) : up);
     }
+    detail::SearchSlice tables;
+    tables.sin_a = sl.sin_a.data(), tables.cos_a = sl.cos_a.data(), tables.vers_a = sl.vers_a.data();
+    tables.bound_tan = sl.bound_tan_up.data(), tables.search_end = sl.search_end;
+    detail::search_group_bounds(tables, sl.group_bounds);
     for (int f = 0; f < Slice::kSearchRays; ++f) {
       const ArcRay ray(sl.theta_lo + (kHalfPi - sl.theta_lo) * f / Slice::kSearchRays, c);
       sl.search_tan.push_back(f == 0 ? -kInf : std::tan(ray.theta));  // the first row serves any angle from theta_lo
@@ -686,7 +691,7 @@ ViewDependentTable bake_table(const HeightField& field, const BakeParameters& p,
     if (!(sl.search && simd_search)) continue;
     search_slices.push_back(ci);
     search_params.push_back(detail::SearchSlice{sl.sin_a.data(), sl.cos_a.data(), sl.vers_a.data(), sl.bound_tan_up.data(),
-                                                sl.search_end, float(sl.c), float(sl.tan_lo)});
+                                                sl.search_end, float(sl.c), float(sl.tan_lo), sl.group_bounds.data()});
   }
   // The search's vectors: a group of texels per search, its samples kept for the walks.
   const int lanes = detail::search_lanes();

@@ -116,7 +116,7 @@ class CrossingLanes {
         const M long_piece = hn::And(active, hn::Gt(hn::Mul(L, cabs), hn::Set(d, 0.002)));
         fall = hn::Or(fall, long_piece);
         active = hn::AndNot(long_piece, active);
-        const V u0 = hn::Div(hn::Mul(L, zero), one);  // L * p / parts, p = 0
+        const V u0 = hn::Mul(L, zero);  // L * p / parts, p = 0, parts = 1 (x / 1 is x: no division, HB4)
         const V u1 = L;
         const V l = hn::Sub(u1, u0);
         Local Dl;
@@ -152,12 +152,16 @@ class CrossingLanes {
           active = hn::AndNot(bad, active);
         }
         // No root in the model: a tangent within its error goes to first_crossing.
+        // (Its division only where a lane can be one, no root and g2 < 0: most pieces have a root, HB4.)
         const M none = hn::AndNot(root, open);
-        const V vv = hn::Div(hn::Neg(g1), hn::Mul(two, g2));  // -g1 / (2.0 * g2)
-        const M tangent =
-            hn::And(hn::And(none, hn::Lt(g2, zero)),
-                    hn::And(hn::And(hn::Gt(vv, zero), hn::Lt(vv, l)),
-                            hn::Ge(hn::Add(g0, hn::Mul(vv, hn::Add(g1, hn::Mul(vv, g2)))), hn::Mul(hn::Set(d, -2.0), bound))));
+        const M peaked_none = hn::And(none, hn::Lt(g2, zero));
+        M tangent = peaked_none;
+        if (!hn::AllFalse(d, peaked_none)) {
+          const V vv = hn::Div(hn::Neg(g1), hn::Mul(two, g2));  // -g1 / (2.0 * g2)
+          tangent = hn::And(peaked_none,
+                            hn::And(hn::And(hn::Gt(vv, zero), hn::Lt(vv, l)),
+                                    hn::Ge(hn::Add(g0, hn::Mul(vv, hn::Add(g1, hn::Mul(vv, g2)))), hn::Mul(hn::Set(d, -2.0), bound))));
+        }
         fall = hn::Or(fall, tangent);
         active = hn::AndNot(tangent, active);
         found = hn::And(active, hn::Or(at_start, root));
@@ -217,7 +221,9 @@ class CrossingLanes {
       return hn::IfThenElse(take, u, best);
     };
     const M linear = hn::Eq(g2, zero);
-    const V lin = hn::IfThenElse(hn::Gt(g1, zero), consider(hn::Div(hn::Neg(g0), g1), nan), nan);
+    // The linear case's division only where a lane is linear (rare; HB4): elsewhere `lin` is unused.
+    V lin = nan;
+    if (!hn::AllFalse(d, linear)) lin = hn::IfThenElse(hn::Gt(g1, zero), consider(hn::Div(hn::Neg(g0), g1), nan), nan);
     const V disc = hn::Sub(hn::Mul(g1, g1), hn::Mul(hn::Mul(hn::Set(d, 4.0), g2), g0));
     const V q = hn::Mul(hn::Set(d, -0.5), hn::Add(g1, hn::CopySign(hn::Sqrt(disc), g1)));
     V best = consider(hn::Div(q, g2), nan);

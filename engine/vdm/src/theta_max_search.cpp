@@ -36,6 +36,44 @@ HWY_INLINE VF LookupFour(DF df, VF v0, VF v1, VF v2, VF v3, VI o) {
   return hn::IfThenElse(hn::RebindMask(df, hn::Gt(two, o)), LookupTwo(df, v0, v1, o), LookupTwo(df, v2, v3, hn::Sub(o, two)));
 }
 
+// floor as the scalar walk does it: truncation, minus one below zero (the all-ones lanes of the
+// mask are -1). Pixel coordinates are far inside int32: with AVX2 the bare truncation, without
+// the range fix-up of Highway's ConvertTo (8 of a step's ~95 instructions, HB4).
+template <class DI, class VF>
+HWY_INLINE hn::Vec<DI> FloorToInt(DI di, VF p) {
+#if HWY_TARGET == HWY_AVX2
+  const hn::Vec<DI> t{_mm256_cvttps_epi32(p.raw)};
+#else
+  const hn::Vec<DI> t = hn::ConvertTo(di, p);
+#endif
+  const hn::Rebind<float, DI> df;
+  return hn::Add(t, hn::VecFromMask(di, hn::RebindMask(di, hn::Lt(p, hn::Zero(df)))));
+}
+
+#if HWY_TARGET == HWY_AVX2
+// The 8 x 8 transpose of r (r[i] lane j -> r[j] lane i): 32-bit interleaves, 64-bit interleaves
+// (both within 128-bit halves), then the halves exchanged. Shuffles only: the bits move as they are.
+template <class DF, class VF>
+HWY_INLINE void Transpose8(DF df, VF* r) {
+  const hn::Repartition<double, DF> dd;
+  auto lo64 = [&](VF a, VF b) { return hn::BitCast(df, hn::InterleaveLower(dd, hn::BitCast(dd, a), hn::BitCast(dd, b))); };
+  auto hi64 = [&](VF a, VF b) { return hn::BitCast(df, hn::InterleaveUpper(dd, hn::BitCast(dd, a), hn::BitCast(dd, b))); };
+  // t[2m] = r[2m][0] r[2m+1][0] r[2m][1] r[2m+1][1] | the same for lanes 4, 5; t[2m+1]: lanes 2, 3 | 6, 7.
+  VF t[8];
+  for (int m = 0; m < 4; ++m) {
+    t[2 * m] = hn::InterleaveLower(df, r[2 * m], r[2 * m + 1]);
+    t[2 * m + 1] = hn::InterleaveUpper(df, r[2 * m], r[2 * m + 1]);
+  }
+  // u[j] (j < 4): rows 0-3 of lane j | of lane j + 4; u[4 + j]: the same of rows 4-7.
+  const VF u[8] = {lo64(t[0], t[2]), hi64(t[0], t[2]), lo64(t[1], t[3]), hi64(t[1], t[3]),
+                   lo64(t[4], t[6]), hi64(t[4], t[6]), lo64(t[5], t[7]), hi64(t[5], t[7])};
+  for (int j = 0; j < 4; ++j) {
+    r[j] = hn::ConcatLowerLower(df, u[4 + j], u[j]);
+    r[j + 4] = hn::ConcatUpperUpper(df, u[4 + j], u[j]);
+  }
+}
+#endif
+
 // All convex slices of a row at once (issue 14): their walks sample the same line (the samples
 // s_k = k ds do not depend on the curvature), so each step's bilinear sample, three quarters of a
 // step's operations, is taken once for every slice still searching. Each slice's lanes see the
@@ -62,13 +100,17 @@ int SearchThetaMax(const SearchField& f, const SearchSlice* slices, int n_slices
   const auto zero = hn::Zero(df);
   const auto mask_x = hn::Set(di, f.mask_x), mask_y = hn::Set(di, f.mask_y), stride = hn::Set(di, f.stride);
   const auto ione = hn::Set(di, 1);
-  HWY_ALIGN float lane_delta[kMaxLanes];
   // Steps a block: 64 of 16 / 32 / 64 (callgrind, bricks, 128 texels x 1 azimuth x 8 x 32: the
   // search 1.75 / 1.70 / 1.68 G instructions, 2.8 / 1.5 / 0.9 M branch misses; each slice's loop
   // over a block ends once, mispredicted); the unused steps at a search's end are few of its
   // thousands.
   constexpr int kBlock = 64;
+  static_assert(kBlock % kSearchGroup == 0, "blocks of whole groups");
   HWY_ALIGN float block_delta[kBlock * kMaxLanes];
+  // Per group of the block, each lane's smallest delta (the slices' group bounds).
+  HWY_ALIGN float group_min[(kBlock / kSearchGroup) * kMaxLanes];
+  bool any_groups = false;
+  for (int j = 0; j < n_slices; ++j) any_groups = any_groups || slices[j].group_bounds != nullptr;
   int kept_end = 0;
   for (int base = 0; base < count; base += lanes) {
     const int used = std::min(lanes, count - base);
@@ -100,8 +142,7 @@ int SearchThetaMax(const SearchField& f, const SearchSlice* slices, int n_slices
         const auto fk = hn::Set(df, float(k));
         const auto px = hn::Add(vx0, hn::Mul(fk, vsx)), py = hn::Add(vy0, hn::Mul(fk, vsy));
         // floor as the scalar walk does it: truncation, minus one below zero.
-        const auto ix = hn::Sub(hn::ConvertTo(di, px), hn::IfThenElseZero(hn::RebindMask(di, hn::Lt(px, zero)), ione));
-        const auto iy = hn::Sub(hn::ConvertTo(di, py), hn::IfThenElseZero(hn::RebindMask(di, hn::Lt(py, zero)), ione));
+        const auto ix = FloorToInt(di, px), iy = FloorToInt(di, py);
         const auto ax = hn::Sub(px, hn::ConvertTo(df, ix)), ay = hn::Sub(py, hn::ConvertTo(df, iy));
         auto r00 = zero, r01 = zero, r10 = zero, r11 = zero;
         // The row case: the first and last lane's pixel, read from the lanes' own floor (scalar
@@ -148,20 +189,45 @@ int SearchThetaMax(const SearchField& f, const SearchSlice* slices, int n_slices
         const auto bottom = hn::Add(r10, hn::Mul(ax, hn::Sub(r11, r10)));
         const auto dk = hn::Add(top, hn::Mul(ay, hn::Sub(bottom, top)));
         hn::Store(dk, df, block_delta + std::size_t(k - k0) * std::size_t(lanes));
-        if (keep && std::size_t(k) < keep->stride) {
-          // The walks' own view of this sample, lane by lane (each walk scans its own row).
-          // A full vector's lanes by constant index (unrolled: 80 M of 2.3 G instructions fewer in
-          // the search of a 128-texel test table than the loop through memory, callgrind), a
-          // partly filled one by the loop.
+      }
+      if (any_groups)
+        for (int g = 0; g < (k1 - k0 + 1) / kSearchGroup; ++g) {
+          const float* src = block_delta + std::size_t(g) * kSearchGroup * std::size_t(lanes);
+          auto m = hn::Load(df, src);
+          for (int i = 1; i < kSearchGroup; ++i) m = hn::Min(m, hn::Load(df, src + std::size_t(i) * std::size_t(lanes)));
+          hn::Store(m, df, group_min + std::size_t(g) * std::size_t(lanes));
+        }
+      if (keep && std::size_t(k0) < keep->stride) {
+        // The walks' own view of the block's samples, lane by lane (each walk scans its own row).
+        // With AVX2 and full vectors, 8 steps at a time by an 8 x 8 transpose (8 stores of 8
+        // samples, HB4: 54 M of the search's 782 M instructions fewer than lane by lane, bricks
+        // 128 texels x 1 azimuth x 8 x 16, callgrind); else a full vector's lanes by
+        // constant index (unrolled: 80 M of 2.3 G instructions fewer than the loop through memory,
+        // HB3), a partly filled one by the loop.
+        const int kept_last = int(std::min<std::size_t>(std::size_t(k1), keep->stride - 1));
+        int k = k0;
+#if HWY_TARGET == HWY_AVX2
+        if (used == 8 && lanes == 8) {
+          for (; k + 7 <= kept_last; k += 8) {
+            const float* src = block_delta + std::size_t(k - k0) * 8;
+            decltype(hn::Zero(df)) r[8];
+            for (int i = 0; i < 8; ++i) r[i] = hn::Load(df, src + i * 8);
+            Transpose8(df, r);
+            for (int i = 0; i < 8; ++i) hn::StoreU(r[i], df, keep->delta + std::size_t(i) * keep->stride + std::size_t(k));
+          }
+        }
+#endif
+        for (; k <= kept_last; ++k) {
           float* const out = keep->delta + std::size_t(k);
+          const float* src = block_delta + std::size_t(k - k0) * std::size_t(lanes);
           if (used == int(hn::MaxLanes(df))) {
+            const auto dk = hn::Load(df, src);
             for (std::size_t i = 0; i < hn::MaxLanes(df); ++i) out[i * keep->stride] = hn::ExtractLane(dk, i);
           } else {
-            hn::Store(dk, df, lane_delta);
-            for (int i = 0; i < used; ++i) out[std::size_t(i) * keep->stride] = lane_delta[i];
+            for (int i = 0; i < used; ++i) out[std::size_t(i) * keep->stride] = src[i];
           }
-          kept_end = k;
         }
+        kept_end = kept_last;
       }
       // Per slice: a lane is done once no point from here on can be seen above its best, a slice
       // once all its lanes are (or its samples end); the others test this block's samples. A
@@ -176,10 +242,8 @@ int SearchThetaMax(const SearchField& f, const SearchSlice* slices, int n_slices
         auto kb = hn::Load(di, state_k + o);
         const auto c = hn::Set(df, s.c);
         const int last = std::min(k1, s.search_end);
-        int k = k0;
-        for (; k <= last; ++k) {
+        auto test = [&](int k) {
           active = hn::AndNot(hn::Le(hn::Set(df, s.bound_tan[k]), best), active);
-          if (hn::AllFalse(df, active)) break;
           const auto cd = hn::Mul(c, hn::Load(df, block_delta + std::size_t(k - k0) * std::size_t(lanes)));
           const auto num = hn::Mul(hn::Sub(one, cd), hn::Set(df, s.sin_a[k]));
           const auto den = hn::Add(hn::Set(df, s.vers_a[k]), hn::Mul(cd, hn::Set(df, s.cos_a[k])));
@@ -190,10 +254,46 @@ int SearchThetaMax(const SearchField& f, const SearchSlice* slices, int n_slices
             best = hn::IfThenElse(improve, hn::Div(num, den), best);
             kb = hn::IfThenElse(hn::RebindMask(di, improve), hn::Set(di, k), kb);
           }
+        };
+        // Whether the lanes are all done is asked once every 4 steps (HB4): a step after that
+        // changes nothing (no lane active, no improvement), so the state is the same as when the
+        // loop stopped at once, and so is the block a slice finishes in.
+        // Group by group (blocks start at k = 1 + a multiple of kSearchGroup): a group that the
+        // slice's bounds rule out only moves the active lanes on, as its steps would have (best
+        // unchanged: a lane ends where the group's smallest bound_tan ends it).
+        bool lanes_done = false;
+        auto ruled_out = [&](const float* b, const float* lane_min) {
+          if (!(b[2] > 0.0f)) return false;  // cos_a > 0 throughout: the monotone case
+          const auto cd = hn::Mul(c, hn::Load(df, lane_min));
+          const auto num = hn::Mul(hn::Sub(one, cd), hn::Set(df, b[0]));
+          const auto den = hn::Add(hn::Set(df, b[1]), hn::Mul(cd, hn::Set(df, b[2])));
+          if (!hn::AllFalse(df, hn::And(active, hn::Gt(num, hn::Mul(best, den))))) return false;
+          active = hn::AndNot(hn::Le(hn::Set(df, b[3]), best), active);
+          lanes_done = hn::AllFalse(df, active);
+          return true;
+        };
+        int k = k0;
+        while (k <= last && !lanes_done) {
+          const int stop = std::min(last, k + kSearchGroup - 1);
+          if (s.group_bounds && stop == k + kSearchGroup - 1) {
+            const std::size_t g = std::size_t(k - 1) / kSearchGroup, gb = std::size_t(k - k0) / kSearchGroup;
+            if (ruled_out(s.group_bounds + 4 * g, group_min + gb * std::size_t(lanes))) {
+              k = stop + 1;
+              continue;
+            }
+          }
+          for (; k + 3 <= stop && !lanes_done; k += 4) {
+            test(k), test(k + 1), test(k + 2), test(k + 3);
+            lanes_done = hn::AllFalse(df, active);
+          }
+          for (; k <= stop && !lanes_done; ++k) {
+            test(k);
+            lanes_done = hn::AllFalse(df, active);
+          }
         }
         hn::Store(best, df, state_best + o);
         hn::Store(kb, di, state_k + o);
-        if (k <= k1) {  // done within the block (all lanes, or its samples ended)
+        if (lanes_done || s.search_end <= k1) {  // done within the block (all lanes, or its samples ended)
           live[std::size_t(n)] = live[std::size_t(--n_live)];
           continue;
         }
@@ -224,6 +324,19 @@ int search_theta_max(const SearchField& field, const SearchSlice* slices, int n_
   return HWY_DYNAMIC_DISPATCH(SearchThetaMax)(field, slices, n_slices, x0, y0, step_x, step_y, count, best_tan, best_k, keep);
 }
 int search_lanes() { return HWY_DYNAMIC_DISPATCH(SearchLanes)(); }
+void search_group_bounds(const SearchSlice& slice, std::vector<float>& group_bounds) {
+  group_bounds.clear();
+  for (int k0 = 1; k0 + kSearchGroup - 1 <= slice.search_end; k0 += kSearchGroup) {
+    const float* a = slice.sin_a + k0;
+    const float* v = slice.vers_a + k0;
+    const float* co = slice.cos_a + k0;
+    const float* b = slice.bound_tan + k0;
+    group_bounds.push_back(*std::max_element(a, a + kSearchGroup));
+    group_bounds.push_back(*std::min_element(v, v + kSearchGroup));
+    group_bounds.push_back(*std::min_element(co, co + kSearchGroup));
+    group_bounds.push_back(*std::min_element(b, b + kSearchGroup));
+  }
+}
 void search_theta_max(const SearchField& field, const SearchSlice& slice, const float* x0, const float* y0, float step_x,
                       float step_y, int count, float* best_tan, int* best_k) {
   search_theta_max(field, &slice, 1, x0, y0, step_x, step_y, count, best_tan, best_k);

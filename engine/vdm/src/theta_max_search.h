@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 namespace mesotile::vdm::detail {
 
@@ -26,7 +27,23 @@ struct SearchSlice {
   int search_end = 0;
   float c = 0;       // curvature
   float tan_lo = 0;  // tan of the angle below which every ray surely hits (the search's start)
+  // Optional (null: every sample is tested), search_group_bounds() fills it: per group g of
+  // kSearchGroup samples k = 1 + g kSearchGroup .. (g + 1) kSearchGroup, the groups up to
+  // search_end, four floats: the largest sin_a, the smallest vers_a, cos_a and bound_tan. Where
+  // cos_a stays positive, the float tangent's numerator can only fall and its denominator only
+  // rise from these values and a lane's smallest delta over the group (every operation rounds
+  // monotonically, all operands >= 0); where that bound improves on no active lane's best, the
+  // group's tests are passed over and only its bound_tan ends lanes: the same result as testing
+  // every sample (HB4).
+  const float* group_bounds = nullptr;
 };
+
+// Groups of 16 samples: of 4, 8, 16 and 32 the fewest instructions (HB4, callgrind, bricks 128
+// texels x 1 azimuth x 8 x 16: the search 0.60 / 0.53 / 0.51 / 0.53 G; quarters of 4 inside a
+// group that is not ruled out, 0.55 G).
+inline constexpr int kSearchGroup = 16;
+// The group bounds of a slice whose tables and search_end are set.
+void search_group_bounds(const SearchSlice& slice, std::vector<float>& group_bounds);
 
 // For each of `count` walks starting at pixel (x0[i], y0[i]) and moving (step_x, step_y) pixels a
 // sample: the largest tan Theta = (1 - c delta) sin(alpha) / (1 - cos(alpha) + c delta cos(alpha))

@@ -253,6 +253,25 @@ TEST(Bake, ProgressReachesTheTotal) {
   EXPECT_EQ(total, 8u * 8 * 6 * 8);
 }
 
+namespace {
+
+// A periodic height field h(x, y) of n x n texels as the SIMD search reads it: depths (tile
+// units) in the bake's DeltaField layout, rows of `stride` floats, the columns past n wrapped,
+// one row past n.
+struct SearchCase {
+  static constexpr int n = 64, stride = n + 65;
+  static constexpr double depth = 0.05, ds = 0.5 / n;
+  std::vector<float> values;
+  template <class Height>
+  explicit SearchCase(Height h) : values(std::size_t(stride) * std::size_t(n + 1)) {
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i < stride; ++i) values[std::size_t(j) * std::size_t(stride) + std::size_t(i)] = float(depth * (1.0 - h(i % n, j % n)));
+  }
+  mesotile::vdm::detail::SearchField field() const { return {values.data(), stride, n - 1, n - 1}; }
+};
+
+}  // namespace
+
 TEST(FastBake, SearchedSlicesDropOutInAnyOrder) {
   // The SIMD theta_max search of several convex slices at once drops a slice from its list when
   // all its lanes are done, putting the list's last slice in its place (theta_max_search.cpp). In
@@ -261,16 +280,10 @@ TEST(FastBake, SearchedSlicesDropOutInAnyOrder) {
   // must still be those of its own search. (Dropping the slices after a finished one instead of
   // moving the last one made this fail, checked, then undone.)
   using namespace mesotile::vdm::detail;
-  constexpr int n = 64, stride = n + 65;  // the bake's DeltaField layout: 65 wrapped columns, one row
-  const double depth = 0.05, ds = 0.5 / n;
-  std::vector<float> values(std::size_t(stride) * (n + 1));
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i < stride; ++i) {
-      const int x = i % n, y = j % n;
-      const double h = ((x / 16 + y / 16) % 2 == 0 ? 0.8 : 0.2) + 0.15 * std::sin(0.9 * x) * std::cos(1.3 * y);
-      values[std::size_t(j) * stride + std::size_t(i)] = float(depth * (1.0 - h));
-    }
-  const SearchField f{values.data(), stride, n - 1, n - 1};
+  const SearchCase field([](int x, int y) { return ((x / 16 + y / 16) % 2 == 0 ? 0.8 : 0.2) + 0.15 * std::sin(0.9 * x) * std::cos(1.3 * y); });
+  const SearchField f = field.field();
+  constexpr int n = SearchCase::n;
+  constexpr double depth = SearchCase::depth, ds = SearchCase::ds;
   const test::TestSearchSlices built = test::search_slices({2.0, 1.0, 0.5, 0.06, 0.2}, depth, ds);  // search lengths: short first, the longest fourth
   const std::vector<SearchSlice>& slices = built.slices;
   constexpr int count = 21;  // full vectors and a partly filled one on every vector target (4, 8, 16 lanes)
@@ -287,4 +300,73 @@ TEST(FastBake, SearchedSlicesDropOutInAnyOrder) {
     found += test::expect_each_slice_alone_gives(f, slices, x0, y0, step_x, step_y, count, together_tan, together_k);
   }
   EXPECT_GT(found, 3 * slices.size() * count / 2);  // most searches found a point above tan_lo
+}
+
+TEST(FastBake, GroupBoundsChangeNoSearchResult) {
+  // The SIMD search passes over a group of kSearchGroup samples where a bound from the group's
+  // extreme sin, vers, cos and bound_tan and each lane's smallest delta shows that no lane can
+  // improve (theta_max_search.h). Exact, not a heuristic: every slice's best tangent and sample
+  // must be bit for bit those of the search that tests every sample (null bounds). The kept
+  // samples, stored 8 x 8 at a time on AVX2, must be the same as well. (A bound from the group's
+  // smallest sin instead of its largest made this fail, checked, then undone.)
+  using namespace mesotile::vdm::detail;
+  const SearchCase field([](int x, int y) { return ((x / 8 + y / 12) % 3 == 0 ? 0.9 : 0.3) + 0.1 * std::sin(0.7 * x) * std::cos(1.1 * y); });
+  const SearchField f = field.field();
+  constexpr int n = SearchCase::n;
+  constexpr double depth = SearchCase::depth, ds = SearchCase::ds;
+  const test::TestSearchSlices built = test::search_slices({0.06, 0.2, 0.5, 1.0, 2.0}, depth, ds);
+  const std::vector<SearchSlice>& plain = built.slices;
+  std::vector<std::vector<float>> bounds(plain.size());
+  std::vector<SearchSlice> grouped = plain;
+  std::size_t groups = 0;
+  for (std::size_t q = 0; q < plain.size(); ++q) {
+    search_group_bounds(plain[q], bounds[q]);
+    grouped[q].group_bounds = bounds[q].data();
+    groups += bounds[q].size() / 4;
+  }
+  ASSERT_GT(groups, 40u);  // long enough searches for many groups (46)
+  const int lanes = search_lanes();
+  const std::size_t kept_stride = 4000;
+  std::size_t found = 0;
+  for (const double phi : {0.0, 0.3, 2.0, 4.4}) {
+    SCOPED_TRACE("phi " + std::to_string(phi));
+    const float step_x = float(std::cos(phi) * n * ds), step_y = float(std::sin(phi) * n * ds);
+    for (const int count : {lanes, 21}) {  // a full vector (kept samples), and full and partly filled ones
+      SCOPED_TRACE("count " + std::to_string(count));
+      std::vector<float> x0(static_cast<std::size_t>(count)), y0(static_cast<std::size_t>(count));
+      for (int i = 0; i < count; ++i) x0[std::size_t(i)] = float(2.5 * i + 0.25), y0[std::size_t(i)] = 17.5f;
+      std::vector<float> tan_a(plain.size() * std::size_t(count)), tan_b(tan_a.size());
+      std::vector<int> k_a(tan_a.size()), k_b(tan_a.size());
+      std::vector<float> kept_a(std::size_t(lanes) * kept_stride, -1.0f), kept_b(kept_a.size(), -2.0f);
+      const SearchSamples keep_a{kept_a.data(), kept_stride}, keep_b{kept_b.data(), kept_stride};
+      const bool keep = count <= lanes;
+      const int end_a = search_theta_max(f, plain.data(), int(plain.size()), x0.data(), y0.data(), step_x, step_y, count,
+                                         tan_a.data(), k_a.data(), keep ? &keep_a : nullptr);
+      const int end_b = search_theta_max(f, grouped.data(), int(grouped.size()), x0.data(), y0.data(), step_x, step_y, count,
+                                         tan_b.data(), k_b.data(), keep ? &keep_b : nullptr);
+      for (std::size_t i = 0; i < tan_a.size(); ++i) {
+        EXPECT_EQ(std::memcmp(&tan_a[i], &tan_b[i], sizeof(float)), 0) << "slice " << i / std::size_t(count) << " walk " << i % std::size_t(count);
+        EXPECT_EQ(k_a[i], k_b[i]) << "slice " << i / std::size_t(count) << " walk " << i % std::size_t(count);
+        found += k_a[i] >= 1;
+      }
+      if (keep) {
+        ASSERT_EQ(end_a, end_b);
+        ASSERT_GT(end_a, 2 * kSearchGroup);
+        for (int i = 0; i < count; ++i)
+          for (int k = 1; k <= end_a; ++k) {
+            const std::size_t at = std::size_t(i) * kept_stride + std::size_t(k);
+            ASSERT_EQ(kept_a[at], kept_b[at]) << "walk " << i << " sample " << k;
+            // The sample itself, as the walks' bilinear sample takes it (bake.cpp's DeltaField::sample).
+            const float px = x0[std::size_t(i)] + float(k) * step_x, py = y0[std::size_t(i)] + float(k) * step_y;
+            const int ix = int(px) - (px < 0.0f), iy = int(py) - (py < 0.0f);
+            const float ax = px - float(ix), ay = py - float(iy);
+            const float* r0 = field.values.data() + std::size_t(iy & (n - 1)) * SearchCase::stride + std::size_t(ix & (n - 1));
+            const float* r1 = r0 + SearchCase::stride;
+            const float top = r0[0] + ax * (r0[1] - r0[0]), bottom = r1[0] + ax * (r1[1] - r1[0]);
+            ASSERT_EQ(kept_a[at], top + ay * (bottom - top)) << "walk " << i << " sample " << k;
+          }
+      }
+    }
+  }
+  EXPECT_GT(found, plain.size() * 2);  // searches found points above tan_lo
 }

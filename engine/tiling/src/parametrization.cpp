@@ -150,18 +150,37 @@ class PositionCholesky : public CholeskyBase {
   // y = L^-1 P b and x = P^T L^-T y: the two halves of solve().
   Eigen::MatrixXd forward(const Eigen::MatrixXd& b) const { return half_solve(half_solve(b, CHOLMOD_P), CHOLMOD_L); }
   Eigen::MatrixXd backward(const Eigen::MatrixXd& y) const { return half_solve(half_solve(y, CHOLMOD_Lt), CHOLMOD_Pt); }
+  // The same backward half-solve with another thread's workspace: CHOLMOD's solves only read the
+  // factor, and are thread-safe with a cholmod_common each (its workspace and statistics).
+  Eigen::MatrixXd backward(const Eigen::MatrixXd& y, cholmod_common& c) const {
+    return half_solve(half_solve(y, CHOLMOD_Lt, c), CHOLMOD_Pt, c);
+  }
 
  private:
   // CHOLMOD's workspace and settings; its solves write statistics into it even when const.
   cholmod_common& common() const { return const_cast<PositionCholesky*>(this)->cholmod(); }
-  Eigen::MatrixXd half_solve(const Eigen::MatrixXd& b, int system) const {
+  Eigen::MatrixXd half_solve(const Eigen::MatrixXd& b, int system) const { return half_solve(b, system, common()); }
+  Eigen::MatrixXd half_solve(const Eigen::MatrixXd& b, int system, cholmod_common& c) const {
     cholmod_dense view = Eigen::viewAsCholmod(const_cast<Eigen::MatrixXd&>(b));
-    cholmod_dense* x = cholmod_solve(system, m_cholmodFactor, &view, &common());
+    cholmod_dense* x = cholmod_solve(system, m_cholmodFactor, &view, &c);
     if (!x) throw Error(ErrorId::MeshInvalid, "tiling", "the tile coordinates' system could not be solved");
     Eigen::MatrixXd out = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x), b.rows(), b.cols());
-    cholmod_free_dense(&x, &common());
+    cholmod_free_dense(&x, &c);
     return out;
   }
+};
+
+// A cholmod_common of its own, for a solve on another thread (PositionCholesky::backward).
+class CholmodWorkspace {
+ public:
+  CholmodWorkspace() { cholmod_start(&c_); }
+  ~CholmodWorkspace() { cholmod_finish(&c_); }
+  CholmodWorkspace(const CholmodWorkspace&) = delete;
+  CholmodWorkspace& operator=(const CholmodWorkspace&) = delete;
+  cholmod_common& common() { return c_; }
+
+ private:
+  cholmod_common c_{};
 };
 using Triplet = Eigen::Triplet<double>;
 using Mat2 = Eigen::Matrix2d;
@@ -888,11 +907,12 @@ class ComponentSolver {
       constexpr double kKeptEntries = 16e6;  // 128 MB
       return double(cols()) * double(w.cols()) <= kKeptEntries;
     }
-    // A^-1 E_m c for the columns of c (one entry per translation): a backward half-solve.
-    Eigen::MatrixXd columns(const Eigen::MatrixXd& c) const {
+    // A^-1 E_m c for the columns of c (one entry per translation): a backward half-solve, with
+    // this thread's workspace `common` when given (else the factor's own).
+    Eigen::MatrixXd columns(const Eigen::MatrixXd& c, cholmod_common* common = nullptr) const {
       Eigen::MatrixXd y = Eigen::MatrixXd::Zero(cols(), c.cols());
       y.bottomRows(w.rows()) = w * c;
-      return factor.backward(y);
+      return common ? factor.backward(y, *common) : factor.backward(y);
     }
     // (A^-1 b)'s rows of the translations (one per translation, in column order) for the
     // columns of b: a forward half-solve and the trailing block's backward step.
@@ -902,15 +922,20 @@ class ComponentSolver {
       for (Eigen::Index j = 0; j < w.cols(); ++j) out.row(j) = on_t.row(position[std::size_t(root_cols + j)] - first);
       return out;
     }
-    // Z itself, in blocks of columns (the blocked half-solve runs at matrix-matrix speed).
+    // Z itself, in blocks of columns (the blocked half-solve runs at matrix-matrix speed), the
+    // blocks on every core, each with a CHOLMOD workspace of its own. Each block is solved as it
+    // would be alone, so Z is the same bit for bit whichever thread takes it (Spot at 94k: 102
+    // columns in 4 blocks, 0.49 s on one core, docs/TILING.md "Time").
     Eigen::MatrixXd all_columns() const {
       const Eigen::Index m = w.cols();
       Eigen::MatrixXd z(cols(), m);
       constexpr Eigen::Index kColumnBlock = 32;
-      for (Eigen::Index k0 = 0; k0 < m; k0 += kColumnBlock) {
-        const Eigen::Index nb = std::min(kColumnBlock, m - k0);
-        z.middleCols(k0, nb) = columns(Eigen::MatrixXd::Identity(m, m).middleCols(k0, nb));
-      }
+      const std::size_t blocks = std::size_t((m + kColumnBlock - 1) / kColumnBlock);
+      std::vector<CholmodWorkspace> workspaces(blocks);
+      for_each_index(blocks, blocks > 1, [&](std::size_t b) {
+        const Eigen::Index k0 = Eigen::Index(b) * kColumnBlock, nb = std::min(kColumnBlock, m - k0);
+        z.middleCols(k0, nb) = columns(Eigen::MatrixXd::Identity(m, m).middleCols(k0, nb), &workspaces[b].common());
+      });
       return z;
     }
     // The minimiser of the system with right-hand side `rhs` whose translations `fixed` hold the

@@ -39,7 +39,7 @@ int tessellated_vertex_bound(int n);
 // tessellates whole when no edge is cut into more than `most_pieces`: it drops every chunk of a
 // draw whose tessellated vertices exceed 65535 (its emit stage indexes them with 16 bits), and a
 // chunk holds up to 4096 input vertices, 1365 patches, so a close-up at 64 pieces an edge (3169
-// points a patch) lost whole groups of patches (holes in the reference, docs/FIDELITY.md).
+// points a patch) lost whole groups of patches (holes in the reference, docs/RENDERING.md).
 int patches_per_draw(int most_pieces);
 // Whether GL_RENDERER names a driver on Mesa's draw module (llvmpipe, softpipe); other drivers
 // draw every patch in one call.
@@ -54,7 +54,7 @@ class GpuReferenceMesh {
 
   // GL_PATCHES of 3 vertices, cut into at most `most_pieces` pieces an edge by the tessellation
   // control shader; on Mesa's draw module (llvmpipe, softpipe) in batches it tessellates whole
-  // (tessellated_vertex_bound below).
+  // (patches_per_draw above).
   void draw(int most_pieces) const;
   const geometry::Bounds& bounds() const { return bounds_; }
   std::size_t triangle_count() const { return std::size_t(index_count_) / 3; }

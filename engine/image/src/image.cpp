@@ -13,6 +13,11 @@ namespace mesotile {
 
 namespace {
 constexpr int kMaxImageChannels = 64;
+// No side longer than any GPU texture (GL_MAX_TEXTURE_SIZE is 16384 on llvmpipe and most GPUs,
+// 32768 on the largest): within the pixel budget a 16777216 x 1 EXR made OpenImageIO 2.4's
+// scanline reader allocate 16 GiB for one zip block (found by fuzzing,
+// tests/fuzz/regressions/height_map/oom-f74bf194*).
+constexpr int kMaxImageSide = 32768;
 // OpenEXR 3.1 (Debian 12) allocates and fills each header attribute at the size the file claims
 // before it compares that size with the file: a 600-byte file claiming a 2 GB string attribute
 // costs gigabytes and seconds (found by fuzzing, tests/fuzz/regressions/height_map/timeout-*).
@@ -44,6 +49,13 @@ void check_exr_part(const fs::path& path, const ExrPart& part, std::uint64_t fil
         << ((std::uint64_t(part.width) * std::uint64_t(part.height) * sizeof(float)) >> 20) << " MiB per channel as float, over the "
         << (max_bytes >> 20) << " MiB read limit";
     exr_refused(path, msg.str());
+  }
+  // The side limit before OpenEXR opens the file: its line buffers alone take width x lines per
+  // block x 4 bytes a channel (1 GiB for a 16777216 x 1 zip part).
+  if (part.width > kMaxImageSide || part.height > kMaxImageSide) {
+    std::ostringstream msg;
+    msg << "EXR data window of " << part.width << " x " << part.height << " pixels";
+    throw Error(ErrorId::ImageRead, path.string(), msg.str(), "at most " + std::to_string(kMaxImageSide) + " pixels a side (no GPU texture is larger)");
   }
   std::uint64_t chunks = 0;
   if (part.chunk_count >= 0) chunks = std::uint64_t(part.chunk_count);
@@ -146,6 +158,11 @@ Image read_image(const fs::path& path, std::uint64_t max_bytes) {
     expected << "at most " << (max_bytes >> 20) << " MiB (width x height x channels x 4 bytes) and " << kMaxImageChannels
              << " channels";
     throw Error(ErrorId::ImageRead, path.string(), msg.str(), expected.str());
+  }
+  if (spec.width > kMaxImageSide || spec.height > kMaxImageSide) {
+    std::ostringstream msg;
+    msg << "image of " << spec.width << " x " << spec.height << " pixels";
+    throw Error(ErrorId::ImageRead, path.string(), msg.str(), "at most " + std::to_string(kMaxImageSide) + " pixels a side (no GPU texture is larger)");
   }
   Image image(spec.width, spec.height, spec.nchannels);
   if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))

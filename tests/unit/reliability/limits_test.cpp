@@ -125,22 +125,34 @@ std::vector<std::uint8_t> le32(std::initializer_list<std::int32_t> values) {
 
 }  // namespace
 
-// An EXR whose header claims a 1 x 2^28 window with one scanline per chunk: within the pixel limit
-// (2^28 floats is 1 GiB), but the file would have to hold a 2 GiB chunk offset table. Refused on
-// the header, naming the chunks, before OpenEXR is asked to open it and before anything large is
-// allocated.
+// An EXR whose header claims a 16384 x 16384 window with one scanline per chunk: within the side
+// and pixel limits (2^28 floats is 1 GiB), but the file would have to hold a 128 KiB chunk offset
+// table. Refused on the header, naming the chunks, before OpenEXR is asked to open it and before
+// anything large is allocated. (A 1 x 2^28 window, this test's first, is now refused on its side.)
 TEST(Limits, ExrClaimingAnOffsetTableLargerThanTheFileIsRefusedBeforeAllocating) {
   const fs::path dir = test::scratch("limits_exr");
   Image small(4, 4, 1);
   write_exr(dir / "small.exr", small);
   std::vector<std::uint8_t> bytes = test::read_bytes(dir / "small.exr");
-  patch_exr_attribute(bytes, "dataWindow", "box2i", le32({0, 0, 0, (1 << 28) - 1}));
+  patch_exr_attribute(bytes, "dataWindow", "box2i", le32({0, 0, 16383, 16383}));
   patch_exr_attribute(bytes, "compression", "compression", {0});
   const fs::path path = test::write_bytes(dir / "tall.exr", bytes);
   g_largest = 0;
   std::string what;
   EXPECT_EQ(error_of([&] { read_image(path); }, &what), ErrorId::ImageRead);
   EXPECT_NE(what.find("chunks"), std::string::npos) << what;
+  EXPECT_LT(g_largest.load(), kSmall);
+
+  // A window 16777216 x 1 (64 MiB as float, within a 64 MiB budget) with zip blocks: OpenImageIO
+  // allocated 16 GiB to read it (found by fuzzing), OpenEXR 1 GiB of line buffers to open it.
+  // Refused on its width, from the header, before OpenEXR opens it.
+  patch_exr_attribute(bytes, "dataWindow", "box2i", le32({-16777216, -1, -1, -1}));
+  patch_exr_attribute(bytes, "compression", "compression", {3});
+  const fs::path long_row = test::write_bytes(dir / "long_row.exr", bytes);
+  g_largest = 0;
+  EXPECT_EQ(error_of([&] { read_image(long_row, std::uint64_t(64) << 20); }, &what), ErrorId::ImageRead);
+  EXPECT_NE(what.find("EXR data window of 16777216 x 1 pixels"), std::string::npos) << what;
+  EXPECT_NE(what.find("at most 32768 pixels a side"), std::string::npos) << what;
   EXPECT_LT(g_largest.load(), kSmall);
 
   // A window over the pixel limit is refused on the header too, naming its size.

@@ -57,6 +57,9 @@ mkdir -p "$build/fuzz"
 printf '%-11s %8s %12s %9s %8s %8s %8s %s\n' target seconds executions exec/s cov ft corpus findings >"$summary"
 for t in "${targets[@]}"; do
   corpus=$build/fuzz/corpus/$t artifacts=$build/fuzz/artifacts/$t
+  # This run's findings only: an earlier run's were copied to tests/fuzz/regressions/ when found
+  # (a stale artifact counted as a finding again, 2026-12-21).
+  rm -rf "$artifacts"
   mkdir -p "$corpus" "$artifacts"
   seed "$t" "$corpus"
   case $t in

@@ -28,15 +28,15 @@ struct Measured {
 
 // mesotile-fidelity on this machine (docs/FIDELITY.md, 2026-12-21: vdm refined with the
 // silhouette march, its convex rays following the curvature along their path, its view ray from
-// the nearest curvature slice; the per-sample reference). pebbles-genus2-grazing's IoU and rim
+// the nearest curvature slice; the per-sample reference of half-pixel pieces). pebbles-genus2-grazing's IoU and rim
 // fail on the shaders before the curvature along the path (0.9933, 10.00).
 constexpr Measured kMeasured[] = {
-    {"bricks-uv_sphere-grazing", 0.9923, 5.15, 4.68, 14.95},
-    {"weave-torus-front", 0.9972, 4.54, 4.32, 7.70},
-    {"pebbles-genus2-grazing", 0.9957, 5.95, 5.86, 7.17},
-    {"rivets-capsule-close", 0.9952, 3.63, 3.29, 8.59},
-    {"rivets-rounded_box-close", 0.9945, 3.51, 3.19, 14.79},
-    {"bricks-torus_knot-front", 0.9912, 5.63, 5.32, 7.71},
+    {"bricks-uv_sphere-grazing", 0.9923, 5.15, 4.68, 14.96},
+    {"weave-torus-front", 0.9972, 4.55, 4.34, 7.70},
+    {"pebbles-genus2-grazing", 0.9957, 5.94, 5.85, 7.14},
+    {"rivets-capsule-close", 0.9952, 3.58, 3.23, 8.60},
+    {"rivets-rounded_box-close", 0.9945, 3.48, 3.16, 14.83},
+    {"bricks-torus_knot-front", 0.9912, 5.62, 5.31, 7.73},
 };
 
 std::vector<render::FidelityCase> test_cases() {

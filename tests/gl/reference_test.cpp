@@ -3,7 +3,7 @@
 //   two sides' tile coordinates differ) no background shows through the displaced surface;
 // - converged: the finer reference (one more base level, half the target edges) changes the
 //   mask by under 0.001 IoU and the image by under 0.5 levels (issue 13's acceptance) on the
-//   case tested here (docs/FIDELITY.md: not yet on every case).
+//   case tested here (docs/FIDELITY.md: on every case since the pieces are half a pixel).
 #include "gl_test.h"
 
 #include <mesotile/core/paths.h>
@@ -120,8 +120,8 @@ TEST_F(ReferenceTest, OneMoreLevelBarelyChangesTheImage) {
     ASSERT_TRUE(r.convergence);
     std::printf("%s: finer reference changes colour by %.3f levels, 1 - IoU %.5f\n", c.name.c_str(),
                 r.convergence->mean_color_error * 255.0, 1.0 - r.convergence->mask_iou);
-    // Issue 13's bound. Measured 0.44 here with the reference shaded per sample with the base
-    // surface's footprint (0.52 shaded per triangle at the centroid with the facets' footprint).
+    // Issue 13's bound. Measured 0.38 here with half-pixel pieces (0.44 with 1-pixel pieces, 0.52
+    // shaded per triangle at the centroid with the facets' footprint).
     EXPECT_LT(r.convergence->mean_color_error * 255.0, 0.5);
     EXPECT_GT(r.convergence->mask_iou, 0.999);
     EXPECT_GT(r.reference_tessellated_triangles, r.reference_base_triangles) << "the tessellation refines the base";

@@ -38,7 +38,10 @@ struct ReferenceParams {
   // The tessellation (GPU, per frame): an edge is split until each piece spans at most
   // `edge_pixels` pixels (its length seen at its distance) or `edge_texels` height-map texels,
   // whichever piece is longer, into at most `max_tessellation` pieces (GL's limit is 64).
-  float edge_pixels = 1.0f;
+  // Half a pixel: the fidelity table's 4 samples a pixel resolve finer geometry than 1-pixel
+  // pieces (at 1 px the finer reference changed 7 of 26 cases by 0.50-0.64 levels, at 0.5 px every
+  // case by 0.13-0.48; docs/FIDELITY.md, 2026-12-21).
+  float edge_pixels = 0.5f;
   float edge_texels = 0.5f;
   int max_tessellation = 64;
   // The displacement reads the height map prefiltered over this many pixels (the mip level

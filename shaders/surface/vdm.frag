@@ -52,13 +52,16 @@ vec2 vdm_refine_window(float d, vec2 sc) {
 // The view ray's first crossing of the height field inside the bracket around the table's hit d:
 // steps + 1 samples, the first at or below the surface intersected linearly with the last above
 // (the secant step, as POM's last step: Tatarchuk 2006). Below the surface at the bracket's start
-// (the true hit is nearer): its start; above it throughout: the table's d.
+// (the true hit is nearer): its start. Above it throughout, the hit lies beyond the bracket (the
+// table was too near: next to a channel narrower than its texels, the facade's grout): its far end,
+// the deepest point the ray is known to reach (docs/VDM.md "The bracket's far end"; the table's d
+// there left shadow-map casters above the grout, which darkened its receivers).
 float vdm_refine_hit(vec2 tile, vec2 azimuth, vec2 sc, float c, float d, int steps, float lod) {
   vec2 w = vdm_refine_window(d, sc);
   float h = (w.y - w.x) / float(steps);
   float t_prev = w.x, g_prev = vdm_gap(tile, azimuth, sc, c, w.x, lod);
   bool found = g_prev <= 0.0;
-  float t_hit = found ? w.x : d;
+  float t_hit = found ? w.x : w.y;
   for (int i = 1; i <= steps && !found; ++i) {
     float t = w.x + h * float(i);
     float g = vdm_gap(tile, azimuth, sc, c, t, lod);

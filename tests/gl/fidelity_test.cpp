@@ -26,17 +26,18 @@ struct Measured {
   double iou, color, interior, rim;  // vdm's, as measured (colour in levels)
 };
 
-// mesotile-fidelity on this machine (docs/FIDELITY.md, 2026-12-21: vdm refined with the
+// mesotile-fidelity on this machine (docs/FIDELITY.md, 2026-12-24: vdm refined with the
 // silhouette march, its convex rays following the curvature along their path, its view ray from
-// the nearest curvature slice; the per-sample reference of half-pixel pieces). pebbles-genus2-grazing's IoU and rim
-// fail on the shaders before the curvature along the path (0.9933, 10.00).
+// the nearest curvature slice, a bracket it stays above throughout ending at its far end; the
+// per-sample reference of half-pixel pieces). pebbles-genus2-grazing's IoU and rim fail on the
+// shaders before the curvature along the path (0.9933, 10.00).
 constexpr Measured kMeasured[] = {
-    {"bricks-uv_sphere-grazing", 0.9923, 5.15, 4.68, 14.96},
-    {"weave-torus-front", 0.9972, 4.55, 4.34, 7.70},
-    {"pebbles-genus2-grazing", 0.9957, 5.94, 5.85, 7.14},
-    {"rivets-capsule-close", 0.9952, 3.58, 3.23, 8.60},
-    {"rivets-rounded_box-close", 0.9945, 3.48, 3.16, 14.83},
-    {"bricks-torus_knot-front", 0.9912, 5.62, 5.31, 7.73},
+    {"bricks-uv_sphere-grazing", 0.9923, 5.10, 4.58, 15.84},
+    {"weave-torus-front", 0.9972, 4.53, 4.32, 7.56},
+    {"pebbles-genus2-grazing", 0.9957, 5.94, 5.86, 7.05},
+    {"rivets-capsule-close", 0.9952, 3.32, 2.95, 8.67},
+    {"rivets-rounded_box-close", 0.9945, 3.34, 3.02, 14.79},
+    {"bricks-torus_knot-front", 0.9912, 5.47, 5.12, 7.86},
 };
 
 std::vector<render::FidelityCase> test_cases() {
@@ -78,11 +79,11 @@ TEST_P(FidelityTest, VdmIsCloserToRealGeometryThanPomAndNormalMapping) {
     EXPECT_GT(r.vdm.mask_iou, r.normal.mask_iou) << c.name;
   }
   EXPECT_LT(r.vdm.mean_color_error, r.normal.mean_color_error) << c.name;
-  // Closer than POM over the whole union and on the rim (measured margins 0.3 to 1.3 and 2.2 to
-  // 7.6 levels), and at least as close inside the outlines (margins 0.08 to 0.57: within 0.1).
+  // Closer than POM over the whole union, on the rim and inside the outlines (measured margins
+  // 0.30 to 1.57, 2.1 to 7.8 and 0.11 to 0.76 levels, docs/FIDELITY.md 2026-12-24).
   EXPECT_LT(r.vdm.mean_color_error, r.pom.mean_color_error) << c.name;
   EXPECT_LT(r.vdm.rim_color_error, r.pom.rim_color_error) << c.name;
-  EXPECT_LE(r.vdm.interior_color_error * 255.0, r.pom.interior_color_error * 255.0 + 0.1) << c.name;
+  EXPECT_LT(r.vdm.interior_color_error, r.pom.interior_color_error) << c.name;
   EXPECT_GE(r.vdm.mask_iou, 0.985) << c.name << ": issue 13's IoU target";
   EXPECT_GE(r.vdm.mask_iou, measured->iou - 0.002) << c.name;
   EXPECT_LE(r.vdm.mean_color_error * 255.0, measured->color + 0.4) << c.name;

@@ -195,6 +195,45 @@ TEST_F(VdmRefineTest, RefinementLandsOnTheConstantDepthPlaneThatAWrongTableMisse
   }
 }
 
+// A table nearer than its bracket reaches (half the true distance, as a 64-texel table gives next
+// to a channel narrower than its texels: the facade's grout): the ray is above the surface over the
+// whole bracket [0.75 d - w0, 1.25 d + w0], so the hit lies beyond it and the refinement takes its
+// far end, the deepest point the ray is known to reach, not the table's d. Here the far end is
+// (0.625 delta + 0.15 depth) / cos(theta) = 0.925 of the true distance: the hit error falls from
+// 0.5 delta tan(theta) to 0.075 delta tan(theta), and the hit stays above the true plane.
+TEST_F(VdmRefineTest, ATableTooNearForItsBracketTakesTheBracketsFarEnd) {
+  render::SurfaceRenderer renderer;
+  render::GpuMesh plane(test::test_plane(8.0f));
+  const double depth = 0.1, delta = 0.05;
+  const render::Texture height = height_texture(4, [&](double, double) { return float(1.0 - delta / depth); });
+  render::SurfaceParams params;
+  params.depth = float(depth);
+  params.repeat = 0.25f;  // 4 m tiles: nothing fades
+  const auto camera = plane_camera();
+  const render::GpuViewDependentTable table(
+      uniform_table(depth, 32, 1, 0.0, [&](double theta, double) { return 0.5 * delta / std::cos(theta); }));
+  const render::SurfaceMaps maps{nullptr, nullptr, &height, &table};
+  params.refine_steps = 0;
+  const Frame alone = render_plane(renderer, plane, camera, maps, params, render::SurfaceMode::Vdm,
+                                   render::DebugView::TileCoordinates, 64, 48);
+  params.refine_steps = 2;
+  const Frame refined = render_plane(renderer, plane, camera, maps, params, render::SurfaceMode::Vdm,
+                                     render::DebugView::TileCoordinates, 64, 48);
+  int checked = 0;
+  const double table_error = plane_hit_error(alone, camera, delta, params.repeat, &checked);
+  EXPECT_GT(checked, 200);
+  const double refined_error = plane_hit_error(refined, camera, delta, params.repeat);
+  // 0.5 x 0.05 x tan(30 deg) = 0.014 at least for the table; refined 0.15 of the table's.
+  EXPECT_GT(table_error, 0.014);
+  EXPECT_LT(refined_error, 0.2 * table_error);
+  for (int py = 1; py < 48; py += 3)
+    for (int px = 1; px < 64; px += 3)
+      if (refined.color.at(px, py, 3) > 0.0f) {
+        // The hit's depth: the far end's 0.925 delta (within the 16-bit table's rounding), never past delta.
+        EXPECT_NEAR(refined.color.at(px, py, 2), 0.925 * delta, 1e-3) << px << "," << py;
+      }
+}
+
 // The curved case (DESIGN 3's circle): on a sphere of constant depth delta, the table 15% too far
 // puts hits below delta; refined along the circle of curvature c they come back to depth delta.
 TEST_F(VdmRefineTest, RefinedHitsOnAConstantDepthSphereLieAtDepthDelta) {

@@ -149,6 +149,33 @@ geometry::TriangleMesh unit_sphere() {
   return mesh;
 }
 
+// A plane of constant depth delta under 4 m tiles (nothing fades) and a one-slice table that
+// puts the hit at `scale` times the true distance delta / cos(theta): the frames (debug view of
+// the hit's tile coordinates and depth) of the table alone and refined by `steps`.
+struct ConstantDepthPlane {
+  static constexpr double depth = 0.1, delta = 0.05;
+  render::SurfaceRenderer renderer;
+  render::GpuMesh plane{test::test_plane(8.0f)};
+  render::Texture height = height_texture(4, [](double, double) { return float(1.0 - delta / depth); });
+  scene::Camera camera = plane_camera();
+  render::SurfaceParams params;
+  ConstantDepthPlane() {
+    params.depth = float(depth);
+    params.repeat = 0.25f;
+  }
+  std::pair<Frame, Frame> alone_and_refined(double scale, int steps) {
+    const render::GpuViewDependentTable table(
+        uniform_table(depth, 32, 1, 0.0, [&](double theta, double) { return scale * delta / std::cos(theta); }));
+    const render::SurfaceMaps maps{nullptr, nullptr, &height, &table};
+    auto frame = [&](int n) {
+      params.refine_steps = n;
+      return render_plane(renderer, plane, camera, maps, params, render::SurfaceMode::Vdm, render::DebugView::TileCoordinates, 64, 48);
+    };
+    Frame alone = frame(0);
+    return {std::move(alone), frame(steps)};
+  }
+};
+
 }  // namespace
 
 using VdmRefineTest = test::GLTest;
@@ -158,24 +185,12 @@ using VdmRefineTest = test::GLTest;
 // map (constant: the gap is linear in t, so the secant step is exact) it lands on it. With 0 steps
 // the output is the table's alone: the hit of the table's (wrong) depth.
 TEST_F(VdmRefineTest, RefinementLandsOnTheConstantDepthPlaneThatAWrongTableMisses) {
-  render::SurfaceRenderer renderer;
-  render::GpuMesh plane(test::test_plane(8.0f));
-  const double depth = 0.1, delta = 0.05;
-  const render::Texture height = height_texture(4, [&](double, double) { return float(1.0 - delta / depth); });
-  render::SurfaceParams params;
-  params.depth = float(depth);
-  params.repeat = 0.25f;  // 4 m tiles: nothing fades
-  const auto camera = plane_camera();
+  ConstantDepthPlane scene;
+  const double delta = scene.delta;
+  const auto& camera = scene.camera;
+  const auto& params = scene.params;
   for (double scale : {1.2, 0.85}) {
-    const render::GpuViewDependentTable table(
-        uniform_table(depth, 32, 1, 0.0, [&](double theta, double) { return scale * delta / std::cos(theta); }));
-    const render::SurfaceMaps maps{nullptr, nullptr, &height, &table};
-    params.refine_steps = 0;
-    const Frame alone = render_plane(renderer, plane, camera, maps, params, render::SurfaceMode::Vdm,
-                                     render::DebugView::TileCoordinates, 64, 48);
-    params.refine_steps = 4;
-    const Frame refined = render_plane(renderer, plane, camera, maps, params, render::SurfaceMode::Vdm,
-                                       render::DebugView::TileCoordinates, 64, 48);
+    const auto [alone, refined] = scene.alone_and_refined(scale, 4);
     int checked = 0;
     // 0 steps: exactly the table's plane (at delta * scale), within the tolerance of
     // VdmRenderTest.ConstantDepthPlaneIsThePlaneMovedDownByDelta (32 polar samples, 16-bit storage).
@@ -202,23 +217,11 @@ TEST_F(VdmRefineTest, RefinementLandsOnTheConstantDepthPlaneThatAWrongTableMisse
 // (0.625 delta + 0.15 depth) / cos(theta) = 0.925 of the true distance: the hit error falls from
 // 0.5 delta tan(theta) to 0.075 delta tan(theta), and the hit stays above the true plane.
 TEST_F(VdmRefineTest, ATableTooNearForItsBracketTakesTheBracketsFarEnd) {
-  render::SurfaceRenderer renderer;
-  render::GpuMesh plane(test::test_plane(8.0f));
-  const double depth = 0.1, delta = 0.05;
-  const render::Texture height = height_texture(4, [&](double, double) { return float(1.0 - delta / depth); });
-  render::SurfaceParams params;
-  params.depth = float(depth);
-  params.repeat = 0.25f;  // 4 m tiles: nothing fades
-  const auto camera = plane_camera();
-  const render::GpuViewDependentTable table(
-      uniform_table(depth, 32, 1, 0.0, [&](double theta, double) { return 0.5 * delta / std::cos(theta); }));
-  const render::SurfaceMaps maps{nullptr, nullptr, &height, &table};
-  params.refine_steps = 0;
-  const Frame alone = render_plane(renderer, plane, camera, maps, params, render::SurfaceMode::Vdm,
-                                   render::DebugView::TileCoordinates, 64, 48);
-  params.refine_steps = 2;
-  const Frame refined = render_plane(renderer, plane, camera, maps, params, render::SurfaceMode::Vdm,
-                                     render::DebugView::TileCoordinates, 64, 48);
+  ConstantDepthPlane scene;
+  const double delta = scene.delta;
+  const auto& camera = scene.camera;
+  const auto& params = scene.params;
+  const auto [alone, refined] = scene.alone_and_refined(0.5, 2);
   int checked = 0;
   const double table_error = plane_hit_error(alone, camera, delta, params.repeat, &checked);
   EXPECT_GT(checked, 200);

@@ -27,8 +27,10 @@ namespace {
 // bound when the whole untangled result does not. 8: the position factor ordered with the
 // translations last (CAMD) and the fixed translations solved through its trailing block
 // (coordinates differ by at most one float ulp: 6 of Spot's 2.2M at 375k, none at 100k). 9: the
-// Poisson target's smooth per-face scale in the relaxation (parametrization.cpp, ScaleSmoother).
-constexpr std::uint32_t kTilingVersion = 9;
+// Poisson target's smooth per-face scale in the relaxation (parametrization.cpp, ScaleSmoother). 10:
+// the rounding keeps apart cones that meet on one lattice point further than a one-ring apart
+// (separate_cones' cone trees).
+constexpr std::uint32_t kTilingVersion = 10;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);
 

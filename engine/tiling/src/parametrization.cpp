@@ -40,6 +40,7 @@
 #include <ctime>
 #include <functional>
 #include <future>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -957,19 +958,142 @@ class ComponentSolver {
     }
   };
 
+  // Cones near each other, for separate_cones: per cone, a breadth-first tree of the faces whose
+  // centroid lies within kConeReach tiles of it (3D), each face with the quarter turn that takes its
+  // coordinates into the chart of the cone's first face (the turns are the wedges', fixed before
+  // the rounding, so the tree depends on the mesh and the cut alone), and the other cones the tree
+  // reaches. Two cones whose coordinates, developed along the tree into one chart, fall on one
+  // lattice point are what the one-ring test of rounding_quality misses on a fine mesh: Spot
+  // Loop-subdivided to 94k triangles at 0.1 m tiles, the greedy rounding put cones 14547 and
+  // 37921 (0.18 tiles apart), 24000 and 43871 (0.30) and 9577 and 34894 (0.23) on one point,
+  // 10 to 15 faces apart: no triangle of theirs has two cones, no free vertex sees both, and the
+  // triangles between them collapse to the point (determinants of 1e-5 the post-process cannot
+  // lift).
+  // kConeReach: Spot at 23k has cones 7026 and 11193 on one point 0.354 tiles apart, which cost 1
+  // fold; with a reach of 0.5 tiles separating them cost 7 (the post-process left 9 of 50 folds).
+  // kMaxTreeFaces bounds a tree where the tile is large against the triangles (none of the bench's
+  // meshes or the table's models comes near it).
+  static constexpr double kConeReach = 1.0 / 3.0;  // tiles
+  static constexpr std::size_t kMaxTreeFaces = 1u << 15;  // Spot at 94k, 0.1 m: about 350 a tree
+  struct ConeTree {
+    std::uint32_t cone = 0;  // local vertex
+    int corner = 0;          // the cone's corner (3 * face + k) in faces[0]
+    struct Step {
+      std::uint32_t face;    // local face
+      std::int32_t parent;   // index into faces, -1 for the first
+      int from, to;          // the shared vertex's corner in the parent face and in this one
+      int q;                 // quarter turns from this face's chart into faces[0]'s
+    };
+    std::vector<Step> faces;
+    struct Reached {
+      std::uint32_t cone;  // local vertex
+      std::uint32_t step;  // index into faces
+      int corner;          // its corner in that face
+    };
+    std::vector<Reached> cones;  // other cones with a larger local index, within kConeReach
+  };
+  std::vector<ConeTree> cone_trees() const {
+    std::vector<ConeTree> out;
+    const double reach = kConeReach * options_.tile_size;
+    std::vector<std::vector<std::uint32_t>> vertex_faces(vertices_.size());
+    for (std::size_t i = 0; i < faces_.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        vertex_faces[std::size_t(vertex_local_[g_.faces[faces_[i]][std::size_t(k)]])].push_back(std::uint32_t(i));
+    std::vector<std::int32_t> step_of(faces_.size(), -1);
+    for (std::size_t c = 0; c < vertices_.size(); ++c) {
+      if (cone_quarters_[c] == 0 || vertex_faces[c].empty()) continue;
+      ConeTree t;
+      t.cone = std::uint32_t(c);
+      const glm::dvec3 at = g_.positions[vertices_[c]];
+      const std::uint32_t f0 = vertex_faces[c][0];
+      t.corner = corner_index(faces_[f0], vertices_[c]);
+      t.faces.push_back({f0, -1, 0, 0, 0});
+      step_of[f0] = 0;
+      // Cones at most two edges from this one are rounding_quality's one-ring test's (a triangle
+      // with both, or a free vertex that sees both): left to it, so that where it sees them the
+      // separation runs as it did (Fox at 10 units, whose cones are a triangle apart, went from
+      // p95 2.62 to 2.99 when its pairs were counted here too).
+      std::vector<char> seen(vertices_.size(), 0);
+      for (std::uint32_t f : vertex_faces[c])
+        for (int k = 0; k < 3; ++k) {
+          const std::uint32_t u = std::uint32_t(vertex_local_[g_.faces[faces_[f]][std::size_t(k)]]);
+          for (std::uint32_t f2 : vertex_faces[u])
+            for (int k2 = 0; k2 < 3; ++k2) seen[std::size_t(vertex_local_[g_.faces[faces_[f2]][std::size_t(k2)]])] = 1;
+        }
+      for (std::size_t h = 0; h < t.faces.size(); ++h) {
+        const std::uint32_t i = t.faces[h].face;
+        for (int k = 0; k < 3; ++k) {
+          const std::uint32_t v = std::uint32_t(vertex_local_[g_.faces[faces_[i]][std::size_t(k)]]);
+          if (v > c && cone_quarters_[v] != 0 && !seen[v] && glm::length(g_.positions[vertices_[v]] - at) <= reach) {
+            seen[v] = 1;
+            t.cones.push_back({v, std::uint32_t(h), int(3 * i) + k});
+          }
+          const std::int32_t e = g_.face_edges[faces_[i]][std::size_t(k)];
+          if (e < 0 || !g_.edges[std::size_t(e)].interior()) continue;
+          const auto& ed = g_.edges[std::size_t(e)];
+          const std::uint32_t other = std::uint32_t(ed.f0) == faces_[i] ? std::uint32_t(ed.f1) : std::uint32_t(ed.f0);
+          const std::int32_t j = local_[other];
+          if (j < 0 || step_of[std::size_t(j)] >= 0 || t.faces.size() >= kMaxTreeFaces) continue;
+          glm::dvec3 centroid(0);
+          for (int m = 0; m < 3; ++m) centroid += g_.positions[g_.faces[other][std::size_t(m)]];
+          if (glm::length(centroid / 3.0 - at) > reach) continue;
+          const int from = corner_index(faces_[i], ed.a), to = corner_index(other, ed.a);
+          const int turn = wedges_[std::size_t(corner_wedge_[std::size_t(from)])].q - wedges_[std::size_t(corner_wedge_[std::size_t(to)])].q;
+          step_of[std::size_t(j)] = std::int32_t(t.faces.size());
+          t.faces.push_back({std::uint32_t(j), std::int32_t(h), from, to, ((t.faces[h].q + turn) % 4 + 4) % 4});
+        }
+      }
+      for (const auto& st : t.faces) step_of[st.face] = -1;
+      if (!t.cones.empty()) out.push_back(std::move(t));
+    }
+    return out;
+  }
+  // The offset of a reached cone from the tree's cone, both in the chart of the tree's first face:
+  // linear in the corner values `value(corner)` (the turns are fixed), so the same walk gives the
+  // offset of the coordinates or its derivative by a fixed translation.
+  template <class Value>
+  static Eigen::Vector2d cone_offset(const ConeTree& t, const ConeTree::Reached& r, const Value& value) {
+    Eigen::Vector2d out = quarter_turn(t.faces[r.step].q) * value(r.corner) - value(t.corner);
+    // x in face j's chart is R(q_j) x + o_j in the first face's; o_j - o_parent = R(q_parent) t_parent(a) - R(q_j) t_j(a).
+    for (std::int32_t s = std::int32_t(r.step); t.faces[std::size_t(s)].parent >= 0; s = t.faces[std::size_t(s)].parent) {
+      const ConeTree::Step& st = t.faces[std::size_t(s)];
+      out += quarter_turn(t.faces[std::size_t(st.parent)].q) * value(st.from) - quarter_turn(st.q) * value(st.to);
+    }
+    return out;
+  }
+
   // What the rounding left, for separate_cones: triangles no move of the free vertices can unfold
   // (as injective.cpp finds them: two cones on one point of a triangle, or a free vertex with two
   // cones on one point of its one-ring's chart), folded triangles (a triangle of no area in tile
   // space counts), and the anisotropy p95 by area (as measure.cpp counts it), of the coordinates
   // p z, d p z their gradients (local_step's rows).
   struct RoundingQuality {
-    std::size_t stuck = 0, folds = 0;
+    std::size_t coincident = 0, stuck = 0, folds = 0;  // coincident: pairs of cone_trees on one point
     double anisotropy_95 = 0, within_20 = 0;
-    bool better_than(const RoundingQuality& o) const { return stuck != o.stuck ? stuck < o.stuck : folds < o.folds; }
+    bool better_than(const RoundingQuality& o) const {
+      if (coincident != o.coincident) return coincident < o.coincident;
+      return stuck != o.stuck ? stuck < o.stuck : folds < o.folds;
+    }
   };
+  // A coincident pair: (index into cone_trees, index into its cones).
+  using ConePair = std::pair<std::uint32_t, std::uint32_t>;
   RoundingQuality rounding_quality(const SparseMatrix& p, const SparseMatrix& d, const Eigen::VectorXd& z,
-                                   std::vector<std::uint32_t>* bad) const {
+                                   std::vector<std::uint32_t>* bad, const std::vector<ConeTree>& trees,
+                                   std::vector<ConePair>* pairs, const RoundingQuality* must_beat = nullptr) const {
     const Eigen::VectorXd wv = p * z;
+    RoundingQuality q;
+    {
+      auto value = [&](int c) {
+        const int w = corner_wedge_[std::size_t(c)];
+        return Eigen::Vector2d(wv[2 * w], wv[2 * w + 1]);
+      };
+      for (std::size_t t = 0; t < trees.size(); ++t)
+        for (std::size_t r = 0; r < trees[t].cones.size(); ++r)
+          if (cone_offset(trees[t], trees[t].cones[r], value).norm() < 1e-6) {
+            ++q.coincident;
+            if (pairs) pairs->emplace_back(std::uint32_t(t), std::uint32_t(r));
+          }
+    }
     auto corner_at = [&](std::size_t i, int k) {
       const int w = corner_wedge_[3 * i + std::size_t(k)];
       return glm::dvec2(wv[2 * w], wv[2 * w + 1]);
@@ -1009,13 +1133,8 @@ class ComponentSolver {
           if (seen[x].cone != seen[y].cone && glm::length(seen[x].at - seen[y].at) < 1e-9) pinned[seen[x].vertex] = 1;
       a = b;
     }
-    const Eigen::VectorXd j = d * wv;
     const double density = 1.0 / options_.tile_size;
-    RoundingQuality q;
     std::vector<std::uint32_t> stuck_faces, folded_faces;
-    std::vector<std::pair<double, double>> samples;  // (anisotropy, area)
-    samples.reserve(faces_.size());
-    double total = 0;
     for (std::size_t i = 0; i < faces_.size(); ++i) {
       const FaceFrame& fr = frames_[faces_[i]];
       glm::dvec2 t[3];
@@ -1030,6 +1149,19 @@ class ComponentSolver {
       q.stuck += stuck[i];
       if (stuck[i]) stuck_faces.push_back(std::uint32_t(i));
       if (folded) folded_faces.push_back(std::uint32_t(i));
+    }
+    // A try that is not better than `must_beat` is never taken, whatever its anisotropy: the
+    // singular values and the percentile (most of this function's time) are left out for it.
+    if (must_beat && !q.better_than(*must_beat)) {
+      q.anisotropy_95 = std::numeric_limits<double>::infinity();
+      return q;
+    }
+    const Eigen::VectorXd j = d * wv;
+    std::vector<std::pair<double, double>> samples;  // (anisotropy, area)
+    samples.reserve(faces_.size());
+    double total = 0;
+    for (std::size_t i = 0; i < faces_.size(); ++i) {
+      const FaceFrame& fr = frames_[faces_[i]];
       const double weight = std::sqrt(fr.area);
       const Eigen::Index r = Eigen::Index(4 * i);
       const double ja = j[r] / weight, jb = j[r + 1] / weight, jc = j[r + 2] / weight, jd = j[r + 3] / weight;
@@ -1082,14 +1214,36 @@ class ComponentSolver {
   // so a try costs a column combination and one pass over the faces, no factorization. Of the
   // tries with fewer stuck (else folded) triangles the one of least anisotropy p95 is kept, if
   // that p95 is at most kTolerance above the rounding's and its area within 20% at most
-  // kScaleTolerance below; at most kRounds rounds, each m moved once. Nothing runs where nothing
-  // folds. parametrize() then judges the result after the post-process (docs/TILING.md).
+  // kScaleTolerance below; at most kRounds rounds, each m moved once. Pairs of cones on one point
+  // further apart than a one-ring (cone_trees) come first: they are counted before the stuck
+  // triangles, and while there are any the m's are ranked by how far a whole tile of each moves
+  // those pairs apart (the pairs' offsets are linear in the coordinates, so their derivatives are
+  // the same rows of P Z_F H_FF^-1); where no such try is kept, the ranking falls back to the bad
+  // faces. Nothing runs where nothing folds and no cones meet. parametrize() then judges the
+  // result after the post-process (docs/TILING.md).
   bool separate_cones(const SparseMatrix& p, const SparseMatrix& d, Eigen::VectorXd& z, const Translations& tr,
                       const std::vector<int>& fixed_m, const std::vector<double>& rounded_from,
                       const Eigen::LLT<Eigen::MatrixXd>& h_ff) const {
-    std::vector<std::uint32_t> folded;
-    RoundingQuality now = rounding_quality(p, d, z, &folded);
-    if (now.folds == 0 && now.stuck == 0) return false;
+    std::vector<std::uint32_t> bad;
+    const auto trees_start = std::chrono::steady_clock::now();
+    const std::vector<ConeTree> trees = cone_trees();
+    std::size_t tree_faces = 0, tree_cones = 0;
+    for (const ConeTree& t : trees) {
+      tree_faces += t.faces.size();
+      tree_cones += t.cones.size();
+    }
+    log::debug(what_, ": cone trees: ", trees.size(), " trees, ", tree_faces, " faces, ", tree_cones, " cone pairs within reach, ",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - trees_start).count(), " s");
+    std::vector<ConePair> pairs;
+    bool pairs_failed = false;  // no try moved a pair apart: ranked by the bad faces from then on
+    RoundingQuality now = rounding_quality(p, d, z, &bad, trees, &pairs);
+    if (now.folds == 0 && now.stuck == 0 && now.coincident == 0) return false;
+    for (const auto& [t, r] : pairs) {
+      const std::uint32_t a = trees[t].cone, b = trees[t].cones[r].cone;
+      log::debug(what_, ": cones ", vertices_[a], " and ", vertices_[b], " rounded onto one lattice point, ",
+                 glm::length(g_.positions[vertices_[a]] - g_.positions[vertices_[b]]) / options_.tile_size, " tiles apart, ",
+                 "reached by the first one's tree at its face ", trees[t].cones[r].step, " (breadth-first order)");
+    }
     const int root_cols = tr.root_cols;
     const bool keep_z = tr.keep_z();
     const Eigen::MatrixXd z_m = keep_z ? tr.all_columns() : Eigen::MatrixXd();
@@ -1115,14 +1269,35 @@ class ComponentSolver {
     };
     const Eigen::SparseMatrix<double, Eigen::RowMajor> p_rows(p);
     std::vector<char> changed(fixed_m.size(), 0);
+    // Each fixed value's direction Z_F H_FF^-1 e_i, kept once made where Z is (the fixed set and
+    // H_FF do not change here, and the rounds try many of the same translations again: on Spot at
+    // 94k, 48 tries of 21 translations); not where Z is too large to keep.
+    std::vector<Eigen::VectorXd> direction(keep_z ? fixed_m.size() : 0);
     std::size_t trials = 0;
-    for (int round = 0; round < kRounds && (now.folds > 0 || now.stuck > 0); ++round) {
+    for (int round = 0; round < kRounds && (now.folds > 0 || now.stuck > 0 || now.coincident > 0); ++round) {
+      // With cones on one point, the faces whose corners their offset is made of (each pair's
+      // tree path), ranked by how far a translation moves the pair apart; else the bad faces.
+      std::vector<std::int32_t> row_of;  // per local face, its place in `folded`, or -1
+      const bool by_pairs = !pairs.empty() && !pairs_failed;
+      std::vector<std::uint32_t> folded = bad;
+      if (by_pairs) {
+        folded.clear();
+        row_of.assign(faces_.size(), -1);
+        for (const auto& [t, r] : pairs)
+          for (std::int32_t st = std::int32_t(trees[t].cones[r].step); st >= 0; st = trees[t].faces[std::size_t(st)].parent) {
+            const std::uint32_t f = trees[t].faces[std::size_t(st)].face;
+            if (row_of[f] < 0) {
+              row_of[f] = std::int32_t(folded.size());
+              folded.push_back(f);
+            }
+          }
+      }
       // The ranked triangles' corner rows of P Z_F H_FF^-1: d(corner)/d(fixed value). Without
       // the kept columns each four triangles cost a solve, so at most kRankedFaces of them
       // there (with them, ranking every one measured better: Spot at 94k, 13 folds left with the
       // first 32, 2 with all).
       constexpr std::size_t kRankedFaces = 32;
-      if (!keep_z && folded.size() > kRankedFaces) folded.resize(kRankedFaces);
+      if (!keep_z && !by_pairs && folded.size() > kRankedFaces) folded.resize(kRankedFaces);
       const Eigen::Index nr = Eigen::Index(6 * folded.size());
       Eigen::MatrixXd rows(nr, nf);  // P_W Z_F
       if (keep_z) {
@@ -1159,6 +1334,20 @@ class ComponentSolver {
       for (Eigen::Index i = 0; i < nf; ++i) {
         if (changed[std::size_t(i)]) continue;
         double s = 0;
+        if (by_pairs) {
+          auto value = [&](int c) {
+            const Eigen::Index r = Eigen::Index(6 * row_of[std::size_t(c / 3)] + 2 * (c % 3));
+            return Eigen::Vector2d(sens(r, i), sens(r + 1, i));
+          };
+          // How far a whole tile of this translation moves each pair apart (a move of less than a
+          // quarter of a tile leaves the pair too close to count).
+          for (const auto& [t, r] : pairs) {
+            const double apart = cone_offset(trees[t], trees[t].cones[r], value).norm();
+            if (apart > 0.25) s += std::min(apart, 1.0);
+          }
+          if (s > 1e-9) rank.emplace_back(-s, int(i));
+          continue;
+        }
         for (std::size_t f = 0; f < folded.size(); ++f)
           for (int k = 1; k < 3; ++k)
             s += std::hypot(sens(Eigen::Index(6 * f) + 2 * k, i) - sens(Eigen::Index(6 * f), i),
@@ -1178,10 +1367,15 @@ class ComponentSolver {
         const double alt = from >= r ? r + 1 : r - 1;  // the second-nearest integer
         Eigen::VectorXd e = Eigen::VectorXd::Zero(nf);
         e[i] = 1.0;
-        tries[t] = z + (alt - z[col]) * z_columns(h_ff.solve(e));
+        if (keep_z) {  // each t has its own i: no two threads write one entry
+          if (direction[std::size_t(i)].size() == 0) direction[std::size_t(i)] = z_columns(h_ff.solve(e));
+          tries[t] = z + (alt - z[col]) * direction[std::size_t(i)];
+        } else {
+          tries[t] = z + (alt - z[col]) * z_columns(h_ff.solve(e));
+        }
         for (int j : fixed_m) tries[t][j] = z[j];
         tries[t][col] = alt;
-        judged[t] = rounding_quality(p, d, tries[t], nullptr);
+        judged[t] = rounding_quality(p, d, tries[t], nullptr, trees, nullptr, &now);
       });
       trials += rank.size();
       RoundingQuality best = now;
@@ -1198,17 +1392,24 @@ class ComponentSolver {
           best_z = std::move(tries[t]);
         }
       }
+      if (best_i < 0 && by_pairs) {
+        pairs_failed = true;
+        --round;
+        continue;
+      }
       if (best_i < 0) break;
       log::debug(what_, ": translation ", fixed_m[std::size_t(best_i)], " rounded to its second-nearest integer ",
                  best_z[fixed_m[std::size_t(best_i)]], " (from ", rounded_from[std::size_t(fixed_m[std::size_t(best_i)])],
-                 "): stuck ", now.stuck, " -> ", best.stuck, ", folded ", now.folds, " -> ", best.folds, ", anisotropy p95 ",
+                 "): cones on one point ", now.coincident, " -> ", best.coincident, ", stuck ", now.stuck, " -> ", best.stuck, ", folded ", now.folds, " -> ", best.folds, ", anisotropy p95 ",
                  now.anisotropy_95, " -> ", best.anisotropy_95);
       changed[std::size_t(best_i)] = 1;
       z = std::move(best_z);
-      folded.clear();
-      now = rounding_quality(p, d, z, &folded);
+      bad.clear();
+      pairs.clear();
+      now = rounding_quality(p, d, z, &bad, trees, &pairs);
     }
-    log::debug(what_, ": rounding left ", start.stuck, " stuck and ", start.folds, " folded triangles, ", now.stuck, " and ", now.folds,
+    log::debug(what_, ": rounding left ", start.coincident, " pairs of cones on one point, ", start.stuck, " stuck and ", start.folds,
+               " folded triangles, ", now.coincident, ", ", now.stuck, " and ", now.folds,
                " after separating cones (", trials,
                " trials), anisotropy p95 ", start.anisotropy_95, " -> ", now.anisotropy_95);
     return std::find(changed.begin(), changed.end(), 1) != changed.end();

@@ -10,10 +10,18 @@
 //   of the area, anisotropy <= 1.3 on 95%, no fold). A change that makes a model worse fails here.
 #include <mesotile/core/paths.h>
 #include <mesotile/geometry/procedural.h>
+#include <mesotile/geometry/subdivision.h>
 #include <mesotile/scene/gltf.h>
 #include <mesotile/tiling/tiling.h>
 
+#include "injective.h"
+#include "surface_graph.h"
+
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <optional>
+#include <vector>
 
 using namespace mesotile;
 using namespace mesotile::tiling;
@@ -45,6 +53,16 @@ void check(const geometry::TriangleMesh& mesh, const Expectation& e, bool closed
   EXPECT_GE(s.scale_within_20, e.min_scale_within_20) << e.name;
   EXPECT_LE(s.anisotropy_95, e.max_anisotropy_95) << e.name;
   EXPECT_LE(s.flipped_faces, e.max_folds) << e.name;
+}
+
+// Spot's mesh (../shared/assets/models/spot), without its images; nullopt on a fresh clone.
+std::optional<geometry::TriangleMesh> shared_spot() {
+  const auto dir = paths::shared_asset_dir();
+  if (!dir) return std::nullopt;
+  scene::GltfOptions go;
+  go.load_images = false;
+  go.surface.warn = false;
+  return scene::load_gltf(*dir / "models/spot/spot_triangulated.gltf", go).meshes.at(0).mesh;
 }
 
 }  // namespace
@@ -93,17 +111,13 @@ TEST(TilingSharedModels, EveryModelTilesSeamlessly) {
 // 1 flipped, p95 2.473, within 20% 0.811. Bounds: the folds as measured; p95 the rule's own limit
 // (1.1 x 2.27 = 2.497), rounded up; within 20% 0.005 below the measured value.
 TEST(TilingSharedModels, SpotWithShippedBricksSettingsUnfoldsClusterByCluster) {
-  const auto dir = paths::shared_asset_dir();
-  if (!dir) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
-  scene::GltfOptions go;
-  go.load_images = false;
-  go.surface.warn = false;
-  const scene::Scene s = scene::load_gltf(*dir / "models/spot/spot_triangulated.gltf", go);
+  const auto spot = shared_spot();
+  if (!spot) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
   TilingOptions o;
   o.tile_size = 0.30;
   o.symmetry = 2;
   o.align = Alignment::Up;
-  const TileParametrization t = parametrize(s.meshes.at(0).mesh, o, "spot-bricks");
+  const TileParametrization t = parametrize(*spot, o, "spot-bricks");
   std::printf("spot-bricks      %6zu faces %3zu cones  within20 %.3f  aniso95 %.3f  folds %zu\n", t.stats.faces, t.cones.size(),
               t.stats.scale_within_20, t.stats.anisotropy_95, t.stats.flipped_faces);
   EXPECT_EQ(t.stats.defect_edges, 0u);
@@ -111,6 +125,103 @@ TEST(TilingSharedModels, SpotWithShippedBricksSettingsUnfoldsClusterByCluster) {
   EXPECT_LE(t.stats.flipped_faces, 1u);  // 28 with the whole-map rule alone (and without the smooth scale)
   EXPECT_LE(t.stats.anisotropy_95, 2.50);
   EXPECT_GE(t.stats.scale_within_20, 0.806);
+}
+
+// Spot Loop-subdivided twice (93696 triangles: mesotile-bench tiling's Spot row) at 0.1 m tiles.
+// The greedy rounding put three pairs of cones 0.18-0.30 tiles apart (10-15 faces) on one lattice
+// point; the one-ring test of separate_cones (a triangle with two cones, a free vertex that sees
+// two) does not reach that far, and the triangles between them collapse onto the point: 10
+// flipped before 2026-12-24 (docs/TILING.md, "Cones kept apart"). Checked from the coordinates
+// alone, as the post-process reads them: every pair of cones within a third of a tile of each
+// other (3D), developed into one chart over the faces near the first one, on distinct points; no
+// fold. With the one-ring test alone it fails: 10 flipped, and cones 9618 and 34894 on one point.
+TEST(TilingSharedModels, SubdividedSpotKeepsConesFacesApartOnDistinctLatticePoints) {
+  const auto spot = shared_spot();
+  if (!spot) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
+  const geometry::TriangleMesh mesh = geometry::subdivide(*spot, 2);
+  TilingOptions o;
+  o.tile_size = 0.1;
+  const TileParametrization t = parametrize(mesh, o, "spot-loop2");
+  std::printf("spot-loop2      %6zu faces %3zu cones  within20 %.3f  aniso95 %.3f  folds %zu (%zu of no area)  %.2f s\n", t.stats.faces,
+              t.cones.size(), t.stats.scale_within_20, t.stats.anisotropy_95, t.stats.flipped_faces, t.stats.degenerate_faces,
+              t.stats.seconds);
+  EXPECT_EQ(t.stats.defect_edges, 0u);
+  EXPECT_EQ(t.stats.cone_index_sum_quarters, 4 * t.stats.euler_characteristic);
+  EXPECT_EQ(t.stats.flipped_faces, 0u);
+  EXPECT_EQ(t.stats.degenerate_faces, 0u);
+  EXPECT_GE(t.stats.scale_within_20, 0.975);  // 0.980 with the one-ring test alone, 0.982 now
+  EXPECT_LE(t.stats.anisotropy_95, 1.36);     // 1.354 and 1.350
+
+  const detail::SurfaceGraph g = detail::build_surface_graph(mesh);
+  const std::vector<glm::dvec2> corners(t.corner_tiles.begin(), t.corner_tiles.end());
+  std::vector<std::uint32_t> cones;
+  std::vector<char> is_cone(g.positions.size(), 0);
+  for (const Cone& c : t.cones) {
+    cones.push_back(c.vertex);
+    is_cone[c.vertex] = 1;
+  }
+  std::sort(cones.begin(), cones.end());
+  const detail::TileStructure st = detail::recover_structure(g, corners, 4, cones);
+  ASSERT_EQ(st.defect_edges, 0u);
+  auto turn = [](int q, glm::dvec2 v) {  // by q quarter turns, counter-clockwise
+    for (int i = 0; i < ((q % 4) + 4) % 4; ++i) v = glm::dvec2(-v.y, v.x);
+    return v;
+  };
+  std::vector<std::vector<std::uint32_t>> vertex_faces(g.positions.size());
+  for (std::size_t f = 0; f < g.faces.size(); ++f)
+    if (!g.degenerate[f])
+      for (int k = 0; k < 3; ++k) vertex_faces[g.faces[f][std::size_t(k)]].push_back(std::uint32_t(f));
+  auto corner_of = [&](std::size_t f, std::uint32_t v) {
+    for (int k = 0; k < 3; ++k)
+      if (g.faces[f][std::size_t(k)] == v) return 3 * f + std::size_t(k);
+    return std::size_t(-1);
+  };
+  const double reach = o.tile_size / 3.0;
+  std::size_t checked = 0;
+  // Per face reached: x in its coordinates is R(q) x + off in the chart of the cone's first face.
+  std::vector<int> face_q(g.faces.size(), -1);
+  std::vector<glm::dvec2> face_off(g.faces.size());
+  for (std::uint32_t a : cones) {
+    ASSERT_FALSE(vertex_faces[a].empty());
+    const std::size_t f0 = vertex_faces[a][0];
+    const glm::dvec2 at = corners[corner_of(f0, a)];
+    std::vector<std::size_t> queue{f0};
+    face_q[f0] = 0;
+    face_off[f0] = glm::dvec2(0.0);
+    std::vector<char> checked_cone(g.positions.size(), 0);
+    for (std::size_t h = 0; h < queue.size(); ++h) {
+      const std::size_t f = queue[h];
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t b = g.faces[f][std::size_t(k)];
+        if (b != a && is_cone[b] && !checked_cone[b] && glm::length(g.positions[b] - g.positions[a]) <= reach) {
+          checked_cone[b] = 1;
+          ++checked;
+          const glm::dvec2 there = turn(face_q[f], corners[3 * f + std::size_t(k)]) + face_off[f];
+          EXPECT_GT(glm::length(there - at), 1e-6) << "cones " << a << " and " << b << " on one lattice point ("
+                                                    << glm::length(g.positions[b] - g.positions[a]) / o.tile_size << " tiles apart)";
+        }
+        const std::int32_t e = g.face_edges[f][std::size_t(k)];
+        if (e < 0 || !g.edges[std::size_t(e)].interior()) continue;
+        const auto& ed = g.edges[std::size_t(e)];
+        const std::size_t n = std::size_t(ed.f0) == f ? std::size_t(ed.f1) : std::size_t(ed.f0);
+        if (g.degenerate[n] || face_q[n] >= 0) continue;
+        const glm::dvec3 centroid = (g.positions[g.faces[n][0]] + g.positions[g.faces[n][1]] + g.positions[g.faces[n][2]]) / 3.0;
+        if (glm::length(centroid - g.positions[a]) > reach) continue;
+        // The shared vertex's corners: R(q_f) p + s_f and R(q_n) p + s_n, so x in n's coordinates is
+        // R(q_f - q_n) (x - s_n) + s_f in f's.
+        const std::size_t cf = corner_of(f, ed.a), cn = corner_of(n, ed.a);
+        ASSERT_EQ(st.corner_node[cf], st.corner_node[cn]);
+        const int d = int(st.corner_turn[cf]) - int(st.corner_turn[cn]);
+        face_q[n] = ((face_q[f] + d) % 4 + 4) % 4;
+        face_off[n] = turn(face_q[f], st.corner_shift[cf] - turn(d, st.corner_shift[cn])) + face_off[f];
+        queue.push_back(n);
+      }
+    }
+    for (std::size_t f : queue) face_q[f] = -1;
+  }
+  // The check saw pairs of cones within reach (else it could not fail).
+  EXPECT_GE(checked, 10u);
+  std::printf("spot-loop2: %zu pairs of cones within a third of a tile checked\n", checked);
 }
 
 TEST(TilingSharedModels, TorusKnotAlignedToCurvatureHasNoCones) {

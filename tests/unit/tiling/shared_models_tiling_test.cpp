@@ -15,6 +15,7 @@
 #include <mesotile/tiling/tiling.h>
 
 #include "injective.h"
+#include "cone_structure.h"
 #include "surface_graph.h"
 
 #include <gtest/gtest.h>
@@ -152,16 +153,8 @@ TEST(TilingSharedModels, SubdividedSpotKeepsConesFacesApartOnDistinctLatticePoin
   EXPECT_GE(t.stats.scale_within_20, 0.975);  // 0.980 with the one-ring test alone, 0.982 now
   EXPECT_LE(t.stats.anisotropy_95, 1.36);     // 1.354 and 1.350
 
-  const detail::SurfaceGraph g = detail::build_surface_graph(mesh);
-  const std::vector<glm::dvec2> corners(t.corner_tiles.begin(), t.corner_tiles.end());
-  std::vector<std::uint32_t> cones;
-  std::vector<char> is_cone(g.positions.size(), 0);
-  for (const Cone& c : t.cones) {
-    cones.push_back(c.vertex);
-    is_cone[c.vertex] = 1;
-  }
-  std::sort(cones.begin(), cones.end());
-  const detail::TileStructure st = detail::recover_structure(g, corners, 4, cones);
+  const test::ConeStructure structure = test::cone_structure(mesh, t, 4);
+  const auto& [g, corners, cones, is_cone, st] = structure;
   ASSERT_EQ(st.defect_edges, 0u);
   auto turn = [](int q, glm::dvec2 v) {  // by q quarter turns, counter-clockwise
     for (int i = 0; i < ((q % 4) + 4) % 4; ++i) v = glm::dvec2(-v.y, v.x);

@@ -8,6 +8,7 @@
 #include <mesotile/tiling/tiling.h>
 
 #include "injective.h"
+#include "cone_structure.h"
 #include "surface_graph.h"
 
 #include <gtest/gtest.h>
@@ -433,16 +434,8 @@ TEST(Tiling, RoundingKeepsNeighbouringConesOnDistinctLatticePoints) {
   EXPECT_EQ(t.stats.defect_edges, 0u);
   EXPECT_EQ(t.stats.cone_index_sum_quarters, 4 * t.stats.euler_characteristic);
   ASSERT_GE(t.cones.size(), 2u);
-  const detail::SurfaceGraph g = detail::build_surface_graph(*mesh);
-  const std::vector<glm::dvec2> corners(t.corner_tiles.begin(), t.corner_tiles.end());
-  std::vector<std::uint32_t> cones;
-  std::vector<char> is_cone(g.positions.size(), 0);
-  for (const Cone& c : t.cones) {
-    cones.push_back(c.vertex);
-    is_cone[c.vertex] = 1;
-  }
-  std::sort(cones.begin(), cones.end());
-  const detail::TileStructure st = detail::recover_structure(g, corners, 4, cones);
+  const test::ConeStructure structure = test::cone_structure(*mesh, t, 4);
+  const auto& [g, corners, cones, is_cone, st] = structure;
   auto turn_back = [](int q, glm::dvec2 v) {  // by -q quarter turns
     for (int i = 0; i < ((q % 4) + 4) % 4; ++i) v = glm::dvec2(v.y, -v.x);
     return v;

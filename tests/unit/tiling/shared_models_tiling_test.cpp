@@ -154,7 +154,11 @@ TEST(TilingSharedModels, SubdividedSpotKeepsConesFacesApartOnDistinctLatticePoin
   EXPECT_LE(t.stats.anisotropy_95, 1.36);     // 1.354 and 1.350
 
   const test::ConeStructure structure = test::cone_structure(mesh, t, 4);
-  const auto& [g, corners, cones, is_cone, st] = structure;
+  const auto& g = structure.g;  // (not a structured binding: clang 14 cannot capture one in a lambda)
+  const auto& corners = structure.corners;
+  const auto& cones = structure.cones;
+  const auto& is_cone = structure.is_cone;
+  const auto& st = structure.st;
   ASSERT_EQ(st.defect_edges, 0u);
   auto turn = [](int q, glm::dvec2 v) {  // by q quarter turns, counter-clockwise
     for (int i = 0; i < ((q % 4) + 4) % 4; ++i) v = glm::dvec2(-v.y, v.x);

@@ -435,7 +435,11 @@ TEST(Tiling, RoundingKeepsNeighbouringConesOnDistinctLatticePoints) {
   EXPECT_EQ(t.stats.cone_index_sum_quarters, 4 * t.stats.euler_characteristic);
   ASSERT_GE(t.cones.size(), 2u);
   const test::ConeStructure structure = test::cone_structure(*mesh, t, 4);
-  const auto& [g, corners, cones, is_cone, st] = structure;
+  const auto& g = structure.g;  // (not a structured binding: clang 14 cannot capture one in a lambda)
+  const auto& corners = structure.corners;
+  const auto& cones = structure.cones;
+  const auto& is_cone = structure.is_cone;
+  const auto& st = structure.st;
   auto turn_back = [](int q, glm::dvec2 v) {  // by -q quarter turns
     for (int i = 0; i < ((q % 4) + 4) % 4; ++i) v = glm::dvec2(v.y, -v.x);
     return v;

@@ -437,7 +437,6 @@ TEST(Tiling, RoundingKeepsNeighbouringConesOnDistinctLatticePoints) {
   const test::ConeStructure structure = test::cone_structure(*mesh, t, 4);
   const auto& g = structure.g;  // (not a structured binding: clang 14 cannot capture one in a lambda)
   const auto& corners = structure.corners;
-  const auto& cones = structure.cones;
   const auto& is_cone = structure.is_cone;
   const auto& st = structure.st;
   auto turn_back = [](int q, glm::dvec2 v) {  // by -q quarter turns

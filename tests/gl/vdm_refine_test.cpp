@@ -185,12 +185,12 @@ using VdmRefineTest = test::GLTest;
 // map (constant: the gap is linear in t, so the secant step is exact) it lands on it. With 0 steps
 // the output is the table's alone: the hit of the table's (wrong) depth.
 TEST_F(VdmRefineTest, RefinementLandsOnTheConstantDepthPlaneThatAWrongTableMisses) {
-  ConstantDepthPlane scene;
-  const double delta = scene.delta;
-  const auto& camera = scene.camera;
-  const auto& params = scene.params;
+  ConstantDepthPlane setup;
+  const double delta = setup.delta;
+  const auto& camera = setup.camera;
+  const auto& params = setup.params;
   for (double scale : {1.2, 0.85}) {
-    const auto [alone, refined] = scene.alone_and_refined(scale, 4);
+    const auto [alone, refined] = setup.alone_and_refined(scale, 4);
     int checked = 0;
     // 0 steps: exactly the table's plane (at delta * scale), within the tolerance of
     // VdmRenderTest.ConstantDepthPlaneIsThePlaneMovedDownByDelta (32 polar samples, 16-bit storage).
@@ -217,11 +217,11 @@ TEST_F(VdmRefineTest, RefinementLandsOnTheConstantDepthPlaneThatAWrongTableMisse
 // (0.625 delta + 0.15 depth) / cos(theta) = 0.925 of the true distance: the hit error falls from
 // 0.5 delta tan(theta) to 0.075 delta tan(theta), and the hit stays above the true plane.
 TEST_F(VdmRefineTest, ATableTooNearForItsBracketTakesTheBracketsFarEnd) {
-  ConstantDepthPlane scene;
-  const double delta = scene.delta;
-  const auto& camera = scene.camera;
-  const auto& params = scene.params;
-  const auto [alone, refined] = scene.alone_and_refined(0.5, 2);
+  ConstantDepthPlane setup;
+  const double delta = setup.delta;
+  const auto& camera = setup.camera;
+  const auto& params = setup.params;
+  const auto [alone, refined] = setup.alone_and_refined(0.5, 2);
   int checked = 0;
   const double table_error = plane_hit_error(alone, camera, delta, params.repeat, &checked);
   EXPECT_GT(checked, 200);

@@ -1219,7 +1219,8 @@ class ComponentSolver {
   // triangles, and while there are any the m's are ranked by how far a whole tile of each moves
   // those pairs apart (the pairs' offsets are linear in the coordinates, so their derivatives are
   // the same rows of P Z_F H_FF^-1); where no such try is kept, the ranking falls back to the bad
-  // faces. Nothing runs where nothing folds and no cones meet. parametrize() then judges the
+  // faces. Where nothing folds and no cones meet, only the cone trees are built (1-11 ms on the
+  // bench's meshes) and nothing is tried. parametrize() then judges the
   // result after the post-process (docs/TILING.md).
   bool separate_cones(const SparseMatrix& p, const SparseMatrix& d, Eigen::VectorXd& z, const Translations& tr,
                       const std::vector<int>& fixed_m, const std::vector<double>& rounded_from,
@@ -1400,8 +1401,8 @@ class ComponentSolver {
       if (best_i < 0) break;
       log::debug(what_, ": translation ", fixed_m[std::size_t(best_i)], " rounded to its second-nearest integer ",
                  best_z[fixed_m[std::size_t(best_i)]], " (from ", rounded_from[std::size_t(fixed_m[std::size_t(best_i)])],
-                 "): cones on one point ", now.coincident, " -> ", best.coincident, ", stuck ", now.stuck, " -> ", best.stuck, ", folded ", now.folds, " -> ", best.folds, ", anisotropy p95 ",
-                 now.anisotropy_95, " -> ", best.anisotropy_95);
+                 "): cones on one point ", now.coincident, " -> ", best.coincident, ", stuck ", now.stuck, " -> ", best.stuck,
+                 ", folded ", now.folds, " -> ", best.folds, ", anisotropy p95 ", now.anisotropy_95, " -> ", best.anisotropy_95);
       changed[std::size_t(best_i)] = 1;
       z = std::move(best_z);
       bad.clear();

@@ -54,7 +54,8 @@ struct TilingRequest {
 };
 
 TilingRequest parse_tiling_request(const std::string& mode, const std::string& tile_size, const std::string& symmetry,
-                                   const std::string& align, const std::string& hard_edges, const std::string& write) {
+                                   const std::string& align, const std::string& hard_edges, const std::string& cone_merge,
+                                   const std::string& write) {
   TilingRequest r;
   if (!mode.empty()) {
     const auto m = tiling::parse_tiling_mode(mode);
@@ -67,6 +68,7 @@ TilingRequest parse_tiling_request(const std::string& mode, const std::string& t
                            : !symmetry.empty()   ? "--symmetry"
                            : !align.empty()      ? "--align"
                            : !hard_edges.empty() ? "--hard-edges"
+                           : !cone_merge.empty() ? "--cone-merge"
                            : !write.empty()      ? "--write"
                                                  : nullptr;
   if (needs_auto && !r.enabled) throw Error(ErrorId::CommandLine, "", std::string(needs_auto) + " without --tiling auto", std::string("--tiling auto ") + needs_auto + " ...");
@@ -92,6 +94,13 @@ TilingRequest parse_tiling_request(const std::string& mode, const std::string& t
     const auto h = tiling::parse_hard_edges(hard_edges);
     if (!h) throw Error(ErrorId::CommandLine, "", "--hard-edges '" + hard_edges + "'", "auto, cut or continue");
     r.options.hard_edges = *h;
+  }
+  if (!cone_merge.empty()) {
+    char* end = nullptr;
+    const double v = std::strtod(cone_merge.c_str(), &end);
+    if (end == cone_merge.c_str() || *end != '\0' || !(v >= 0 && v <= 2))
+      throw Error(ErrorId::CommandLine, "", "--cone-merge '" + cone_merge + "'", "tiles in [0, 2]: 0 never merges cones, the default 0.7");
+    r.options.cone_merge = v;
   }
   if (!write.empty()) {
     const std::filesystem::path p(write);
@@ -220,7 +229,7 @@ geometry::TriangleMesh merged_tiled_mesh(const scene::Scene& s, const std::vecto
 
 int main(int argc, char** argv) {
   CLI::App app{"mesotile-inspect: topology, UVs and curvature of the meshes of a glTF file, and (--tiling auto) the engine's own tile coordinates"};
-  std::string file, tiling_mode, tile_size, symmetry, align, hard_edges, write;
+  std::string file, tiling_mode, tile_size, symmetry, align, hard_edges, cone_merge, write;
   bool as_json = false;
   app.add_option("FILE", file, "a .gltf or .glb file")->required();
   app.add_flag("--json", as_json, "print JSON");
@@ -230,10 +239,12 @@ int main(int argc, char** argv) {
   app.add_option("--align", align, "with --tiling auto: what the tile directions follow: smooth, curvature or up (default smooth)");
   app.add_option("--hard-edges", hard_edges,
                  "with --tiling auto: at the model's hard edges the pattern starts again (cut) or runs on (continue); auto (default): cut for symmetry 1 and 2");
+  app.add_option("--cone-merge", cone_merge,
+                 "with --tiling auto: where the coordinates fold, merge the field's cones within up to this many tiles (default 0.7; 0: never)");
   app.add_option("--write", write, "with --tiling auto: write every mesh, merged into one in world space, with the tile coordinates as TEXCOORD_0 (.glb)");
   CLI11_PARSE(app, argc, argv);
   try {
-    const TilingRequest request = parse_tiling_request(tiling_mode, tile_size, symmetry, align, hard_edges, write);
+    const TilingRequest request = parse_tiling_request(tiling_mode, tile_size, symmetry, align, hard_edges, cone_merge, write);
     scene::GltfOptions options;
     options.load_images = false;
     const scene::Scene s = scene::load_gltf(file, options);

@@ -49,6 +49,8 @@ TEST(InspectTiling, BadValuesAreCommandLineErrorsNamingTheOption) {
                         Case{"--tiling auto --align sideways" + write, "--align 'sideways' (expected: smooth, curvature or up)"},
                         Case{"--tiling auto --hard-edges sharp" + write, "--hard-edges 'sharp' (expected: auto, cut or continue)"},
                         Case{"--hard-edges cut" + write, "--hard-edges without --tiling auto"},
+                        Case{"--tiling auto --cone-merge 3" + write, "--cone-merge '3' (expected: tiles in [0, 2]"},
+                        Case{"--cone-merge 0" + write, "--cone-merge without --tiling auto"},
                         Case{"--tiling sometimes", "--tiling 'sometimes' (expected: auto"},
                         Case{"--tiling auto --write " + test::sh_quote((dir / "x.gltf").string()), "(expected: a .glb path"},
                         Case{"--symmetry 2" + write, "--symmetry without --tiling auto"},

@@ -84,6 +84,8 @@ std::string explain_material(const Material& m) {
     << "  # smooth | curvature | up: the smoothest field, principal curvature directions, or tile y along world +Y (level courses)\n"
     << "cone_smoothing = " << number(tl.options.cone_smoothing)
     << "  # tiles, [0, 8]: curvature spread before the field is solved; more: fewer cones, more stretch (docs/TILING.md)\n"
+    << "cone_merge = " << number(tl.options.cone_merge)
+    << "  # tiles, [0, 2]: where the coordinates fold, cones within up to this distance are merged until nothing folds; 0: never\n"
     << "hard_edges = " << quoted(tiling::hard_edges_name(tl.options.hard_edges))
     << "  # auto | cut | continue: at the model's hard edges (split normals, >= 30 degrees) the pattern starts again (cut) "
        "or runs on with cones at the corners (continue); auto: cut for symmetry 1 and 2\n\n"

@@ -157,6 +157,8 @@ Material parse_material(std::string_view text, const fs::path& path) {
   tl.options.align = *tiling::parse_alignment(r.choice("tiling.align", tiling::alignment_name(defaults.align), aligns));
   // Tiles over which curvature is spread before the field is solved (fewer cones, more stretch).
   tl.options.cone_smoothing = r.number("tiling.cone_smoothing", defaults.cone_smoothing, 0.0, 8.0);
+  // Where the coordinates fold: the largest radius (tiles) within which the field's cones are merged.
+  tl.options.cone_merge = r.number("tiling.cone_merge", defaults.cone_merge, 0.0, 2.0);
   // What the pattern does at the model's hard edges (a box's): start again, or run on with cones.
   std::vector<std::string> hard_edges;
   for (tiling::HardEdges h : {tiling::HardEdges::Auto, tiling::HardEdges::Cut, tiling::HardEdges::Continue})

@@ -29,8 +29,9 @@ namespace {
 // (coordinates differ by at most one float ulp: 6 of Spot's 2.2M at 375k, none at 100k). 9: the
 // Poisson target's smooth per-face scale in the relaxation (parametrization.cpp, ScaleSmoother). 10:
 // the rounding keeps apart cones that meet on one lattice point further than a one-ring apart
-// (separate_cones' cone trees).
-constexpr std::uint32_t kTilingVersion = 10;
+// (separate_cones' cone trees). 11: where the coordinates fold, the field's cones within a
+// fraction of a tile are merged (TilingOptions::cone_merge).
+constexpr std::uint32_t kTilingVersion = 11;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);
 
@@ -40,7 +41,7 @@ std::uint64_t cache_key(const geometry::TriangleMesh& mesh, const TilingOptions&
   h.u64(mesh.positions.size()).bytes(mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
   h.u64(mesh.indices.size()).bytes(mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
   h.f64(o.tile_size).u64(std::uint64_t(o.symmetry)).u64(std::uint64_t(o.align));
-  h.f64(o.up.x).f64(o.up.y).f64(o.up.z).f64(o.cone_smoothing);
+  h.f64(o.up.x).f64(o.up.y).f64(o.up.z).f64(o.cone_smoothing).f64(o.cone_merge);
   // Hard edges are found from the normals (only read when they are cut).
   h.u64(std::uint64_t(o.cuts_hard_edges()));
   if (o.cuts_hard_edges()) h.u64(mesh.normals.size()).bytes(mesh.normals.data(), mesh.normals.size() * sizeof(glm::vec3));

@@ -299,17 +299,22 @@ class ComponentSolver {
   ComponentSolver(const SurfaceGraph& g, const std::vector<FaceFrame>& frames, const std::vector<std::uint32_t>& faces,
                   const TilingOptions& options, const std::vector<std::complex<double>>* targets,
                   const std::vector<double>* confidence, TileParametrization& out, std::vector<glm::vec2>& greedy_tiles,
-                  const std::string& what, PhaseTimer& timer)
+                  const std::string& what, PhaseTimer& timer, double merge = 0.0)
       : g_(g), frames_(frames), faces_(faces), options_(options), targets_(targets), confidence_(confidence), out_(out),
-        greedy_tiles_(greedy_tiles), what_(what), timer_(timer) {}
+        greedy_tiles_(greedy_tiles), what_(what), timer_(timer), merge_(merge) {}
 
   // separate_cones changed a rounded translation: greedy_tiles holds the coordinates without it.
   bool separated() const { return separated_; }
+  // merge_close_cones changed the field's cones.
+  bool merged() const { return merged_; }
 
-  void run() {
+  // only_if_merged: stop after the field where no cones lie within the merge radius (the rest
+  // would repeat the solve without merging).
+  void run(bool only_if_merged = false) {
     index_local();
     timer_.mark("index");
     solve_field();
+    if (only_if_merged && !merged_) return;
     comb();
     find_cones();
     cut();
@@ -331,6 +336,8 @@ class ComponentSolver {
   bool separated_ = false;
   const std::string& what_;
   PhaseTimer& timer_;
+  double merge_ = 0.0;  // tiles: cones nearer each other than this are merged (0: none)
+  bool merged_ = false;
 
   int n_ = 4;  // symmetry
   std::vector<std::int32_t> local_;           // mesh triangle -> local face, -1 outside
@@ -425,7 +432,7 @@ class ComponentSolver {
     if (length <= 0) return;
     const int nv = int(vertices_.size());
     std::vector<double> defect(vertices_.size(), 2.0 * kPi), area(vertices_.size(), 0.0);
-    std::vector<Triplet> lt, gt;
+    std::vector<Triplet> lt;
     for (std::uint32_t f : faces_) {
       const FaceFrame& fr = frames_[f];
       for (int i = 0; i < 3; ++i) {
@@ -459,6 +466,15 @@ class ComponentSolver {
     Eigen::VectorXd change(nv);
     for (int v = 0; v < nv; ++v) change[v] = boundary_[std::size_t(v)] ? 0.0 : smoothed[v] * area[std::size_t(v)] - defect[std::size_t(v)];
     change.array() -= change.mean();  // what diffusion moved to boundary vertices, spread back evenly
+    adjust_holonomy(change);
+  }
+
+  // The least rotation per edge that changes each vertex's holonomy by `change` (per local
+  // vertex, summing to 0): phi = d psi with L_graph psi = change (Crane, Desbrun, Schroeder 2010,
+  // section 4), added to the transport from f0 into f1 of every interior edge.
+  void adjust_holonomy(const Eigen::VectorXd& change) {
+    const int nv = int(vertices_.size());
+    std::vector<Triplet> gt;
     for (std::uint32_t e : edges_) {
       const auto& ed = g_.edges[e];
       if (!ed.interior()) continue;
@@ -485,6 +501,132 @@ class ComponentSolver {
 
   void solve_field() {
     smooth_curvature();
+    solve_field_for_transport();
+    if (merge_ > 0 && merge_close_cones()) {
+      merged_ = true;
+      solve_field_for_transport();
+      timer_.mark("field:merged");
+    }
+  }
+
+  // Cones nearer each other than options_.cone_merge tiles. Two quarter-turn cones on distinct
+  // lattice points lie at least 1/sqrt(2) tiles apart, so the rounding either puts a pair much
+  // nearer than that on one point (the triangles between them collapse: folds no move of a free
+  // vertex undoes, "Cones kept apart" in docs/TILING.md) or pulls it apart (stretch). Such a
+  // cluster of cones is replaced by its sum: a pair of opposite indices cancels, a pair of +1/4
+  // becomes one cone of +1/2 on the cluster's medoid (index at most 1/2 in magnitude, so the cone
+  // angle stays at least pi), and the field is solved again for the trivial connection with exactly
+  // those cones (Crane, Desbrun, Schroeder 2010: every vertex's holonomy set to its cone's angle,
+  // the adjustment of least norm). Distances are along the mesh's edges (an upper bound of the
+  // geodesic one). Clusters are complete-linkage: every two cones of one lie within the radius.
+  // Returns whether anything was merged (else the field stays as it was, bit for bit).
+  bool merge_close_cones() {
+    const int most = n_ / 2;  // |sum| in units of 1/N: index at most 1/2
+    const double radius = merge_ * options_.tile_size;
+    const std::vector<int> k = vertex_indices(theta_);
+    std::vector<int> cone, cone_of(vertices_.size(), -1);
+    for (std::size_t v = 0; v < vertices_.size(); ++v)
+      if (k[v] != 0 && !boundary_[v]) {
+        cone_of[v] = int(cone.size());
+        cone.push_back(int(v));
+      }
+    if (cone.size() < 2) return false;
+    // Bounded Dijkstra from each cone along the edges: the cones within the radius, and how far.
+    std::map<std::pair<int, int>, double> near;
+    std::vector<double> dist(vertices_.size(), std::numeric_limits<double>::infinity());
+    std::vector<int> touched;
+    using Item = std::pair<double, int>;
+    for (std::size_t i = 0; i < cone.size(); ++i) {
+      std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+      dist[std::size_t(cone[i])] = 0;
+      touched.assign(1, cone[i]);
+      queue.emplace(0.0, cone[i]);
+      while (!queue.empty()) {
+        const auto [d, v] = queue.top();
+        queue.pop();
+        if (d > dist[std::size_t(v)]) continue;
+        const int j = cone_of[std::size_t(v)];
+        if (j > int(i)) near[{int(i), j}] = d;
+        const glm::dvec3 p = g_.positions[vertices_[std::size_t(v)]];
+        for (std::uint32_t x = vertex_edge_start_[std::size_t(v)]; x < vertex_edge_start_[std::size_t(v) + 1]; ++x) {
+          const auto& ed = g_.edges[vertex_edges_[x]];
+          const std::uint32_t other = vertex_local_[ed.a] == v ? ed.b : ed.a;
+          const int w = vertex_local_[other];
+          const double nd = d + glm::length(g_.positions[other] - p);
+          if (nd < radius && nd < dist[std::size_t(w)]) {
+            if (std::isinf(dist[std::size_t(w)])) touched.push_back(w);
+            dist[std::size_t(w)] = nd;
+            queue.emplace(nd, w);
+          }
+        }
+      }
+      for (int v : touched) dist[std::size_t(v)] = std::numeric_limits<double>::infinity();
+    }
+    if (near.empty()) return false;
+    std::vector<std::pair<double, std::pair<int, int>>> pairs;
+    for (const auto& [ij, d] : near) pairs.push_back({d, ij});
+    std::sort(pairs.begin(), pairs.end());
+    std::vector<int> cluster(cone.size()), sum(cone.size());
+    std::vector<std::vector<int>> members(cone.size());
+    for (std::size_t i = 0; i < cone.size(); ++i) {
+      cluster[i] = int(i);
+      members[i] = {int(i)};
+      sum[i] = k[std::size_t(cone[i])];
+    }
+    bool merged = false;
+    for (const auto& pair : pairs) {
+      const int a = cluster[std::size_t(pair.second.first)], b = cluster[std::size_t(pair.second.second)];
+      if (a == b || std::abs(sum[std::size_t(a)] + sum[std::size_t(b)]) > most) continue;
+      bool complete = true;
+      for (int x : members[std::size_t(a)])
+        for (int y : members[std::size_t(b)]) complete = complete && near.count({std::min(x, y), std::max(x, y)}) > 0;
+      if (!complete) continue;
+      for (int y : members[std::size_t(b)]) cluster[std::size_t(y)] = a;
+      members[std::size_t(a)].insert(members[std::size_t(a)].end(), members[std::size_t(b)].begin(), members[std::size_t(b)].end());
+      members[std::size_t(b)].clear();
+      sum[std::size_t(a)] += sum[std::size_t(b)];
+      merged = true;
+    }
+    if (!merged) return false;
+    std::vector<int> target = k;
+    const auto between = [&](int x, int y) { return x == y ? 0.0 : near.at({std::min(x, y), std::max(x, y)}); };
+    for (std::size_t c = 0; c < cone.size(); ++c) {
+      const auto& m = members[c];
+      if (m.size() < 2) continue;
+      int best = -1;
+      double best_total = 0;
+      for (int x : m) {
+        if (sum[c] == 0 || (k[std::size_t(cone[std::size_t(x)])] > 0) != (sum[c] > 0)) continue;
+        double total = 0;
+        for (int y : m) total += between(x, y);
+        if (best < 0 || total < best_total) best = x, best_total = total;
+      }
+      std::ostringstream list;  // (a stream: GCC 12 misreads chains of string additions, -Wrestrict)
+      for (int x : m) {
+        target[std::size_t(cone[std::size_t(x)])] = 0;
+        list << " " << vertices_[std::size_t(cone[std::size_t(x)])] << " (" << k[std::size_t(cone[std::size_t(x)])] << "/" << n_ << ")";
+      }
+      list << " within " << merge_ << " tiles become ";
+      if (best >= 0) {
+        target[std::size_t(cone[std::size_t(best)])] = sum[c];
+        list << sum[c] << "/" << n_ << " at " << vertices_[std::size_t(cone[std::size_t(best)])];
+      } else {
+        list << "none";
+      }
+      log::debug(what_, ": cones", list.str());
+    }
+    // Every vertex's holonomy set to its cone's angle (2 pi / N per unit of index): the change from
+    // the angle defect K_v = 2 pi - (the angles at v).
+    const std::vector<double> defect = angle_defects();
+    Eigen::VectorXd change = Eigen::VectorXd::Zero(Eigen::Index(vertices_.size()));
+    for (std::size_t v = 0; v < vertices_.size(); ++v)
+      if (!boundary_[v]) change[Eigen::Index(v)] = phi() * target[v] - defect[v];
+    change.array() -= change.mean();
+    adjust_holonomy(change);
+    return true;
+  }
+
+  void solve_field_for_transport() {
     const int faces = int(faces_.size());
     // The Hermitian form in complex arithmetic (half the unknowns of its real embedding: the
     // ordering and the supernodes of the factorization are those of the face graph itself).
@@ -620,17 +762,23 @@ class ComponentSolver {
   // The field's index at every interior vertex, in units of 1/N: (K_v + turn) / (2 pi / N), K_v
   // the angle defect and turn the field's turn across each edge counter-clockwise around v
   // (around an edge's start in f0 the walk crosses from f1 into f0, around its end from f0 into f1).
-  std::vector<int> vertex_indices(const std::vector<double>& theta) const {
-    std::vector<double> angle_sum(vertices_.size(), 0.0), turn(vertices_.size(), 0.0);
+  // Per local vertex: the angle defect K_v = 2 pi - (the angles at v) (at the boundary too).
+  std::vector<double> angle_defects() const {
+    std::vector<double> defect(vertices_.size(), 2.0 * kPi);
     for (std::uint32_t f : faces_) {
       const FaceFrame& fr = frames_[f];
       for (int i = 0; i < 3; ++i) {
         const glm::dvec2 p = fr.corners[std::size_t(i)], a = fr.corners[std::size_t((i + 1) % 3)] - p,
                          b = fr.corners[std::size_t((i + 2) % 3)] - p;
-        angle_sum[std::size_t(vertex_local_[g_.faces[f][std::size_t(i)]])] +=
-            std::atan2(a.x * b.y - a.y * b.x, glm::dot(a, b));
+        defect[std::size_t(vertex_local_[g_.faces[f][std::size_t(i)]])] -= std::atan2(a.x * b.y - a.y * b.x, glm::dot(a, b));
       }
     }
+    return defect;
+  }
+
+  std::vector<int> vertex_indices(const std::vector<double>& theta) const {
+    const std::vector<double> defect = angle_defects();
+    std::vector<double> turn(vertices_.size(), 0.0);
     for (std::uint32_t e : edges_) {
       const auto& edge = g_.edges[e];
       if (!edge.interior()) continue;
@@ -644,7 +792,7 @@ class ComponentSolver {
     }
     std::vector<int> k(vertices_.size(), 0);
     for (std::size_t v = 0; v < vertices_.size(); ++v)
-      if (!boundary_[v]) k[v] = int(std::lround((2.0 * kPi - angle_sum[v] + turn[v]) / phi()));
+      if (!boundary_[v]) k[v] = int(std::lround((defect[v] + turn[v]) / phi()));
     return k;
   }
 
@@ -1955,6 +2103,9 @@ namespace {
 // a count (OPENBLAS_NUM_THREADS, or OMP_NUM_THREADS, which OpenBLAS also reads); its own
 // concurrent parts use the cores instead. Process-wide, and the tiling is OpenBLAS's only user
 // in the engine.
+// Tiles: the merge radii tried in turn where the coordinates fold, up to TilingOptions::cone_merge.
+constexpr double kConeMergeRadii[] = {0.25, 0.35, 0.5, 0.7};
+
 void pin_blas_threads() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -2071,15 +2222,6 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   if (mesh_components > 1)
     result.warnings.push_back(what + ": " + std::to_string(mesh_components) +
                               " separate components, each tiled on its own (the pattern does not continue from one to another)");
-  std::vector<glm::vec2> greedy_tiles(mesh.indices.size(), glm::vec2(0.0f));
-  bool separated = false;
-  for (const auto& faces : components) {
-    ComponentSolver solver(g, frames, faces, options, aligned ? &targets : nullptr, aligned ? &confidence : nullptr, result,
-                           greedy_tiles, what, timer);
-    solver.run();
-    separated |= solver.separated();
-  }
-  timer.mark("free");
   auto finish = [&](TileParametrization& r) {
     detail::make_injective(g, frames, r, what);  // folds removed, transitions and cones kept (injective.h)
     // Degenerate triangles: each corner takes the coordinates a neighbouring corner of its vertex has.
@@ -2097,29 +2239,83 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
     }
     r.stats = detail::measure_graph(g, frames, r.corner_tiles, options, &r.defect_edges);
   };
-  // Where separate_cones changed a translation (it judges the coordinates before the post-process
-  // unfolds what it can), both roundings go through the post-process, and the separated one is
-  // kept only with no more flipped and no more zero-area triangles after it (on a tie, with no
-  // higher anisotropy p95 and no less area within 20%). Fox at 10 units: a looser separation
-  // (2% of p95) left 22 folds the post-process gave up on, 17 flipped against the greedy 6.
-  if (!separated) {
-    finish(result);
-  } else {
-    TileParametrization greedy = result;
-    greedy.corner_tiles = std::move(greedy_tiles);
-    // The two post-processes are independent: the greedy rounding's on a second thread.
-    auto other = std::async(std::launch::async, [&] { finish(greedy); });
-    finish(result);
-    other.get();
-    const auto folds = [](const TilingStats& s) { return s.flipped_faces + s.degenerate_faces; };
-    const TilingStats &a = result.stats, &b = greedy.stats;
-    const bool no_worse = a.flipped_faces <= b.flipped_faces && a.degenerate_faces <= b.degenerate_faces;
-    const bool keep_greedy =
-        !no_worse || (folds(a) == folds(b) && (b.anisotropy_95 < a.anisotropy_95 || b.scale_within_20 > a.scale_within_20));
-    log::debug(what, ": cones separated: ", folds(result.stats), " folds, anisotropy p95 ", result.stats.anisotropy_95,
-               "; greedy rounding: ", folds(greedy.stats), ", ", greedy.stats.anisotropy_95, keep_greedy ? "; greedy kept" : "; separated kept");
-    if (keep_greedy) result = std::move(greedy);
+  const auto folds = [](const TilingStats& s) { return s.flipped_faces + s.degenerate_faces; };
+  // Every component solved, rounded and unfolded, its cones merged within `merge` tiles (0: as the
+  // field has them). With `merge` > 0 and nothing within it, returns nothing.
+  const auto solve = [&](double merge, PhaseTimer& clock) -> std::optional<TileParametrization> {
+    TileParametrization r = result;
+    std::vector<glm::vec2> greedy_tiles(mesh.indices.size(), glm::vec2(0.0f));
+    bool separated = false, merged = false;
+    for (const auto& faces : components) {
+      ComponentSolver solver(g, frames, faces, options, aligned ? &targets : nullptr, aligned ? &confidence : nullptr, r,
+                             greedy_tiles, what, clock, merge);
+      solver.run(merge > 0 && components.size() == 1);
+      separated |= solver.separated();
+      merged |= solver.merged();
+    }
+    if (merge > 0 && !merged) return std::nullopt;
+    clock.mark("free");
+    // Where separate_cones changed a translation (it judges the coordinates before the post-process
+    // unfolds what it can), both roundings go through the post-process, and the separated one is
+    // kept only with no more flipped and no more zero-area triangles after it (on a tie, with no
+    // higher anisotropy p95 and no less area within 20%). Fox at 10 units: a looser separation
+    // (2% of p95) left 22 folds the post-process gave up on, 17 flipped against the greedy 6.
+    if (!separated) {
+      finish(r);
+    } else {
+      TileParametrization greedy = r;
+      greedy.corner_tiles = std::move(greedy_tiles);
+      // The two post-processes are independent: the greedy rounding's on a second thread.
+      auto other = std::async(std::launch::async, [&] { finish(greedy); });
+      finish(r);
+      other.get();
+      const TilingStats &a = r.stats, &b = greedy.stats;
+      const bool no_worse = a.flipped_faces <= b.flipped_faces && a.degenerate_faces <= b.degenerate_faces;
+      const bool keep_greedy =
+          !no_worse || (folds(a) == folds(b) && (b.anisotropy_95 < a.anisotropy_95 || b.scale_within_20 > a.scale_within_20));
+      log::debug(what, ": cones separated: ", folds(r.stats), " folds, anisotropy p95 ", r.stats.anisotropy_95,
+                 "; greedy rounding: ", folds(greedy.stats), ", ", greedy.stats.anisotropy_95, keep_greedy ? "; greedy kept" : "; separated kept");
+      if (keep_greedy) r = std::move(greedy);
+    }
+    return r;
+  };
+  TileParametrization first = *solve(0.0, timer);
+  // Folds left: cones the field put a fraction of a tile apart, which the rounding either put on
+  // one lattice point or pulled apart (docs/TILING.md, "Cones a fraction of a tile apart"). The
+  // field's cones are merged within growing radii, up to options.cone_merge tiles, until nothing
+  // folds; the result with the fewest folds (then the least anisotropy p95) is kept, among those
+  // that stretch at most as the post-process may (anisotropy p95 at most 10% above the field's
+  // own cones', injective.h) and keep the scale on all but 5% more of the area. Spot with the
+  // bricks' settings: cancelling four pairs removed its one fold but took p95 2.47 -> 2.79 and
+  // the courses on its face off the level, so it keeps the fold.
+  const TilingStats unmerged = first.stats;
+  if (folds(first.stats) > 0) {
+    std::vector<double> radii;
+    for (double r : kConeMergeRadii)
+      if (r < options.cone_merge - 1e-9) radii.push_back(r);
+    if (options.cone_merge > 0) radii.push_back(options.cone_merge);
+    // Two radii at a time, one on each core, judged in order as one after the other would be.
+    for (std::size_t i = 0; i < radii.size() && folds(first.stats) > 0; i += 2) {
+      std::optional<TileParametrization> tried[2];
+      PhaseTimer other_timer;
+      std::future<void> other;
+      if (i + 1 < radii.size()) other = std::async(std::launch::async, [&] { tried[1] = solve(radii[i + 1], other_timer); });
+      tried[0] = solve(radii[i], timer);
+      if (other.valid()) other.get();
+      for (std::size_t j = 0; j < 2 && i + j < radii.size() && folds(first.stats) > 0; ++j) {
+        if (!tried[j]) continue;
+        const TilingStats& t = tried[j]->stats;
+        const bool within = t.anisotropy_95 <= 1.1 * unmerged.anisotropy_95 && t.scale_within_20 >= unmerged.scale_within_20 - 0.05;
+        const bool better = within && (folds(t) < folds(first.stats) ||
+                                       (folds(t) == folds(first.stats) && t.anisotropy_95 < first.stats.anisotropy_95));
+        log::debug(what, ": cones merged within ", radii[i + j], " tiles: ", tried[j]->cones.size(), " cones, ", folds(t),
+                   " folds, anisotropy p95 ", t.anisotropy_95, "; before: ", first.cones.size(), ", ", folds(first.stats), ", ",
+                   first.stats.anisotropy_95, better ? "; merged kept" : within ? "" : "; stretches too much");
+        if (better) first = std::move(*tried[j]);
+      }
+    }
   }
+  result = std::move(first);
   std::sort(result.cones.begin(), result.cones.end(), [](const Cone& a, const Cone& b) { return a.vertex < b.vertex; });
   for (const auto& w : result.warnings) log::warn(w);
   timer.mark("injective+fill+measure");

@@ -160,6 +160,9 @@ TEST(MaterialTiling, ParsesEveryKey) {
   EXPECT_DOUBLE_EQ(d.tiling.options.cone_smoothing, 0.0);
   const Material c = load_material(test::write_text(dir / "c.toml", kHeader + "[tiling]\ncone_smoothing = 1.5\n"));
   EXPECT_DOUBLE_EQ(c.tiling.options.cone_smoothing, 1.5);
+  EXPECT_DOUBLE_EQ(d.tiling.options.cone_merge, 0.7);
+  const Material cm = load_material(test::write_text(dir / "cm.toml", kHeader + "[tiling]\ncone_merge = 0\n"));
+  EXPECT_DOUBLE_EQ(cm.tiling.options.cone_merge, 0.0);
   EXPECT_EQ(c.tiling.options.hard_edges, tiling::HardEdges::Auto) << "unset: cut for symmetry 1 and 2, continue for 4";
   const Material h = load_material(test::write_text(dir / "h.toml", kHeader + "[tiling]\nhard_edges = \"cut\"\n"));
   EXPECT_EQ(h.tiling.options.hard_edges, tiling::HardEdges::Cut);
@@ -208,6 +211,8 @@ TEST(MaterialTiling, BadValuesNameTheLineKeyAndWhatIsAllowed) {
       {"align = 1\n", ErrorId::ConfigType, "tiling.align is an integer"},
       {"cone_smoothing = 9.0\n", ErrorId::ConfigRange, "[0, 8]"},
       {"cone_smoothing = -1.0\n", ErrorId::ConfigRange, "tiling.cone_smoothing = -1 is out of range"},
+      {"cone_merge = 3.0\n", ErrorId::ConfigRange, "[0, 2]"},
+      {"cone_merge = true\n", ErrorId::ConfigType, "tiling.cone_merge is a boolean"},
       {"hard_edges = \"sharp\"\n", ErrorId::ConfigRange, "tiling.hard_edges = \"sharp\" is not allowed"},
       {"hard_edges = \"sharp\"\n", ErrorId::ConfigRange, "\"auto\" \"cut\" \"continue\""},
       {"hard_edges = false\n", ErrorId::ConfigType, "tiling.hard_edges is a boolean"},

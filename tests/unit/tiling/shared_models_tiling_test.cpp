@@ -16,6 +16,7 @@
 
 #include "injective.h"
 #include "cone_structure.h"
+#include "tiling_options.h"
 #include "surface_graph.h"
 
 #include <gtest/gtest.h>
@@ -88,8 +89,10 @@ TEST(TilingSharedModels, EveryModelTilesSeamlessly) {
       {"models/ClearcoatWicker.glb", {"wicker", 0.06, 0.98, 1.26, 0}},
       // Fox: 6 folds to 5 when the post-process began to unfold cluster by cluster (2026-12-21c; within
       // 20% 0.903 -> 0.902, anisotropy p95 2.983 -> 2.994), 5 to 4 with the smooth scale (2026-12-21d;
-      // within 20% 0.902 -> 0.879, p95 2.994 -> 2.621): docs/TILING.md.
-      {"models/Fox.glb", {"fox", 10.0, 0.875, 3.0, 4}  /* 576 triangles for 55 cones, cones on one lattice point: docs/TILING.md */},
+      // within 20% 0.902 -> 0.879, p95 2.994 -> 2.621), 4 to 0 (and 24 of no area to 2) with its cones
+      // merged within 0.7 tiles where they fold (2026-12-25: 55 cones to 36, within 20% 0.879 ->
+      // 0.830, p95 2.621 -> 2.596): docs/TILING.md, "Cones a fraction of a tile apart".
+      {"models/Fox.glb", {"fox", 10.0, 0.825, 2.65, 0}  /* 576 triangles for 55 cones: docs/TILING.md */},
       {"models/Box.glb", {"box", 0.1, 1.0, 1.001, 0}},
   };
   scene::GltfOptions go;
@@ -110,15 +113,13 @@ TEST(TilingSharedModels, EveryModelTilesSeamlessly) {
 // kept within the same 10%: 3 flipped, p95 2.632, within 20% 0.827 (measured 2026-12-21c). With the
 // smooth scale (2026-12-21d) 23 fold before the post-process, and 10 of its 11 clusters are kept:
 // 1 flipped, p95 2.473, within 20% 0.811. Bounds: the folds as measured; p95 the rule's own limit
-// (1.1 x 2.27 = 2.497), rounded up; within 20% 0.005 below the measured value.
+// (1.1 x 2.27 = 2.497), rounded up; within 20% 0.005 below the measured value. Merging its cones
+// (2026-12-25) cancels four pairs and removes the fold, but stretches past its rule (p95 2.79,
+// within 20% 0.74) and is not kept: the bounds stay.
 TEST(TilingSharedModels, SpotWithShippedBricksSettingsUnfoldsClusterByCluster) {
   const auto spot = shared_spot();
   if (!spot) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
-  TilingOptions o;
-  o.tile_size = 0.30;
-  o.symmetry = 2;
-  o.align = Alignment::Up;
-  const TileParametrization t = parametrize(*spot, o, "spot-bricks");
+  const TileParametrization t = parametrize(*spot, test::with(0.30, 2, Alignment::Up), "spot-bricks");
   std::printf("spot-bricks      %6zu faces %3zu cones  within20 %.3f  aniso95 %.3f  folds %zu\n", t.stats.faces, t.cones.size(),
               t.stats.scale_within_20, t.stats.anisotropy_95, t.stats.flipped_faces);
   EXPECT_EQ(t.stats.defect_edges, 0u);
@@ -126,6 +127,27 @@ TEST(TilingSharedModels, SpotWithShippedBricksSettingsUnfoldsClusterByCluster) {
   EXPECT_LE(t.stats.flipped_faces, 1u);  // 28 with the whole-map rule alone (and without the smooth scale)
   EXPECT_LE(t.stats.anisotropy_95, 2.50);
   EXPECT_GE(t.stats.scale_within_20, 0.806);
+}
+
+// Spot with the shipped pebbles' settings (materials/pebbles.toml: 0.30 m, symmetry 4, smooth):
+// five tiles across the cow, whose horns, ears and hooves each gather two or three quarter cones
+// within a tenth of a tile. With the field's own cones the rounding stuck pairs of them on one
+// lattice point: 15 flipped and 6 of no area (measured 2026-12-25, within 20% 0.914, p95 2.695).
+// Merged where they fold (docs/TILING.md, "Cones a fraction of a tile apart"; the ladder ends
+// at 0.7 tiles here): 31 cones, none folded, within 20% 0.913, p95 2.210. Bounds: no fold, the
+// measured values with a margin.
+TEST(TilingSharedModels, SpotWithShippedPebblesSettingsMergesItsNearestCones) {
+  const auto spot = shared_spot();
+  if (!spot) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
+  const TileParametrization t = parametrize(*spot, test::with(0.30, 4, Alignment::Smooth), "spot-pebbles");
+  std::printf("spot-pebbles     %6zu faces %3zu cones  within20 %.3f  aniso95 %.3f  folds %zu + %zu of no area\n", t.stats.faces,
+              t.cones.size(), t.stats.scale_within_20, t.stats.anisotropy_95, t.stats.flipped_faces, t.stats.degenerate_faces);
+  EXPECT_EQ(t.stats.defect_edges, 0u);
+  EXPECT_EQ(t.stats.cone_index_sum_quarters, 4 * t.stats.euler_characteristic);
+  EXPECT_EQ(t.stats.flipped_faces, 0u);     // 15 with the field's own cones
+  EXPECT_EQ(t.stats.degenerate_faces, 0u);  // 6
+  EXPECT_LE(t.stats.anisotropy_95, 2.30);
+  EXPECT_GE(t.stats.scale_within_20, 0.90);
 }
 
 // Spot Loop-subdivided twice (93696 triangles: mesotile-bench tiling's Spot row) at 0.1 m tiles.

@@ -9,6 +9,7 @@
 
 #include "injective.h"
 #include "cone_structure.h"
+#include "tiling_options.h"
 #include "surface_graph.h"
 
 #include <gtest/gtest.h>
@@ -43,13 +44,7 @@ geometry::TriangleMesh cube(float size) {
   return m;
 }
 
-TilingOptions with(double tile_size, int symmetry, Alignment align) {
-  TilingOptions o;
-  o.tile_size = tile_size;
-  o.symmetry = symmetry;
-  o.align = align;
-  return o;
-}
+using test::with;
 
 // Tiling options the tests below use unless they say otherwise.
 const TilingOptions kSquare = with(0.1, 4, Alignment::Smooth);
@@ -581,11 +576,15 @@ TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept)
 // with the whole-map rule alone all 20 stayed. Taken cluster by cluster, 6 of 7 clusters are kept
 // and 4 folds stay (measured 2026-12-21c: within 20% 0.946 -> 0.948, p95 1.658 -> 1.814, that is
 // +9.4%, inside the rule). Bounds: the folds as measured; the warning must say why the rest stay.
+// The cones are left as the field has them (cone_merge 0): merged, the mesh has no fold left for
+// the post-process to judge (ConesAFractionOfATileApartAreMergedWhereTheyFold, below).
 TEST(TilingInjective, FoldsAreUnfoldedClusterByClusterWhereAllAtOnceStretchesTooMuch) {
   const std::optional<geometry::TriangleMesh> genus2 = procedural_mesh("genus2.glb");
   ASSERT_TRUE(genus2);
   const geometry::TriangleMesh* mesh = &*genus2;
-  const auto t = parametrize(*mesh, with(0.3, 4, Alignment::Smooth), "genus2");
+  TilingOptions o = with(0.3, 4, Alignment::Smooth);
+  o.cone_merge = 0.0;
+  const auto t = parametrize(*mesh, o, "genus2");
   std::printf("genus2 at 0.3 m: %zu flipped, within20 %.3f, aniso95 %.3f\n", t.stats.flipped_faces, t.stats.scale_within_20,
               t.stats.anisotropy_95);
   EXPECT_EQ(t.stats.defect_edges, 0u);
@@ -595,6 +594,44 @@ TEST(TilingInjective, FoldsAreUnfoldedClusterByClusterWhereAllAtOnceStretchesToo
   bool said = false;
   for (const auto& w : t.warnings) said |= w.find("cluster by cluster") != std::string::npos;
   EXPECT_TRUE(said) << "the folds left must be reported with why they stay";
+}
+
+// Cones a fraction of a tile apart, merged where the coordinates fold (docs/TILING.md, "Cones a
+// fraction of a tile apart"). The generated genus-2 mesh at 0.5 m (about three tiles across its
+// handles) has 24 cones, several pairs of them closer than a quarter of a tile; with the field's
+// own cones the rounding folds 19 triangles the post-process cannot all unfold (measured
+// 2026-12-25: 19 flipped, within 20% 0.914, anisotropy p95 3.233). Merged within a quarter tile
+// (the ladder's first radius): 12 cones, no fold, within 20% 0.941, p95 1.549. Bounds: the folds
+// as measured, the stretch the rule allows (p95 at most 1.1x the unmerged, scale at most 0.05
+// below), Poincare-Hopf and no cone past +-1/2 (the merge's own limit). Where nothing folds
+// (genus2 at 0.1 m) the coordinates must be the field's own, bit for bit.
+TEST(TilingConeMerge, ConesAFractionOfATileApartAreMergedWhereTheyFold) {
+  const std::optional<geometry::TriangleMesh> genus2 = procedural_mesh("genus2.glb");
+  ASSERT_TRUE(genus2);
+  TilingOptions own = with(0.5, 4, Alignment::Smooth);
+  own.cone_merge = 0.0;
+  const auto before = parametrize(*genus2, own, "genus2");
+  const auto after = parametrize(*genus2, with(0.5, 4, Alignment::Smooth), "genus2");
+  std::printf("genus2 at 0.5 m: own cones %zu, %zu flipped, %zu of no area, within20 %.3f, aniso95 %.3f; merged %zu, %zu, %zu, %.3f, %.3f\n",
+              before.cones.size(), before.stats.flipped_faces, before.stats.degenerate_faces, before.stats.scale_within_20,
+              before.stats.anisotropy_95, after.cones.size(), after.stats.flipped_faces, after.stats.degenerate_faces,
+              after.stats.scale_within_20, after.stats.anisotropy_95);
+  EXPECT_GE(before.stats.flipped_faces, 10u) << "the case must fold with the field's own cones";
+  EXPECT_EQ(after.stats.flipped_faces, 0u);
+  EXPECT_EQ(after.stats.degenerate_faces, 0u);
+  EXPECT_LT(after.cones.size(), before.cones.size());
+  EXPECT_EQ(after.stats.defect_edges, 0u);
+  EXPECT_EQ(after.stats.cone_index_sum_quarters, 4 * after.stats.euler_characteristic);
+  for (const Cone& c : after.cones) EXPECT_LE(std::abs(c.index_quarters), 2) << "cone at vertex " << c.vertex;
+  EXPECT_LE(after.stats.anisotropy_95, 1.1 * before.stats.anisotropy_95);
+  EXPECT_GE(after.stats.scale_within_20, before.stats.scale_within_20 - 0.05);
+  EXPECT_LE(after.stats.anisotropy_95, 1.6);
+  TilingOptions fine = with(0.1, 4, Alignment::Smooth);
+  const auto merged_fine = parametrize(*genus2, fine, "genus2");
+  fine.cone_merge = 0.0;
+  const auto own_fine = parametrize(*genus2, fine, "genus2");
+  ASSERT_EQ(own_fine.stats.flipped_faces + own_fine.stats.degenerate_faces, 0u);
+  EXPECT_TRUE(merged_fine.corner_tiles == own_fine.corner_tiles) << "nothing folds: nothing may be merged";
 }
 
 TEST(TilingInjective, AFoldWithNoFreeVertexIsReportedNamingItsCones) {

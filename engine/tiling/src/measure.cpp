@@ -21,7 +21,7 @@ glm::dvec2 turn(int q, glm::dvec2 v) {
 
 TilingStats measure_graph(const SurfaceGraph& g, const std::vector<FaceFrame>& frames,
                           const std::vector<glm::vec2>& corner_tiles, const TilingOptions& options,
-                          std::vector<std::uint32_t>* defects) {
+                          std::vector<std::uint32_t>* defects, std::vector<std::uint32_t>* folded) {
   TilingStats s;
   s.vertices = g.topology.vertices;
   s.euler_characteristic = int(g.topology.euler_characteristic);
@@ -49,10 +49,14 @@ TilingStats measure_graph(const SurfaceGraph& g, const std::vector<FaceFrame>& f
     total_area += fr.area;
     if (s2 <= 1e-12 * std::max(s1, 1e-300) || std::abs(det) < 1e-300) {
       ++s.degenerate_faces;
+      if (folded) folded->push_back(std::uint32_t(f));
       samples.push_back({1e9, fr.area});
       continue;
     }
-    if (det < 0) ++s.flipped_faces;
+    if (det < 0) {
+      ++s.flipped_faces;
+      if (folded) folded->push_back(std::uint32_t(f));
+    }
     const double width = 1.0 / std::sqrt(s1 * s2);  // metres per tile
     widths.emplace_back(width, fr.area);
     if (std::abs(width - options.tile_size) <= 0.2 * options.tile_size) within += fr.area;

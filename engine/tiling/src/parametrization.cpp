@@ -46,6 +46,7 @@
 #include <mutex>
 #include <numeric>
 #include <queue>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -294,27 +295,54 @@ struct WedgeExpression {
 // 2x2 blocks per segment, as the constraint of a closure around a vertex.
 using BlockMap = std::map<int, Mat2>;
 
+// Tiles: the merge radii tried in turn where the coordinates fold, up to TilingOptions::cone_merge,
+// first near the folds only (within kConeMergeReach of a folded triangle), then everywhere.
+constexpr double kConeMergeRadii[] = {0.25, 0.35, 0.5, 0.7};
+constexpr double kConeMergeReach = 0.5;
+
+// The merged cone sets already tried (their hashes), shared by the tries that run at once.
+class TriedCones {
+ public:
+  // True the first time `hash` is claimed.
+  bool claim(std::uint64_t hash) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return seen_.insert(hash).second;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::set<std::uint64_t> seen_;
+};
+
 class ComponentSolver {
  public:
   ComponentSolver(const SurfaceGraph& g, const std::vector<FaceFrame>& frames, const std::vector<std::uint32_t>& faces,
                   const TilingOptions& options, const std::vector<std::complex<double>>* targets,
                   const std::vector<double>* confidence, TileParametrization& out, std::vector<glm::vec2>& greedy_tiles,
-                  const std::string& what, PhaseTimer& timer, double merge = 0.0)
+                  const std::string& what, PhaseTimer& timer, double merge = 0.0,
+                  const std::vector<glm::dvec3>* folds = nullptr)
       : g_(g), frames_(frames), faces_(faces), options_(options), targets_(targets), confidence_(confidence), out_(out),
-        greedy_tiles_(greedy_tiles), what_(what), timer_(timer), merge_(merge) {}
+        greedy_tiles_(greedy_tiles), what_(what), timer_(timer), merge_(merge), folds_(folds) {}
 
   // separate_cones changed a rounded translation: greedy_tiles holds the coordinates without it.
   bool separated() const { return separated_; }
-  // merge_close_cones changed the field's cones.
+  // merge_close_cones changed the field's cones; and did so for every cluster within its radius.
   bool merged() const { return merged_; }
+  bool merged_everything() const { return merged_everything_; }
 
   // only_if_merged: stop after the field where no cones lie within the merge radius (the rest
   // would repeat the solve without merging).
-  void run(bool only_if_merged = false) {
+  // only_if_merged also stops where `tried` already holds the same merged cones (another radius
+  // that merged the same clusters: the rest would repeat that try exactly).
+  void run(bool only_if_merged = false, TriedCones* tried = nullptr) {
     index_local();
     timer_.mark("index");
     solve_field();
     if (only_if_merged && !merged_) return;
+    if (only_if_merged && tried && !tried->claim(cones_hash_)) {
+      merged_ = false;
+      return;
+    }
     comb();
     find_cones();
     cut();
@@ -337,6 +365,8 @@ class ComponentSolver {
   const std::string& what_;
   PhaseTimer& timer_;
   double merge_ = 0.0;  // tiles: cones nearer each other than this are merged (0: none)
+  const std::vector<glm::dvec3>* folds_;  // merge only near these (centroids of folded triangles); null: everywhere
+  bool merged_everything_ = true;          // no cluster was left out for being far from the folds
   bool merged_ = false;
 
   int n_ = 4;  // symmetry
@@ -588,11 +618,31 @@ class ComponentSolver {
       merged = true;
     }
     if (!merged) return false;
+    // Near folds only: the clusters with a cone within kConeMergeReach tiles (3D) of a folded
+    // triangle are merged, every other cone stays where the field put it.
+    std::vector<char> apply(cone.size(), 1);
+    if (folds_) {
+      merged = false;
+      const double r2 = (kConeMergeReach * options_.tile_size) * (kConeMergeReach * options_.tile_size);
+      for (std::size_t c = 0; c < cone.size(); ++c) {
+        bool near_fold = false;
+        for (int x : members[c]) {
+          const glm::dvec3 p = g_.positions[vertices_[std::size_t(cone[std::size_t(x)])]];
+          for (const glm::dvec3& q : *folds_) near_fold = near_fold || glm::dot(p - q, p - q) < r2;
+        }
+        apply[c] = near_fold;
+        if (members[c].size() > 1) {
+          if (near_fold) merged = true;
+          else merged_everything_ = false;
+        }
+      }
+      if (!merged) return false;
+    }
     std::vector<int> target = k;
     const auto between = [&](int x, int y) { return x == y ? 0.0 : near.at({std::min(x, y), std::max(x, y)}); };
     for (std::size_t c = 0; c < cone.size(); ++c) {
       const auto& m = members[c];
-      if (m.size() < 2) continue;
+      if (m.size() < 2 || !apply[c]) continue;
       int best = -1;
       double best_total = 0;
       for (int x : m) {
@@ -623,8 +673,11 @@ class ComponentSolver {
       if (!boundary_[v]) change[Eigen::Index(v)] = phi() * target[v] - defect[v];
     change.array() -= change.mean();
     adjust_holonomy(change);
+    cones_hash_ = 1469598103934665603ull;  // FNV-1a over the cone index of every vertex
+    for (int x : target) cones_hash_ = (cones_hash_ ^ std::uint64_t(std::uint32_t(x))) * 1099511628211ull;
     return true;
   }
+  std::uint64_t cones_hash_ = 0;
 
   void solve_field_for_transport() {
     const int faces = int(faces_.size());
@@ -2103,9 +2156,6 @@ namespace {
 // a count (OPENBLAS_NUM_THREADS, or OMP_NUM_THREADS, which OpenBLAS also reads); its own
 // concurrent parts use the cores instead. Process-wide, and the tiling is OpenBLAS's only user
 // in the engine.
-// Tiles: the merge radii tried in turn where the coordinates fold, up to TilingOptions::cone_merge.
-constexpr double kConeMergeRadii[] = {0.25, 0.35, 0.5, 0.7};
-
 void pin_blas_threads() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -2242,16 +2292,23 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   const auto folds = [](const TilingStats& s) { return s.flipped_faces + s.degenerate_faces; };
   // Every component solved, rounded and unfolded, its cones merged within `merge` tiles (0: as the
   // field has them). With `merge` > 0 and nothing within it, returns nothing.
-  const auto solve = [&](double merge, PhaseTimer& clock) -> std::optional<TileParametrization> {
+  std::vector<glm::dvec3> fold_points;  // centroids of the triangles the field's own cones left folded
+  TriedCones tried_cones;
+  // Every component solved, rounded and unfolded, its cones merged within `merge` tiles (0: as the
+  // field has them), near the folds only or everywhere. With `merge` > 0 and nothing to merge,
+  // returns nothing; `everything`: the try near the folds merged every cluster there is.
+  const auto solve = [&](double merge, bool near_folds, bool& everything, PhaseTimer& clock) -> std::optional<TileParametrization> {
     TileParametrization r = result;
     std::vector<glm::vec2> greedy_tiles(mesh.indices.size(), glm::vec2(0.0f));
     bool separated = false, merged = false;
+    everything = true;
     for (const auto& faces : components) {
       ComponentSolver solver(g, frames, faces, options, aligned ? &targets : nullptr, aligned ? &confidence : nullptr, r,
-                             greedy_tiles, what, clock, merge);
-      solver.run(merge > 0 && components.size() == 1);
+                             greedy_tiles, what, clock, merge, near_folds ? &fold_points : nullptr);
+      solver.run(merge > 0 && components.size() == 1, &tried_cones);
       separated |= solver.separated();
       merged |= solver.merged();
+      everything = everything && solver.merged_everything();
     }
     if (merge > 0 && !merged) return std::nullopt;
     clock.mark("free");
@@ -2279,38 +2336,63 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
     }
     return r;
   };
-  TileParametrization first = *solve(0.0, timer);
+  bool unused = true;
+  TileParametrization first = *solve(0.0, false, unused, timer);
   // Folds left: cones the field put a fraction of a tile apart, which the rounding either put on
   // one lattice point or pulled apart (docs/TILING.md, "Cones a fraction of a tile apart"). The
-  // field's cones are merged within growing radii, up to options.cone_merge tiles, until nothing
-  // folds; the result with the fewest folds (then the least anisotropy p95) is kept, among those
-  // that stretch at most as the post-process may (anisotropy p95 at most 10% above the field's
-  // own cones', injective.h) and keep the scale on all but 5% more of the area. Spot with the
-  // bricks' settings: cancelling four pairs removed its one fold but took p95 2.47 -> 2.79 and
-  // the courses on its face off the level, so it keeps the fold.
+  // field's cones are merged within growing radii, up to options.cone_merge tiles, first only
+  // the clusters near the folds, then every cluster, until nothing folds; the result with the
+  // fewest folds (then the least anisotropy p95) is kept, among those that stretch at most as the
+  // post-process may (anisotropy p95 at most 10% above the field's own cones', injective.h) and
+  // keep the scale on all but 5% more of the area. Spot with the bricks' settings: cancelling four
+  // pairs removed its one fold but took p95 2.47 -> 2.79 and the courses on its face off the
+  // level, so it keeps the fold.
   const TilingStats unmerged = first.stats;
   if (folds(first.stats) > 0) {
-    std::vector<double> radii;
-    for (double r : kConeMergeRadii)
-      if (r < options.cone_merge - 1e-9) radii.push_back(r);
-    if (options.cone_merge > 0) radii.push_back(options.cone_merge);
-    // Two radii at a time, one on each core, judged in order as one after the other would be.
-    for (std::size_t i = 0; i < radii.size() && folds(first.stats) > 0; i += 2) {
+    std::vector<std::uint32_t> folded;
+    detail::measure_graph(g, frames, first.corner_tiles, options, nullptr, &folded);
+    for (std::uint32_t f : folded)
+      fold_points.push_back((g.positions[g.faces[f][0]] + g.positions[g.faces[f][1]] + g.positions[g.faces[f][2]]) / 3.0);
+    struct Try {
+      double merge;
+      bool near_folds;
+    };
+    std::vector<Try> tries;
+    for (bool near_folds : {true, false}) {
+      for (double r : kConeMergeRadii)
+        if (r < options.cone_merge - 1e-9) tries.push_back({r, near_folds});
+      if (options.cone_merge > 0) tries.push_back({options.cone_merge, near_folds});
+    }
+    std::vector<double> merged_everything;  // radii whose try near the folds merged every cluster
+    const auto needed = [&](const Try& t) {
+      return t.near_folds || std::find(merged_everything.begin(), merged_everything.end(), t.merge) == merged_everything.end();
+    };
+    // Two tries at a time, one on each core, judged in order as one after the other would be.
+    std::size_t next = 0;
+    while (folds(first.stats) > 0) {
+      std::vector<Try> round;
+      for (; next < tries.size() && round.size() < 2; ++next)
+        if (needed(tries[next])) round.push_back(tries[next]);
+      if (round.empty()) break;
       std::optional<TileParametrization> tried[2];
+      bool everything[2] = {true, true};
       PhaseTimer other_timer;
       std::future<void> other;
-      if (i + 1 < radii.size()) other = std::async(std::launch::async, [&] { tried[1] = solve(radii[i + 1], other_timer); });
-      tried[0] = solve(radii[i], timer);
+      if (round.size() > 1)
+        other = std::async(std::launch::async, [&] { tried[1] = solve(round[1].merge, round[1].near_folds, everything[1], other_timer); });
+      tried[0] = solve(round[0].merge, round[0].near_folds, everything[0], timer);
       if (other.valid()) other.get();
-      for (std::size_t j = 0; j < 2 && i + j < radii.size() && folds(first.stats) > 0; ++j) {
+      for (std::size_t j = 0; j < round.size() && folds(first.stats) > 0; ++j) {
+        if (round[j].near_folds && everything[j]) merged_everything.push_back(round[j].merge);
         if (!tried[j]) continue;
         const TilingStats& t = tried[j]->stats;
         const bool within = t.anisotropy_95 <= 1.1 * unmerged.anisotropy_95 && t.scale_within_20 >= unmerged.scale_within_20 - 0.05;
         const bool better = within && (folds(t) < folds(first.stats) ||
                                        (folds(t) == folds(first.stats) && t.anisotropy_95 < first.stats.anisotropy_95));
-        log::debug(what, ": cones merged within ", radii[i + j], " tiles: ", tried[j]->cones.size(), " cones, ", folds(t),
-                   " folds, anisotropy p95 ", t.anisotropy_95, "; before: ", first.cones.size(), ", ", folds(first.stats), ", ",
-                   first.stats.anisotropy_95, better ? "; merged kept" : within ? "" : "; stretches too much");
+        log::debug(what, ": cones merged within ", round[j].merge, " tiles", round[j].near_folds ? " near the folds: " : ": ",
+                   tried[j]->cones.size(), " cones, ", folds(t), " folds, anisotropy p95 ", t.anisotropy_95, "; before: ",
+                   first.cones.size(), ", ", folds(first.stats), ", ", first.stats.anisotropy_95,
+                   better ? "; merged kept" : within ? "" : "; stretches too much");
         if (better) first = std::move(*tried[j]);
       }
     }

@@ -59,6 +59,6 @@ std::vector<FaceFrame> face_frames(const SurfaceGraph& g);
 // tiling::measure on a built graph; `defects` (if given) receives the defect edges as vertex pairs.
 TilingStats measure_graph(const SurfaceGraph& g, const std::vector<FaceFrame>& frames,
                           const std::vector<glm::vec2>& corner_tiles, const TilingOptions& options,
-                          std::vector<std::uint32_t>* defects);
+                          std::vector<std::uint32_t>* defects, std::vector<std::uint32_t>* folded = nullptr);
 
 }  // namespace mesotile::tiling::detail

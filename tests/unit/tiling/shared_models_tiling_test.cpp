@@ -90,9 +90,9 @@ TEST(TilingSharedModels, EveryModelTilesSeamlessly) {
       // Fox: 6 folds to 5 when the post-process began to unfold cluster by cluster (2026-12-21c; within
       // 20% 0.903 -> 0.902, anisotropy p95 2.983 -> 2.994), 5 to 4 with the smooth scale (2026-12-21d;
       // within 20% 0.902 -> 0.879, p95 2.994 -> 2.621), 4 to 0 (and 24 of no area to 2) with its cones
-      // merged within 0.7 tiles where they fold (2026-12-25: 55 cones to 36, within 20% 0.879 ->
-      // 0.830, p95 2.621 -> 2.596): docs/TILING.md, "Cones a fraction of a tile apart".
-      {"models/Fox.glb", {"fox", 10.0, 0.825, 2.65, 0}  /* 576 triangles for 55 cones: docs/TILING.md */},
+      // merged within 0.7 tiles near the folds (2026-12-25: 55 cones to 37, within 20% 0.879 ->
+      // 0.854, p95 2.621 -> 2.335): docs/TILING.md, "Cones a fraction of a tile apart".
+      {"models/Fox.glb", {"fox", 10.0, 0.85, 2.40, 0}  /* 576 triangles for 55 cones: docs/TILING.md */},
       {"models/Box.glb", {"box", 0.1, 1.0, 1.001, 0}},
   };
   scene::GltfOptions go;
@@ -133,9 +133,9 @@ TEST(TilingSharedModels, SpotWithShippedBricksSettingsUnfoldsClusterByCluster) {
 // five tiles across the cow, whose horns, ears and hooves each gather two or three quarter cones
 // within a tenth of a tile. With the field's own cones the rounding stuck pairs of them on one
 // lattice point: 15 flipped and 6 of no area (measured 2026-12-25, within 20% 0.914, p95 2.695).
-// Merged where they fold (docs/TILING.md, "Cones a fraction of a tile apart"; the ladder ends
-// at 0.7 tiles here): 31 cones, none folded, within 20% 0.913, p95 2.210. Bounds: no fold, the
-// measured values with a margin.
+// Merged where they fold (docs/TILING.md, "Cones a fraction of a tile apart": the clusters within
+// 0.35 tiles near the folds): 42 cones, none folded, within 20% 0.934, p95 2.447. Bounds: no
+// fold, the measured values with a margin.
 TEST(TilingSharedModels, SpotWithShippedPebblesSettingsMergesItsNearestCones) {
   const auto spot = shared_spot();
   if (!spot) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
@@ -146,8 +146,8 @@ TEST(TilingSharedModels, SpotWithShippedPebblesSettingsMergesItsNearestCones) {
   EXPECT_EQ(t.stats.cone_index_sum_quarters, 4 * t.stats.euler_characteristic);
   EXPECT_EQ(t.stats.flipped_faces, 0u);     // 15 with the field's own cones
   EXPECT_EQ(t.stats.degenerate_faces, 0u);  // 6
-  EXPECT_LE(t.stats.anisotropy_95, 2.30);
-  EXPECT_GE(t.stats.scale_within_20, 0.90);
+  EXPECT_LE(t.stats.anisotropy_95, 2.50);
+  EXPECT_GE(t.stats.scale_within_20, 0.925);
 }
 
 // Spot Loop-subdivided twice (93696 triangles: mesotile-bench tiling's Spot row) at 0.1 m tiles.

@@ -600,8 +600,9 @@ TEST(TilingInjective, FoldsAreUnfoldedClusterByClusterWhereAllAtOnceStretchesToo
 // fraction of a tile apart"). The generated genus-2 mesh at 0.5 m (about three tiles across its
 // handles) has 24 cones, several pairs of them closer than a quarter of a tile; with the field's
 // own cones the rounding folds 19 triangles the post-process cannot all unfold (measured
-// 2026-12-25: 19 flipped, within 20% 0.914, anisotropy p95 3.233). Merged within a quarter tile
-// (the ladder's first radius): 12 cones, no fold, within 20% 0.941, p95 1.549. Bounds: the folds
+// 2026-12-25: 19 flipped, within 20% 0.914, anisotropy p95 3.233). Merging the clusters near the
+// folds leaves 3 (15 cones, at every radius); merging every cluster within a quarter tile: 12
+// cones, no fold, within 20% 0.941, p95 1.549. Bounds: the folds
 // as measured, the stretch the rule allows (p95 at most 1.1x the unmerged, scale at most 0.05
 // below), Poincare-Hopf and no cone past +-1/2 (the merge's own limit). Where nothing folds
 // (genus2 at 0.1 m) the coordinates must be the field's own, bit for bit.

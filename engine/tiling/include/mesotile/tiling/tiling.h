@@ -60,8 +60,9 @@ struct TilingOptions {
   double cone_smoothing = 0.0;
   // Tiles: where the coordinates fold, the field's cones nearer each other than a radius are
   // merged into their sum (a pair of opposite indices cancels), radii 0.25, 0.35, 0.5, ... up to
-  // this one, until nothing folds; the result with the fewest folds is kept. 0: never (docs/TILING.md,
-  // "Cones a fraction of a tile apart").
+  // this one, first near the folds, then everywhere, until nothing folds; the result with the
+  // fewest folds that stretches no more than the unfolding may is kept. 0: never
+  // (docs/TILING.md, "Cones a fraction of a tile apart").
   double cone_merge = 0.7;
   HardEdges hard_edges = HardEdges::Auto;
   // Whether hard edges are cut with these options (Auto resolved by the symmetry).

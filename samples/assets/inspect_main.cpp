@@ -141,6 +141,10 @@ json tiling_json(const MeshTiling& mt, const tiling::TilingOptions& o, bool clos
                   {"vertices", s.vertices},
                   {"edges", s.edges},
                   {"cone_count", t.cones.size()},
+                  // Where the coordinates folded, the field's cones merged (TilingOptions::cone_merge).
+                  {"field_cone_count", s.field_cones},
+                  {"cones_merged_within", s.cones_merged_within > 0 ? json(s.cones_merged_within) : json(nullptr)},
+                  {"cones_merged_everywhere", s.cones_merged_everywhere},
                   {"cones", cones},
                   {"cone_index_sum", index_fraction(s.cone_index_sum_quarters)},
                   {"cone_index_sum_quarters", s.cone_index_sum_quarters},
@@ -183,6 +187,9 @@ void print_tiling(const MeshTiling& mt, const tiling::TilingOptions& o, bool clo
   else
     std::cout << " (open surface: Poincare-Hopf not checked)";
   std::cout << "\n";
+  if (s.cones_merged_within > 0)
+    std::cout << "    the field's " << s.field_cones << " cones folded the coordinates; merged within " << s.cones_merged_within
+              << " tiles" << (s.cones_merged_everywhere ? "" : " near the folds") << " (tiling.cone_merge, docs/TILING.md)\n";
   // Every cone on screen would drown the report on a noisy mesh; --json lists them all.
   const std::size_t shown = std::min<std::size_t>(t.cones.size(), 24);
   for (std::size_t i = 0; i < shown; ++i) {

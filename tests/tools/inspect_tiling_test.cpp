@@ -86,6 +86,10 @@ TEST(InspectTiling, MeshWithoutUvsGetsTileCoordinatesAndTheJsonHoldsTheReport) {
   EXPECT_EQ(t.at("symmetry").get<int>(), 4);
   EXPECT_EQ(t.at("align"), "smooth");
   EXPECT_EQ(t.at("cone_count").get<std::size_t>(), t.at("cones").size());
+  // The sphere does not fold, so its cones are the field's own (docs/TILING.md, "Cones a fraction of a tile apart").
+  EXPECT_TRUE(t.at("cones_merged_within").is_null());
+  EXPECT_EQ(t.at("field_cone_count"), t.at("cone_count"));
+  EXPECT_FALSE(t.at("cones_merged_everywhere").get<bool>());
   int quarters = 0;
   for (const auto& c : t.at("cones")) {
     quarters += c.at("index_quarters").get<int>();

@@ -300,6 +300,12 @@ using BlockMap = std::map<int, Mat2>;
 constexpr double kConeMergeRadii[] = {0.25, 0.35, 0.5, 0.7};
 constexpr double kConeMergeReach = 0.5;
 
+// One try of merge_close_cones: its radius (tiles), near the folds only or everywhere.
+struct Try {
+  double merge;
+  bool near_folds;
+};
+
 // The merged cone sets already tried (their hashes), shared by the tries that run at once.
 class TriedCones {
  public:
@@ -2348,15 +2354,13 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   // pairs removed its one fold but took p95 2.47 -> 2.79 and the courses on its face off the
   // level, so it keeps the fold.
   const TilingStats unmerged = first.stats;
+  const std::size_t field_cones = first.cones.size();
+  Try kept{0.0, true};
   if (folds(first.stats) > 0) {
     std::vector<std::uint32_t> folded;
     detail::measure_graph(g, frames, first.corner_tiles, options, nullptr, &folded);
     for (std::uint32_t f : folded)
       fold_points.push_back((g.positions[g.faces[f][0]] + g.positions[g.faces[f][1]] + g.positions[g.faces[f][2]]) / 3.0);
-    struct Try {
-      double merge;
-      bool near_folds;
-    };
     std::vector<Try> tries;
     for (bool near_folds : {true, false}) {
       for (double r : kConeMergeRadii)
@@ -2393,10 +2397,20 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
                    tried[j]->cones.size(), " cones, ", folds(t), " folds, anisotropy p95 ", t.anisotropy_95, "; before: ",
                    first.cones.size(), ", ", folds(first.stats), ", ", first.stats.anisotropy_95,
                    better ? "; merged kept" : within ? "" : "; stretches too much");
-        if (better) first = std::move(*tried[j]);
+        if (better) {
+          first = std::move(*tried[j]);
+          kept = round[j];
+        }
       }
     }
+    if (kept.merge > 0)
+      log::info(what, ": the coordinates folded (", folds(unmerged), " triangles) where the field put cones a fraction of a tile apart; ",
+                "its cones merged within ", kept.merge, " tiles", kept.near_folds ? " near the folds" : "", ": ", field_cones, " -> ",
+                first.cones.size(), " cones, ", folds(first.stats), " triangles folded (docs/TILING.md)");
   }
+  first.stats.field_cones = field_cones;
+  first.stats.cones_merged_within = kept.merge;
+  first.stats.cones_merged_everywhere = kept.merge > 0 && !kept.near_folds;
   result = std::move(first);
   std::sort(result.cones.begin(), result.cones.end(), [](const Cone& a, const Cone& b) { return a.vertex < b.vertex; });
   for (const auto& w : result.warnings) log::warn(w);

@@ -144,6 +144,10 @@ TEST(TilingSharedModels, SpotWithShippedPebblesSettingsMergesItsNearestCones) {
               t.cones.size(), t.stats.scale_within_20, t.stats.anisotropy_95, t.stats.flipped_faces, t.stats.degenerate_faces);
   EXPECT_EQ(t.stats.defect_edges, 0u);
   EXPECT_EQ(t.stats.cone_index_sum_quarters, 4 * t.stats.euler_characteristic);
+  EXPECT_EQ(t.stats.field_cones, 52u);
+  EXPECT_EQ(t.stats.field_cones - t.cones.size(), 10u) << "pairs merged into half cones, three-cone clusters into quarter ones";
+  EXPECT_DOUBLE_EQ(t.stats.cones_merged_within, 0.35);
+  EXPECT_FALSE(t.stats.cones_merged_everywhere) << "the clusters near the folds suffice";
   EXPECT_EQ(t.stats.flipped_faces, 0u);     // 15 with the field's own cones
   EXPECT_EQ(t.stats.degenerate_faces, 0u);  // 6
   EXPECT_LE(t.stats.anisotropy_95, 2.50);

@@ -618,6 +618,10 @@ TEST(TilingConeMerge, ConesAFractionOfATileApartAreMergedWhereTheyFold) {
               before.stats.anisotropy_95, after.cones.size(), after.stats.flipped_faces, after.stats.degenerate_faces,
               after.stats.scale_within_20, after.stats.anisotropy_95);
   EXPECT_GE(before.stats.flipped_faces, 10u) << "the case must fold with the field's own cones";
+  EXPECT_EQ(before.stats.cones_merged_within, 0.0);
+  EXPECT_EQ(before.stats.field_cones, before.cones.size());
+  EXPECT_DOUBLE_EQ(after.stats.cones_merged_within, 0.25);
+  EXPECT_TRUE(after.stats.cones_merged_everywhere) << "near the folds alone leaves 3";
   EXPECT_EQ(after.stats.flipped_faces, 0u);
   EXPECT_EQ(after.stats.degenerate_faces, 0u);
   EXPECT_LT(after.cones.size(), before.cones.size());

@@ -92,6 +92,9 @@ struct TilingStats {
   double tile_width_median = 0;      // metres
   int euler_characteristic = 0;
   int cone_index_sum_quarters = 0;   // Poincare-Hopf: equals 4 * chi on closed meshes
+  std::size_t field_cones = 0;       // the orientation field's own cones, before any merge
+  double cones_merged_within = 0;    // tiles: where the coordinates folded, the merge radius kept (0: none kept)
+  bool cones_merged_everywhere = false;  // that merge took every cluster within it, not only those near the folds
   double seconds = 0;                // wall time of parametrize()
 };
 

@@ -306,20 +306,6 @@ struct Try {
   bool near_folds;
 };
 
-// The merged cone sets already tried (their hashes), shared by the tries that run at once.
-class TriedCones {
- public:
-  // True the first time `hash` is claimed.
-  bool claim(std::uint64_t hash) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return seen_.insert(hash).second;
-  }
-
- private:
-  std::mutex mutex_;
-  std::set<std::uint64_t> seen_;
-};
-
 class ComponentSolver {
  public:
   ComponentSolver(const SurfaceGraph& g, const std::vector<FaceFrame>& frames, const std::vector<std::uint32_t>& faces,
@@ -335,17 +321,18 @@ class ComponentSolver {
   // merge_close_cones changed the field's cones; and did so for every cluster within its radius.
   bool merged() const { return merged_; }
   bool merged_everything() const { return merged_everything_; }
+  std::uint64_t cones_hash() const { return cones_hash_; }
 
   // only_if_merged: stop after the field where no cones lie within the merge radius (the rest
   // would repeat the solve without merging).
-  // only_if_merged also stops where `tried` already holds the same merged cones (another radius
-  // that merged the same clusters: the rest would repeat that try exactly).
-  void run(bool only_if_merged = false, TriedCones* tried = nullptr) {
+  // only_if_merged also stops where `tried` (the hashes of earlier tries' merged cones) holds
+  // these merged cones: another radius that merged the same clusters, whose try this would repeat.
+  void run(bool only_if_merged = false, const std::set<std::uint64_t>* tried = nullptr) {
     index_local();
     timer_.mark("index");
     solve_field();
     if (only_if_merged && !merged_) return;
-    if (only_if_merged && tried && !tried->claim(cones_hash_)) {
+    if (only_if_merged && tried && tried->count(cones_hash_)) {
       merged_ = false;
       return;
     }
@@ -2296,22 +2283,24 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
     r.stats = detail::measure_graph(g, frames, r.corner_tiles, options, &r.defect_edges);
   };
   const auto folds = [](const TilingStats& s) { return s.flipped_faces + s.degenerate_faces; };
-  // Every component solved, rounded and unfolded, its cones merged within `merge` tiles (0: as the
-  // field has them). With `merge` > 0 and nothing within it, returns nothing.
   std::vector<glm::dvec3> fold_points;  // centroids of the triangles the field's own cones left folded
-  TriedCones tried_cones;
+  std::set<std::uint64_t> tried_cones;  // the merged cones of the tries of earlier rounds (hashes)
   // Every component solved, rounded and unfolded, its cones merged within `merge` tiles (0: as the
-  // field has them), near the folds only or everywhere. With `merge` > 0 and nothing to merge,
-  // returns nothing; `everything`: the try near the folds merged every cluster there is.
-  const auto solve = [&](double merge, bool near_folds, bool& everything, PhaseTimer& clock) -> std::optional<TileParametrization> {
+  // field has them), near the folds only or everywhere. With `merge` > 0 and nothing to merge (or
+  // the same merged cones as an earlier round's try), returns nothing; `everything`: the try near
+  // the folds merged every cluster there is; `hash`: its merged cones (one component).
+  const auto solve = [&](double merge, bool near_folds, bool& everything, std::uint64_t& hash,
+                         PhaseTimer& clock) -> std::optional<TileParametrization> {
     TileParametrization r = result;
     std::vector<glm::vec2> greedy_tiles(mesh.indices.size(), glm::vec2(0.0f));
     bool separated = false, merged = false;
     everything = true;
+    hash = 0;
     for (const auto& faces : components) {
       ComponentSolver solver(g, frames, faces, options, aligned ? &targets : nullptr, aligned ? &confidence : nullptr, r,
                              greedy_tiles, what, clock, merge, near_folds ? &fold_points : nullptr);
       solver.run(merge > 0 && components.size() == 1, &tried_cones);
+      hash = solver.cones_hash();
       separated |= solver.separated();
       merged |= solver.merged();
       everything = everything && solver.merged_everything();
@@ -2343,7 +2332,8 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
     return r;
   };
   bool unused = true;
-  TileParametrization first = *solve(0.0, false, unused, timer);
+  std::uint64_t no_hash = 0;
+  TileParametrization first = *solve(0.0, false, unused, no_hash, timer);
   // Folds left: cones the field put a fraction of a tile apart, which the rounding either put on
   // one lattice point or pulled apart (docs/TILING.md, "Cones a fraction of a tile apart"). The
   // field's cones are merged within growing radii, up to options.cone_merge tiles, first only
@@ -2380,12 +2370,16 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
       if (round.empty()) break;
       std::optional<TileParametrization> tried[2];
       bool everything[2] = {true, true};
+      std::uint64_t hash[2] = {0, 0};
       PhaseTimer other_timer;
       std::future<void> other;
       if (round.size() > 1)
-        other = std::async(std::launch::async, [&] { tried[1] = solve(round[1].merge, round[1].near_folds, everything[1], other_timer); });
-      tried[0] = solve(round[0].merge, round[0].near_folds, everything[0], timer);
+        other = std::async(std::launch::async,
+                           [&] { tried[1] = solve(round[1].merge, round[1].near_folds, everything[1], hash[1], other_timer); });
+      tried[0] = solve(round[0].merge, round[0].near_folds, everything[0], hash[0], timer);
       if (other.valid()) other.get();
+      for (std::size_t j = 0; j < round.size(); ++j)
+        if (tried[j]) tried_cones.insert(hash[j]);
       for (std::size_t j = 0; j < round.size() && folds(first.stats) > 0; ++j) {
         if (round[j].near_folds && everything[j]) merged_everything.push_back(round[j].merge);
         if (!tried[j]) continue;

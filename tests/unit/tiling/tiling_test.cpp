@@ -631,6 +631,11 @@ TEST(TilingConeMerge, ConesAFractionOfATileApartAreMergedWhereTheyFold) {
   EXPECT_LE(after.stats.anisotropy_95, 1.1 * before.stats.anisotropy_95);
   EXPECT_GE(after.stats.scale_within_20, before.stats.scale_within_20 - 0.05);
   EXPECT_LE(after.stats.anisotropy_95, 1.6);
+  // The tries run two at a time (near the folds, its radii 0.25 and 0.35 merge the same clusters):
+  // the result, and the radius it names, must not depend on which finished first.
+  const auto again = parametrize(*genus2, with(0.5, 4, Alignment::Smooth), "genus2");
+  EXPECT_TRUE(again.corner_tiles == after.corner_tiles);
+  EXPECT_EQ(again.stats.cones_merged_within, after.stats.cones_merged_within);
   TilingOptions fine = with(0.1, 4, Alignment::Smooth);
   const auto merged_fine = parametrize(*genus2, fine, "genus2");
   fine.cone_merge = 0.0;

@@ -323,10 +323,9 @@ class ComponentSolver {
   bool merged_everything() const { return merged_everything_; }
   std::uint64_t cones_hash() const { return cones_hash_; }
 
-  // only_if_merged: stop after the field where no cones lie within the merge radius (the rest
-  // would repeat the solve without merging).
-  // only_if_merged also stops where `tried` (the hashes of earlier tries' merged cones) holds
-  // these merged cones: another radius that merged the same clusters, whose try this would repeat.
+  // only_if_merged: stop after the field where nothing was merged (the rest would repeat the
+  // solve without merging) or where `tried` (the hashes of earlier tries' merged cones) holds
+  // these merged cones (another radius that merged the same clusters: this would repeat its try).
   void run(bool only_if_merged = false, const std::set<std::uint64_t>* tried = nullptr) {
     index_local();
     timer_.mark("index");
@@ -532,16 +531,18 @@ class ComponentSolver {
     }
   }
 
-  // Cones nearer each other than options_.cone_merge tiles. Two quarter-turn cones on distinct
-  // lattice points lie at least 1/sqrt(2) tiles apart, so the rounding either puts a pair much
-  // nearer than that on one point (the triangles between them collapse: folds no move of a free
-  // vertex undoes, "Cones kept apart" in docs/TILING.md) or pulls it apart (stretch). Such a
-  // cluster of cones is replaced by its sum: a pair of opposite indices cancels, a pair of +1/4
-  // becomes one cone of +1/2 on the cluster's medoid (index at most 1/2 in magnitude, so the cone
-  // angle stays at least pi), and the field is solved again for the trivial connection with exactly
-  // those cones (Crane, Desbrun, Schroeder 2010: every vertex's holonomy set to its cone's angle,
-  // the adjustment of least norm). Distances are along the mesh's edges (an upper bound of the
-  // geodesic one). Clusters are complete-linkage: every two cones of one lie within the radius.
+  // Cones nearer each other than merge_ tiles (one try of TilingOptions::cone_merge's ladder,
+  // parametrize() below). Two quarter-turn cones on distinct lattice points lie at least
+  // 1/sqrt(2) tiles apart, so the rounding either puts a pair much nearer than that on one point
+  // (the triangles between them collapse: folds no move of a free vertex undoes, "Cones kept
+  // apart" in docs/TILING.md) or pulls it apart (stretch). Such a cluster of cones is replaced by
+  // its sum: a pair of opposite indices cancels, a pair of +1/4 becomes one cone of +1/2 on the
+  // cluster's medoid (index at most 1/2 in magnitude, so the cone angle stays at least pi), and
+  // the field is solved again for the trivial connection with exactly those cones (Crane,
+  // Desbrun, Schroeder 2010: every vertex's holonomy set to its cone's angle, the adjustment of
+  // least norm). Distances are along the mesh's edges (an upper bound of the geodesic one).
+  // Clusters are complete-linkage: every two cones of one lie within the radius.
+  // The prescribed holonomy replaces cone_smoothing's adjustment where both are asked for.
   // Returns whether anything was merged (else the field stays as it was, bit for bit).
   bool merge_close_cones() {
     const int most = n_ / 2;  // |sum| in units of 1/N: index at most 1/2

@@ -154,6 +154,42 @@ TEST(TilingSharedModels, SpotWithShippedPebblesSettingsMergesItsNearestCones) {
   EXPECT_GE(t.stats.scale_within_20, 0.925);
 }
 
+// The shared photographic materials on Spot at their own settings (materials/shared/crate.toml:
+// 0.8 m, symmetry 2, up; ground054.toml: 1.0 m, symmetry 4, smooth): a tile about as large as
+// the cow's body, so every horn, ear and hoof holds cones a fraction of a tile apart. With the
+// field's own cones 88 and 438 triangles folded (measured 2026-12-25: p95 5.27 and 9.47); merged
+// where they fold (docs/TILING.md, "Cones a fraction of a tile apart"), none: 32 and 13 cones,
+// p95 4.52 and 3.55, within 20% 0.687 and 0.606 (0.616 and 0.588 before). Bounds: no fold, the
+// p95 the rule allows (1.1x the field's own), within 20% no lower than before. 5 s here, 95 s
+// under AddressSanitizer: skipped there, where the same code runs in the pebbles' test above and
+// in tiling_test.cpp's ConesAFractionOfATileApartAreMergedWhereTheyFold.
+TEST(TilingSharedModels, SpotWithTheSharedCrateAndGroundAtTheirOwnTileSizesDoesNotFold) {
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  GTEST_SKIP() << "95 s under AddressSanitizer; the cone merge runs under it in the pebbles' and genus2's tests";
+#endif
+#endif
+  const auto spot = shared_spot();
+  if (!spot) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
+  const struct {
+    const char* name;
+    TilingOptions options;
+    double max_anisotropy_95, min_scale_within_20;
+  } cases[] = {{"spot-crate", test::with(0.8, 2, Alignment::Up), 1.1 * 5.27, 0.616},
+               {"spot-ground054", test::with(1.0, 4, Alignment::Smooth), 1.1 * 9.47, 0.588}};
+  for (const auto& c : cases) {
+    const TileParametrization t = parametrize(*spot, c.options, c.name);
+    std::printf("%-16s %6zu faces %3zu cones (the field's %zu)  within20 %.3f  aniso95 %.3f  folds %zu + %zu of no area\n", c.name,
+                t.stats.faces, t.cones.size(), t.stats.field_cones, t.stats.scale_within_20, t.stats.anisotropy_95,
+                t.stats.flipped_faces, t.stats.degenerate_faces);
+    EXPECT_EQ(t.stats.defect_edges, 0u) << c.name;
+    EXPECT_EQ(t.stats.flipped_faces + t.stats.degenerate_faces, 0u) << c.name;  // 88 and 438 with the field's own cones
+    EXPECT_GT(t.stats.cones_merged_within, 0.0) << c.name;
+    EXPECT_LE(t.stats.anisotropy_95, c.max_anisotropy_95) << c.name;
+    EXPECT_GE(t.stats.scale_within_20, c.min_scale_within_20) << c.name;
+  }
+}
+
 // Spot Loop-subdivided twice (93696 triangles: mesotile-bench tiling's Spot row) at 0.1 m tiles.
 // The greedy rounding put three pairs of cones 0.18-0.30 tiles apart (10-15 faces) on one lattice
 // point; the one-ring test of separate_cones (a triangle with two cones, a free vertex that sees

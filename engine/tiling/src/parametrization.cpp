@@ -318,9 +318,8 @@ class ComponentSolver {
 
   // separate_cones changed a rounded translation: greedy_tiles holds the coordinates without it.
   bool separated() const { return separated_; }
-  // merge_close_cones changed the field's cones; and did so for every cluster within its radius.
+  // merge_close_cones changed the field's cones.
   bool merged() const { return merged_; }
-  bool merged_everything() const { return merged_everything_; }
   std::uint64_t cones_hash() const { return cones_hash_; }
 
   // only_if_merged: stop after the field where nothing was merged (the rest would repeat the
@@ -358,7 +357,6 @@ class ComponentSolver {
   PhaseTimer& timer_;
   double merge_ = 0.0;  // tiles: cones nearer each other than this are merged (0: none)
   const std::vector<glm::dvec3>* folds_;  // merge only near these (centroids of folded triangles); null: everywhere
-  bool merged_everything_ = true;          // no cluster was left out for being far from the folds
   bool merged_ = false;
 
   int n_ = 4;  // symmetry
@@ -625,10 +623,7 @@ class ComponentSolver {
           for (const glm::dvec3& q : *folds_) near_fold = near_fold || glm::dot(p - q, p - q) < r2;
         }
         apply[c] = near_fold;
-        if (members[c].size() > 1) {
-          if (near_fold) merged = true;
-          else merged_everything_ = false;
-        }
+        merged = merged || (near_fold && members[c].size() > 1);
       }
       if (!merged) return false;
     }
@@ -2288,14 +2283,13 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   std::set<std::uint64_t> tried_cones;  // the merged cones of the tries of earlier rounds (hashes)
   // Every component solved, rounded and unfolded, its cones merged within `merge` tiles (0: as the
   // field has them), near the folds only or everywhere. With `merge` > 0 and nothing to merge (or
-  // the same merged cones as an earlier round's try), returns nothing; `everything`: the try near
-  // the folds merged every cluster there is; `hash`: its merged cones (one component).
-  const auto solve = [&](double merge, bool near_folds, bool& everything, std::uint64_t& hash,
+  // the same merged cones as an earlier round's try: everywhere, where near the folds already
+  // took every cluster), returns nothing; `hash`: its merged cones (one component).
+  const auto solve = [&](double merge, bool near_folds, std::uint64_t& hash,
                          PhaseTimer& clock) -> std::optional<TileParametrization> {
     TileParametrization r = result;
     std::vector<glm::vec2> greedy_tiles(mesh.indices.size(), glm::vec2(0.0f));
     bool separated = false, merged = false;
-    everything = true;
     hash = 0;
     for (const auto& faces : components) {
       ComponentSolver solver(g, frames, faces, options, aligned ? &targets : nullptr, aligned ? &confidence : nullptr, r,
@@ -2304,7 +2298,6 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
       hash = solver.cones_hash();
       separated |= solver.separated();
       merged |= solver.merged();
-      everything = everything && solver.merged_everything();
     }
     if (merge > 0 && !merged) return std::nullopt;
     clock.mark("free");
@@ -2332,9 +2325,8 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
     }
     return r;
   };
-  bool unused = true;
   std::uint64_t no_hash = 0;
-  TileParametrization first = *solve(0.0, false, unused, no_hash, timer);
+  TileParametrization first = *solve(0.0, false, no_hash, timer);
   // Folds left: cones the field put a fraction of a tile apart, which the rounding either put on
   // one lattice point or pulled apart (docs/TILING.md, "Cones a fraction of a tile apart"). The
   // field's cones are merged within growing radii, up to options.cone_merge tiles, first only
@@ -2358,31 +2350,24 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
         if (r < options.cone_merge - 1e-9) tries.push_back({r, near_folds});
       if (options.cone_merge > 0) tries.push_back({options.cone_merge, near_folds});
     }
-    std::vector<double> merged_everything;  // radii whose try near the folds merged every cluster
-    const auto needed = [&](const Try& t) {
-      return t.near_folds || std::find(merged_everything.begin(), merged_everything.end(), t.merge) == merged_everything.end();
-    };
     // Two tries at a time, one on each core, judged in order as one after the other would be.
     std::size_t next = 0;
     while (folds(first.stats) > 0) {
       std::vector<Try> round;
-      for (; next < tries.size() && round.size() < 2; ++next)
-        if (needed(tries[next])) round.push_back(tries[next]);
+      for (; next < tries.size() && round.size() < 2; ++next) round.push_back(tries[next]);
       if (round.empty()) break;
       std::optional<TileParametrization> tried[2];
-      bool everything[2] = {true, true};
       std::uint64_t hash[2] = {0, 0};
       PhaseTimer other_timer;
       std::future<void> other;
       if (round.size() > 1)
         other = std::async(std::launch::async,
-                           [&] { tried[1] = solve(round[1].merge, round[1].near_folds, everything[1], hash[1], other_timer); });
-      tried[0] = solve(round[0].merge, round[0].near_folds, everything[0], hash[0], timer);
+                           [&] { tried[1] = solve(round[1].merge, round[1].near_folds, hash[1], other_timer); });
+      tried[0] = solve(round[0].merge, round[0].near_folds, hash[0], timer);
       if (other.valid()) other.get();
       for (std::size_t j = 0; j < round.size(); ++j)
         if (tried[j]) tried_cones.insert(hash[j]);
       for (std::size_t j = 0; j < round.size() && folds(first.stats) > 0; ++j) {
-        if (round[j].near_folds && everything[j]) merged_everything.push_back(round[j].merge);
         if (!tried[j]) continue;
         const TilingStats& t = tried[j]->stats;
         const bool within = t.anisotropy_95 <= 1.1 * unmerged.anisotropy_95 && t.scale_within_20 >= unmerged.scale_within_20 - 0.05;

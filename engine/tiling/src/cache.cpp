@@ -30,8 +30,9 @@ namespace {
 // Poisson target's smooth per-face scale in the relaxation (parametrization.cpp, ScaleSmoother). 10:
 // the rounding keeps apart cones that meet on one lattice point further than a one-ring apart
 // (separate_cones' cone trees). 11: where the coordinates fold, the field's cones within a
-// fraction of a tile are merged (TilingOptions::cone_merge).
-constexpr std::uint32_t kTilingVersion = 11;
+// fraction of a tile are merged (TilingOptions::cone_merge). 12: the smoothest field's inverse
+// iteration ends with three rounds renormalised face by face (parametrization.cpp).
+constexpr std::uint32_t kTilingVersion = 12;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);
 

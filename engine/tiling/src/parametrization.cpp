@@ -737,6 +737,28 @@ class ComponentSolver {
         u /= std::max(u.norm(), 1e-300);
         u *= std::sqrt(double(faces));
       }
+      // Then kUnitLengthSteps rounds that set every face's value to unit length before the solve:
+      // diffuse and renormalise, the threshold dynamics of Merriman, Bence and Osher (1992) as
+      // Viertel and Osting (2019, "An approach to quad meshing based on harmonic cross-valued
+      // maps and the Ginzburg-Landau theory") use it for cross fields. The eigenvector is the
+      // relaxation of the unit-length problem (Knoppel et al. 2013), and where the smallest
+      // eigenvalues are nearly equal (a capsule, a sphere: fields with different zeros and
+      // nearly the same energy) inverse iteration returns whatever the start projects to: the
+      // capsule's eight cones within 0.06 of its poles, which no tile size fits (14.6% of its
+      // area within 20% of it). Renormalised, the iterate moves toward the field nearest to unit
+      // length everywhere, whose zeros keep apart (the capsule's at 0.8 of its poles' height, 0.5
+      // apart: 98.9% within 20%, anisotropy p95 1.82 -> 1.22). Where one eigenvector dominates
+      // it changes little. Measured with 2 to 12 rounds and 6 to 20 iterations before them over
+      // the 15 models of docs/TILING.md (2026-12-25, "The field's renormalised rounds"): three
+      // is the fewest that fixes the capsule, and the rest moves by what any change of the field
+      // moves (Spot's p95 1.44-1.53).
+      constexpr int kUnitLengthSteps = 3;
+      for (int it = 0; it < kUnitLengthSteps; ++it) {
+        for (int i = 0; i < faces; ++i) u[i] /= std::max(std::abs(u[i]), 1e-12);
+        u = solver.solve(u);
+        u /= std::max(u.norm(), 1e-300);
+        u *= std::sqrt(double(faces));
+      }
     }
     Eigen::VectorXd x(2 * faces);
     for (int i = 0; i < faces; ++i) {

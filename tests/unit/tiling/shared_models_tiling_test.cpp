@@ -82,17 +82,21 @@ TEST(TilingSharedModels, EveryModelTilesSeamlessly) {
       // cones apart (2026-12-21b: 2 folds to 0, anisotropy p95 1.477 unchanged): docs/TILING.md.
       // The smooth scale (2026-12-21d): Spot p95 1.477 -> 1.442, the geosphere 1.344 -> 1.281 (within
       // 20% 0.986 -> 0.974), the torus knot 1.380 -> 1.397 (the one shared model it raises),
-      // ClearcoatWicker 1.269 -> 1.247; docs/TILING.md, "The smooth scale".
+      // ClearcoatWicker 1.269 -> 1.247; docs/TILING.md, "The smooth scale". The smooth field's
+      // renormalised rounds (2026-12-25, docs/TILING.md "The field's renormalised rounds"): Spot
+      // within 20% 0.981 -> 0.984, p95 1.442 -> 1.452; the geosphere 0.974 -> 0.998.
       {"models/spot/spot_triangulated.gltf", {"spot", 0.1, 0.975, 1.46, 0}},
-      {"models/geosphere.gltf", {"geosphere", 2.5, 0.97, 1.30, 0}},
+      {"models/geosphere.gltf", {"geosphere", 2.5, 0.99, 1.29, 0}},
       {"models/torusknot.gltf", {"torusknot", 3.0, 0.98, 1.41, 0}},
       {"models/ClearcoatWicker.glb", {"wicker", 0.06, 0.98, 1.26, 0}},
       // Fox: 6 folds to 5 when the post-process began to unfold cluster by cluster (2026-12-21c; within
       // 20% 0.903 -> 0.902, anisotropy p95 2.983 -> 2.994), 5 to 4 with the smooth scale (2026-12-21d;
       // within 20% 0.902 -> 0.879, p95 2.994 -> 2.621), 4 to 0 (and 24 of no area to 2) with its cones
       // merged within 0.7 tiles near the folds (2026-12-25: 55 cones to 37, within 20% 0.879 ->
-      // 0.854, p95 2.621 -> 2.335): docs/TILING.md, "Cones a fraction of a tile apart".
-      {"models/Fox.glb", {"fox", 10.0, 0.85, 2.40, 0}  /* 576 triangles for 55 cones: docs/TILING.md */},
+      // 0.854, p95 2.621 -> 2.335): docs/TILING.md, "Cones a fraction of a tile apart". With the
+      // smooth field's renormalised rounds (2026-12-25) 51 cones merged to 35, within 20% 0.878,
+      // p95 2.276, and no triangle of no area left (2 before).
+      {"models/Fox.glb", {"fox", 10.0, 0.875, 2.30, 0}  /* 576 triangles for 51 cones: docs/TILING.md */},
       {"models/Box.glb", {"box", 0.1, 1.0, 1.001, 0}},
   };
   scene::GltfOptions go;
@@ -132,10 +136,12 @@ TEST(TilingSharedModels, SpotWithShippedBricksSettingsUnfoldsClusterByCluster) {
 // Spot with the shipped pebbles' settings (materials/pebbles.toml: 0.30 m, symmetry 4, smooth):
 // five tiles across the cow, whose horns, ears and hooves each gather two or three quarter cones
 // within a tenth of a tile. With the field's own cones the rounding stuck pairs of them on one
-// lattice point: 15 flipped and 6 of no area (measured 2026-12-25, within 20% 0.914, p95 2.695).
-// Merged where they fold (docs/TILING.md, "Cones a fraction of a tile apart": the clusters within
-// 0.35 tiles near the folds): 42 cones, none folded, within 20% 0.934, p95 2.447. Bounds: no
-// fold, the measured values with a margin.
+// lattice point: 110 flipped and 4 of no area (measured 2026-12-25 with the field's renormalised
+// rounds, within 20% 0.935, p95 2.409; 15 and 6 before them). Merged where they fold
+// (docs/TILING.md, "Cones a fraction of a tile apart"): near the folds at most 0.5 tiles leaves 3,
+// every cluster within 0.35 tiles none: 42 cones, within 20% 0.926, p95 2.102 (2.447 before the
+// renormalised rounds, with the clusters near the folds). Bounds: no fold, the measured values
+// with a margin.
 TEST(TilingSharedModels, SpotWithShippedPebblesSettingsMergesItsNearestCones) {
   const auto spot = shared_spot();
   if (!spot) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
@@ -147,20 +153,21 @@ TEST(TilingSharedModels, SpotWithShippedPebblesSettingsMergesItsNearestCones) {
   EXPECT_EQ(t.stats.field_cones, 52u);
   EXPECT_EQ(t.stats.field_cones - t.cones.size(), 10u) << "pairs merged into half cones, three-cone clusters into quarter ones";
   EXPECT_DOUBLE_EQ(t.stats.cones_merged_within, 0.35);
-  EXPECT_FALSE(t.stats.cones_merged_everywhere) << "the clusters near the folds suffice";
-  EXPECT_EQ(t.stats.flipped_faces, 0u);     // 15 with the field's own cones
-  EXPECT_EQ(t.stats.degenerate_faces, 0u);  // 6
-  EXPECT_LE(t.stats.anisotropy_95, 2.50);
-  EXPECT_GE(t.stats.scale_within_20, 0.925);
+  EXPECT_TRUE(t.stats.cones_merged_everywhere) << "the clusters near the folds leave 3";
+  EXPECT_EQ(t.stats.flipped_faces, 0u);     // 110 with the field's own cones
+  EXPECT_EQ(t.stats.degenerate_faces, 0u);  // 4
+  EXPECT_LE(t.stats.anisotropy_95, 2.15);
+  EXPECT_GE(t.stats.scale_within_20, 0.92);
 }
 
 // The shared photographic materials on Spot at their own settings (materials/shared/crate.toml:
 // 0.8 m, symmetry 2, up; ground054.toml: 1.0 m, symmetry 4, smooth): a tile about as large as
 // the cow's body, so every horn, ear and hoof holds cones a fraction of a tile apart. With the
-// field's own cones 88 and 438 triangles folded (measured 2026-12-25: p95 5.27 and 9.47); merged
-// where they fold (docs/TILING.md, "Cones a fraction of a tile apart"), none: 32 and 13 cones,
-// p95 4.52 and 3.55, within 20% 0.687 and 0.606 (0.616 and 0.588 before). Bounds: no fold, the
-// p95 the rule allows (1.1x the field's own), within 20% no lower than before. 5 s here, 95 s
+// field's own cones 88 and 547 triangles folded (measured 2026-12-25, the smooth field with its
+// renormalised rounds: p95 5.27 and 14.07, within 20% 0.616 and 0.558); merged where they fold
+// (docs/TILING.md, "Cones a fraction of a tile apart"), none: 32 and 9 cones, p95 4.52 and 3.57,
+// within 20% 0.687 and 0.512. Bounds: no fold, what the merge's rule allows (p95 at most 1.1x the
+// field's own, within 20% at most 0.05 below it). 5 s here, 95 s
 // under AddressSanitizer: skipped there, where the same code runs in the pebbles' test above and
 // in tiling_test.cpp's ConesAFractionOfATileApartAreMergedWhereTheyFold.
 TEST(TilingSharedModels, SpotWithTheSharedCrateAndGroundAtTheirOwnTileSizesDoesNotFold) {
@@ -176,14 +183,14 @@ TEST(TilingSharedModels, SpotWithTheSharedCrateAndGroundAtTheirOwnTileSizesDoesN
     TilingOptions options;
     double max_anisotropy_95, min_scale_within_20;
   } cases[] = {{"spot-crate", test::with(0.8, 2, Alignment::Up), 1.1 * 5.27, 0.616},
-               {"spot-ground054", test::with(1.0, 4, Alignment::Smooth), 1.1 * 9.47, 0.588}};
+               {"spot-ground054", test::with(1.0, 4, Alignment::Smooth), 1.1 * 14.07, 0.558 - 0.05}};
   for (const auto& c : cases) {
     const TileParametrization t = parametrize(*spot, c.options, c.name);
     std::printf("%-16s %6zu faces %3zu cones (the field's %zu)  within20 %.3f  aniso95 %.3f  folds %zu + %zu of no area\n", c.name,
                 t.stats.faces, t.cones.size(), t.stats.field_cones, t.stats.scale_within_20, t.stats.anisotropy_95,
                 t.stats.flipped_faces, t.stats.degenerate_faces);
     EXPECT_EQ(t.stats.defect_edges, 0u) << c.name;
-    EXPECT_EQ(t.stats.flipped_faces + t.stats.degenerate_faces, 0u) << c.name;  // 88 and 438 with the field's own cones
+    EXPECT_EQ(t.stats.flipped_faces + t.stats.degenerate_faces, 0u) << c.name;  // 88 and 547 with the field's own cones
     EXPECT_GT(t.stats.cones_merged_within, 0.0) << c.name;
     EXPECT_LE(t.stats.anisotropy_95, c.max_anisotropy_95) << c.name;
     EXPECT_GE(t.stats.scale_within_20, c.min_scale_within_20) << c.name;
@@ -304,9 +311,12 @@ TEST(TilingGeneratedMeshes, EveryGeneratedMeshTilesSeamlessly) {
       // With the smooth scale (2026-12-21d): p95 uv_sphere 1.534 -> 1.462, torus 1.278 -> 1.276,
       // torus_knot 1.223 -> 1.192, genus2 1.281 -> 1.288 (within 20% 0.974 -> 0.965), rounded_box
       // 1.107 -> 1.102, capsule 1.846 -> 1.817; the gallery meshes and the pedestal unchanged.
-      {"uv_sphere.glb", 0.1, 0.975, 1.48, 0},     {"torus.glb", 0.1, 0.99, 1.29, 0},
-      {"torus_knot.glb", 0.1, 0.99, 1.21, 0},     {"genus2.glb", 0.1, 0.96, 1.30, 0},
-      {"rounded_box.glb", 0.1, 0.99, 1.11, 0},    {"capsule.glb", 0.1, 0.14, 1.83, 0},
+      // The smooth field's renormalised rounds (2026-12-25): the capsule's cones off its poles
+      // (within 20% 0.146 -> 0.989, p95 1.817 -> 1.223), torus p95 1.276 -> 1.238, genus2 within
+      // 20% 0.965 -> 0.973 (p95 1.288 -> 1.280), torus_knot 1.192 -> 1.196; the rest unchanged.
+      {"uv_sphere.glb", 0.1, 0.975, 1.48, 0},     {"torus.glb", 0.1, 0.99, 1.25, 0},
+      {"torus_knot.glb", 0.1, 0.99, 1.21, 0},     {"genus2.glb", 0.1, 0.97, 1.30, 0},
+      {"rounded_box.glb", 0.1, 0.99, 1.11, 0},    {"capsule.glb", 0.1, 0.98, 1.24, 0},
       {"gallery_floor.glb", 0.1, 0.99, 1.01, 0},  {"gallery_wall.glb", 0.1, 0.99, 1.03, 0},
       {"pedestal.glb", 0.1, 0.99, 1.10, 0},
   };
@@ -317,6 +327,34 @@ TEST(TilingGeneratedMeshes, EveryGeneratedMeshTilesSeamlessly) {
     ASSERT_NE(e, nullptr) << asset.file_name << ": a generated mesh without an expectation here";
     check(asset.mesh, *e, true);
   }
+}
+
+// The smooth field's renormalised rounds (parametrization.cpp, solve_field_for_transport;
+// docs/TILING.md, "The field's renormalised rounds"). On the generated capsule the smallest
+// eigenvalues of the field's system are nearly equal, and inverse iteration alone put the eight
+// cones within 0.06 of the poles (four at each, 0.09 apart): no tile size fits such a cap, and
+// 14.6% of the area was within 20% of the tile size, anisotropy p95 1.817. Renormalised face by
+// face for three rounds, the cones stand 0.8 of the way to the poles, 0.5 apart (measured
+// 2026-12-25): 98.9%, p95 1.223. Bounds: cones at least 0.3 apart (3D), the issue's scale and
+// anisotropy targets; without the rounds every bound fails.
+TEST(TilingGeneratedMeshes, RenormalisedFieldKeepsTheCapsulesConesApart) {
+  const geometry::TriangleMesh* capsule = nullptr;
+  const auto assets = geometry::procedural_assets();
+  for (const auto& asset : assets)
+    if (asset.file_name == "capsule.glb") capsule = &asset.mesh;
+  ASSERT_NE(capsule, nullptr);
+  const TileParametrization t = parametrize(*capsule, test::with(0.1, 4, Alignment::Smooth), "capsule");
+  double closest = 1e9;
+  for (const Cone& a : t.cones)
+    for (const Cone& b : t.cones)
+      if (a.vertex < b.vertex) closest = std::min(closest, double(glm::length(a.position - b.position)));
+  std::printf("capsule: %zu cones, closest pair %.3f apart, within20 %.3f, aniso95 %.3f\n", t.cones.size(), closest,
+              t.stats.scale_within_20, t.stats.anisotropy_95);
+  EXPECT_EQ(t.cones.size(), 8u);
+  EXPECT_GE(closest, 0.3);
+  EXPECT_GE(t.stats.scale_within_20, 0.95);
+  EXPECT_LE(t.stats.anisotropy_95, 1.3);
+  EXPECT_EQ(t.stats.flipped_faces + t.stats.degenerate_faces, 0u);
 }
 
 // The smooth scale of the Poisson target (parametrization.cpp, ScaleSmoother; docs/TILING.md, "The

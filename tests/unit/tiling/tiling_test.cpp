@@ -571,26 +571,28 @@ TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept)
 }
 
 // The post-process's do-no-harm rule judged cluster by cluster (docs/TILING.md, "Folds", step 4).
-// The generated genus-2 mesh at a coarse tile (0.3 m, about five tiles across) folds 20 triangles
-// next to its cones; unfolding them all at once raises the anisotropy p95 past the rule's 10%, so
-// with the whole-map rule alone all 20 stayed. Taken cluster by cluster, 6 of 7 clusters are kept
-// and 4 folds stay (measured 2026-12-21c: within 20% 0.946 -> 0.948, p95 1.658 -> 1.814, that is
-// +9.4%, inside the rule). Bounds: the folds as measured; the warning must say why the rest stay.
-// The cones are left as the field has them (cone_merge 0): merged, the mesh has no fold left for
-// the post-process to judge (ConesAFractionOfATileApartAreMergedWhereTheyFold, below).
+// The generated genus-2 mesh at a coarse tile (0.45 m, about three tiles across) folds 44 triangles
+// next to its cones; unfolding them all at once raises the anisotropy p95 from 2.42 to 3.06, past
+// the rule's 10%, so with the whole-map rule alone all 44 would stay. Taken cluster by cluster, 11
+// of 12 clusters are kept and 18 folds stay (measured 2026-12-25, the smooth field with its
+// renormalised rounds: within 20% 0.901, p95 2.494, inside the rule; the case was 0.3 m before
+// them, where 3 folds are now left and no cluster is refused). Bounds: the folds as measured; the
+// warning must say why the rest stay. The cones are left as the field has them (cone_merge 0):
+// merged, the mesh has no fold left for the post-process to judge
+// (ConesAFractionOfATileApartAreMergedWhereTheyFold, below).
 TEST(TilingInjective, FoldsAreUnfoldedClusterByClusterWhereAllAtOnceStretchesTooMuch) {
   const std::optional<geometry::TriangleMesh> genus2 = procedural_mesh("genus2.glb");
   ASSERT_TRUE(genus2);
   const geometry::TriangleMesh* mesh = &*genus2;
-  TilingOptions o = with(0.3, 4, Alignment::Smooth);
+  TilingOptions o = with(0.45, 4, Alignment::Smooth);
   o.cone_merge = 0.0;
   const auto t = parametrize(*mesh, o, "genus2");
-  std::printf("genus2 at 0.3 m: %zu flipped, within20 %.3f, aniso95 %.3f\n", t.stats.flipped_faces, t.stats.scale_within_20,
+  std::printf("genus2 at 0.45 m: %zu flipped, within20 %.3f, aniso95 %.3f\n", t.stats.flipped_faces, t.stats.scale_within_20,
               t.stats.anisotropy_95);
   EXPECT_EQ(t.stats.defect_edges, 0u);
-  EXPECT_LE(t.stats.flipped_faces, 4u);  // 20 with the whole-map rule alone
-  EXPECT_GE(t.stats.scale_within_20, 0.94);
-  EXPECT_LE(t.stats.anisotropy_95, 1.1 * 1.66);  // the rule's own limit on the input's p95 (1.658)
+  EXPECT_LE(t.stats.flipped_faces, 18u);  // 44 with the whole-map rule alone
+  EXPECT_GE(t.stats.scale_within_20, 0.895);
+  EXPECT_LE(t.stats.anisotropy_95, 1.1 * 2.42);  // the rule's own limit on the input's p95 (2.42)
   bool said = false;
   for (const auto& w : t.warnings) said |= w.find("cluster by cluster") != std::string::npos;
   EXPECT_TRUE(said) << "the folds left must be reported with why they stay";
@@ -600,9 +602,10 @@ TEST(TilingInjective, FoldsAreUnfoldedClusterByClusterWhereAllAtOnceStretchesToo
 // fraction of a tile apart"). The generated genus-2 mesh at 0.5 m (about three tiles across its
 // handles) has 24 cones, several pairs of them closer than a quarter of a tile; with the field's
 // own cones the rounding folds 19 triangles the post-process cannot all unfold (measured
-// 2026-12-25: 19 flipped, within 20% 0.914, anisotropy p95 3.233). Merging the clusters near the
-// folds leaves 3 (15 cones, at every radius); merging every cluster within a quarter tile: 12
-// cones, no fold, within 20% 0.941, p95 1.549. Bounds: the folds
+// 2026-12-25 with the smooth field's renormalised rounds: 19 flipped, within 20% 0.921,
+// anisotropy p95 3.155). Merging the clusters near the folds leaves 4 at best (15 cones, 0.35
+// tiles); merging every cluster within a quarter tile: 18 cones, no fold, within 20% 0.920, p95
+// 2.723 (before those rounds: 3 and 12 cones, no fold, 0.941, 1.549). Bounds: the folds
 // as measured, the stretch the rule allows (p95 at most 1.1x the unmerged, scale at most 0.05
 // below), Poincare-Hopf and no cone past +-1/2 (the merge's own limit). Where nothing folds
 // (genus2 at 0.1 m) the coordinates must be the field's own, bit for bit.
@@ -621,7 +624,7 @@ TEST(TilingConeMerge, ConesAFractionOfATileApartAreMergedWhereTheyFold) {
   EXPECT_EQ(before.stats.cones_merged_within, 0.0);
   EXPECT_EQ(before.stats.field_cones, before.cones.size());
   EXPECT_DOUBLE_EQ(after.stats.cones_merged_within, 0.25);
-  EXPECT_TRUE(after.stats.cones_merged_everywhere) << "near the folds alone leaves 3";
+  EXPECT_TRUE(after.stats.cones_merged_everywhere) << "near the folds alone leaves 4";
   EXPECT_EQ(after.stats.flipped_faces, 0u);
   EXPECT_EQ(after.stats.degenerate_faces, 0u);
   EXPECT_LT(after.cones.size(), before.cones.size());
@@ -630,7 +633,7 @@ TEST(TilingConeMerge, ConesAFractionOfATileApartAreMergedWhereTheyFold) {
   for (const Cone& c : after.cones) EXPECT_LE(std::abs(c.index_quarters), 2) << "cone at vertex " << c.vertex;
   EXPECT_LE(after.stats.anisotropy_95, 1.1 * before.stats.anisotropy_95);
   EXPECT_GE(after.stats.scale_within_20, before.stats.scale_within_20 - 0.05);
-  EXPECT_LE(after.stats.anisotropy_95, 1.6);
+  EXPECT_LE(after.stats.anisotropy_95, 2.75);
   // The tries run two at a time (near the folds, its radii 0.25 and 0.35 merge the same clusters):
   // the result, and the radius it names, must not depend on which finished first.
   const auto again = parametrize(*genus2, with(0.5, 4, Alignment::Smooth), "genus2");

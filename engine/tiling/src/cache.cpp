@@ -31,8 +31,9 @@ namespace {
 // the rounding keeps apart cones that meet on one lattice point further than a one-ring apart
 // (separate_cones' cone trees). 11: where the coordinates fold, the field's cones within a
 // fraction of a tile are merged (TilingOptions::cone_merge). 12: the smoothest field's inverse
-// iteration ends with three rounds renormalised face by face (parametrization.cpp).
-constexpr std::uint32_t kTilingVersion = 12;
+// iteration ends with three rounds renormalised face by face (parametrization.cpp). 13: the
+// post-process and the cone merge allow 12% more anisotropy p95 for fewer folds (10% before).
+constexpr std::uint32_t kTilingVersion = 13;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);
 

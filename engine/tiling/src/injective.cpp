@@ -429,8 +429,6 @@ constexpr double kFolded = 1e-3;
 // only where the folded ones are stuck, go to at most kRingLevel (to their best level moved more
 // of the map for no fewer folds).
 constexpr double kLevel = 0.2, kRingLevel = 0.5;
-// How much worse the anisotropy p95 may get for fewer folds before the pass gives its result up.
-constexpr double kWorstAnisotropyGrowth = 1.1;
 
 }  // namespace
 
@@ -1153,8 +1151,9 @@ void make_injective(const SurfaceGraph& g, const std::vector<FaceFrame>& frames,
       char numbers[240];
       std::snprintf(numbers, sizeof numbers,
                     " folded triangles are left as the solve made them: unfolding all %zu raised the anisotropy p95 from "
-                    "%.2f to %.2f, so they were unfolded cluster by cluster (%zu of %zu clusters kept within 10%%): ",
-                    r.folded_before, r.anisotropy_before, r.anisotropy_after, r.clusters_kept, r.clusters_tried);
+                    "%.2f to %.2f, so they were unfolded cluster by cluster (%zu of %zu clusters kept within %.0f%%): ",
+                    r.folded_before, r.anisotropy_before, r.anisotropy_after, r.clusters_kept, r.clusters_tried,
+                    100.0 * (kWorstAnisotropyGrowth - 1.0));
       text += numbers;
     } else {
       text += " triangles stay folded next to cones the rounding put on one lattice point or too close to "

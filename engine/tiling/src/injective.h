@@ -26,7 +26,8 @@
 //      flip-preventing line search of Smith and Schaefer, "Bijective Parameterization with Free
 //      Boundaries" (SIGGRAPH 2015, section 4: the largest step before a determinant reaches 0),
 //      then backtracking on the energy; kept only where it lowers the anisotropy p95.
-// The result is kept only with fewer folds and an anisotropy p95 at most 10% worse than the input;
+// The result is kept only with fewer folds and an anisotropy p95 at most 12% worse than the input
+// (kWorstAnisotropyGrowth);
 // where the whole result is not, its moved vertices are taken cluster by cluster (those that share
 // a triangle), least harm per fold removed first, each kept where the whole map still meets that
 // rule (docs/TILING.md, "Folds", step 4).
@@ -46,6 +47,14 @@
 #include <vector>
 
 namespace mesotile::tiling::detail {
+
+// How much worse the anisotropy p95 may get for fewer folds: the post-process's do-no-harm rule
+// (step 4), and the cone merge's (parametrization.cpp), which stretches at most as this pass may.
+// 1.12 since 2026-12-25b (1.1 before): with 1.1 Spot with the shipped bricks kept one flipped
+// triangle, whose cluster's unfolding took the map's p95 from 2.473 to 2.500, 1.106x its input's
+// 2.26 (docs/TILING.md, "Folds", step 4). A flipped triangle is a mirrored patch of bricks at any
+// distance; 1% more p95 is not seen.
+constexpr double kWorstAnisotropyGrowth = 1.12;
 
 // Per-corner structure recovered from coordinates (step 1).
 struct TileStructure {

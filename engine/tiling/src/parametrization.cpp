@@ -2354,7 +2354,7 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   // field's cones are merged within growing radii, up to options.cone_merge tiles, first only
   // the clusters near the folds, then every cluster, until nothing folds; the result with the
   // fewest folds (then the least anisotropy p95) is kept, among those that stretch at most as the
-  // post-process may (anisotropy p95 at most 10% above the field's own cones', injective.h) and
+  // post-process may (anisotropy p95 at most 12% above the field's own cones', injective.h) and
   // keep the scale on all but 5% more of the area. Spot with the bricks' settings: cancelling four
   // pairs removed its one fold but took p95 2.47 -> 2.79 and the courses on its face off the
   // level, so it keeps the fold.
@@ -2392,7 +2392,8 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
       for (std::size_t j = 0; j < round.size() && folds(first.stats) > 0; ++j) {
         if (!tried[j]) continue;
         const TilingStats& t = tried[j]->stats;
-        const bool within = t.anisotropy_95 <= 1.1 * unmerged.anisotropy_95 && t.scale_within_20 >= unmerged.scale_within_20 - 0.05;
+        const bool within = t.anisotropy_95 <= detail::kWorstAnisotropyGrowth * unmerged.anisotropy_95 &&
+                            t.scale_within_20 >= unmerged.scale_within_20 - 0.05;
         const bool better = within && (folds(t) < folds(first.stats) ||
                                        (folds(t) == folds(first.stats) && t.anisotropy_95 < first.stats.anisotropy_95));
         log::debug(what, ": cones merged within ", round[j].merge, " tiles", round[j].near_folds ? " near the folds: " : ": ",

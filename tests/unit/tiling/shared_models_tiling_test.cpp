@@ -116,11 +116,13 @@ TEST(TilingSharedModels, EveryModelTilesSeamlessly) {
 // stayed. Taken cluster by cluster (docs/TILING.md, "Folds", step 4) 9 of the 10 clusters are
 // kept within the same 10%: 3 flipped, p95 2.632, within 20% 0.827 (measured 2026-12-21c). With the
 // smooth scale (2026-12-21d) 23 fold before the post-process, and 10 of its 11 clusters are kept:
-// 1 flipped, p95 2.473, within 20% 0.811. Bounds: the folds as measured; p95 the rule's own limit
-// (1.1 x 2.27 = 2.497), rounded up; within 20% 0.005 below the measured value. Merging its cones
-// (2026-12-25) cancels four pairs and removes the fold, but stretches past its rule (p95 2.79,
-// within 20% 0.74) and is not kept: the bounds stay.
-TEST(TilingSharedModels, SpotWithShippedBricksSettingsUnfoldsClusterByCluster) {
+// 1 flipped, p95 2.473, within 20% 0.811. Merging its cones (2026-12-25) cancels four pairs and
+// removes the fold, but stretches past its rule (p95 2.79, within 20% 0.74) and is not kept. Since
+// the rule allows 12% (2026-12-25b, injective.h's kWorstAnisotropyGrowth) the whole untangled map
+// is kept: unfolding all 23 takes the p95 from 2.26 to 2.500 (1.106x): no fold, within 20% 0.811.
+// Bounds: no fold; p95 the rule's own limit (1.12 x 2.26 = 2.53); within 20% 0.005 below the
+// measured value. With the 10% rule it fails (1 flipped).
+TEST(TilingSharedModels, SpotWithShippedBricksSettingsDoesNotFold) {
   const auto spot = shared_spot();
   if (!spot) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
   const TileParametrization t = parametrize(*spot, test::with(0.30, 2, Alignment::Up), "spot-bricks");
@@ -128,8 +130,9 @@ TEST(TilingSharedModels, SpotWithShippedBricksSettingsUnfoldsClusterByCluster) {
               t.stats.scale_within_20, t.stats.anisotropy_95, t.stats.flipped_faces);
   EXPECT_EQ(t.stats.defect_edges, 0u);
   EXPECT_EQ(t.stats.cone_index_sum_quarters, 4 * t.stats.euler_characteristic);
-  EXPECT_LE(t.stats.flipped_faces, 1u);  // 28 with the whole-map rule alone (and without the smooth scale)
-  EXPECT_LE(t.stats.anisotropy_95, 2.50);
+  EXPECT_EQ(t.stats.flipped_faces, 0u);  // 28 with the whole-map rule at 10% (and without the smooth scale), 1 cluster by cluster
+  EXPECT_EQ(t.stats.degenerate_faces, 0u);
+  EXPECT_LE(t.stats.anisotropy_95, 2.53);
   EXPECT_GE(t.stats.scale_within_20, 0.806);
 }
 
@@ -138,10 +141,10 @@ TEST(TilingSharedModels, SpotWithShippedBricksSettingsUnfoldsClusterByCluster) {
 // within a tenth of a tile. With the field's own cones the rounding stuck pairs of them on one
 // lattice point: 110 flipped and 4 of no area (measured 2026-12-25 with the field's renormalised
 // rounds, within 20% 0.935, p95 2.409; 15 and 6 before them). Merged where they fold
-// (docs/TILING.md, "Cones a fraction of a tile apart"): near the folds at most 0.5 tiles leaves 3,
-// every cluster within 0.35 tiles none: 42 cones, within 20% 0.926, p95 2.102 (2.447 before the
-// renormalised rounds, with the clusters near the folds). Bounds: no fold, the measured values
-// with a margin.
+// (docs/TILING.md, "Cones a fraction of a tile apart"): the clusters within 0.5 tiles near the
+// folds, 45 cones, none folded, within 20% 0.935, p95 2.285 (with the post-process's 10% rule it
+// took every cluster within 0.35 tiles: 42 cones, 0.926, 2.102; before the renormalised rounds
+// 0.35 near the folds: 42, 0.934, 2.447). Bounds: no fold, the measured values with a margin.
 TEST(TilingSharedModels, SpotWithShippedPebblesSettingsMergesItsNearestCones) {
   const auto spot = shared_spot();
   if (!spot) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
@@ -151,13 +154,13 @@ TEST(TilingSharedModels, SpotWithShippedPebblesSettingsMergesItsNearestCones) {
   EXPECT_EQ(t.stats.defect_edges, 0u);
   EXPECT_EQ(t.stats.cone_index_sum_quarters, 4 * t.stats.euler_characteristic);
   EXPECT_EQ(t.stats.field_cones, 52u);
-  EXPECT_EQ(t.stats.field_cones - t.cones.size(), 10u) << "pairs merged into half cones, three-cone clusters into quarter ones";
-  EXPECT_DOUBLE_EQ(t.stats.cones_merged_within, 0.35);
-  EXPECT_TRUE(t.stats.cones_merged_everywhere) << "the clusters near the folds leave 3";
+  EXPECT_EQ(t.stats.field_cones - t.cones.size(), 7u) << "pairs merged into half cones, three-cone clusters into quarter ones";
+  EXPECT_DOUBLE_EQ(t.stats.cones_merged_within, 0.5);
+  EXPECT_FALSE(t.stats.cones_merged_everywhere) << "the clusters near the folds suffice";
   EXPECT_EQ(t.stats.flipped_faces, 0u);     // 110 with the field's own cones
   EXPECT_EQ(t.stats.degenerate_faces, 0u);  // 4
-  EXPECT_LE(t.stats.anisotropy_95, 2.15);
-  EXPECT_GE(t.stats.scale_within_20, 0.92);
+  EXPECT_LE(t.stats.anisotropy_95, 2.30);
+  EXPECT_GE(t.stats.scale_within_20, 0.93);
 }
 
 // The shared photographic materials on Spot at their own settings (materials/shared/crate.toml:
@@ -166,8 +169,9 @@ TEST(TilingSharedModels, SpotWithShippedPebblesSettingsMergesItsNearestCones) {
 // field's own cones 88 and 547 triangles folded (measured 2026-12-25, the smooth field with its
 // renormalised rounds: p95 5.27 and 14.07, within 20% 0.616 and 0.558); merged where they fold
 // (docs/TILING.md, "Cones a fraction of a tile apart"), none: 32 and 9 cones, p95 4.52 and 3.57,
-// within 20% 0.687 and 0.512. Bounds: no fold, what the merge's rule allows (p95 at most 1.1x the
-// field's own, within 20% at most 0.05 below it). 5 s here, 95 s
+// within 20% 0.687 and 0.512; since the 12% rule (2026-12-25b) the crate's 36 cones (its up field
+// refits them), 0.699 and 4.51. Bounds: no fold, what the merge's rule allows (p95 at most 1.12x
+// the field's own, within 20% at most 0.05 below it). 5 s here, 95 s
 // under AddressSanitizer: skipped there, where the same code runs in the pebbles' test above and
 // in tiling_test.cpp's ConesAFractionOfATileApartAreMergedWhereTheyFold.
 TEST(TilingSharedModels, SpotWithTheSharedCrateAndGroundAtTheirOwnTileSizesDoesNotFold) {
@@ -182,8 +186,8 @@ TEST(TilingSharedModels, SpotWithTheSharedCrateAndGroundAtTheirOwnTileSizesDoesN
     const char* name;
     TilingOptions options;
     double max_anisotropy_95, min_scale_within_20;
-  } cases[] = {{"spot-crate", test::with(0.8, 2, Alignment::Up), 1.1 * 5.27, 0.616},
-               {"spot-ground054", test::with(1.0, 4, Alignment::Smooth), 1.1 * 14.07, 0.558 - 0.05}};
+  } cases[] = {{"spot-crate", test::with(0.8, 2, Alignment::Up), 1.12 * 5.27, 0.616},
+               {"spot-ground054", test::with(1.0, 4, Alignment::Smooth), 1.12 * 14.07, 0.558 - 0.05}};
   for (const auto& c : cases) {
     const TileParametrization t = parametrize(*spot, c.options, c.name);
     std::printf("%-16s %6zu faces %3zu cones (the field's %zu)  within20 %.3f  aniso95 %.3f  folds %zu + %zu of no area\n", c.name,

@@ -573,7 +573,7 @@ TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept)
 // The post-process's do-no-harm rule judged cluster by cluster (docs/TILING.md, "Folds", step 4).
 // The generated genus-2 mesh at a coarse tile (0.45 m, about three tiles across) folds 44 triangles
 // next to its cones; unfolding them all at once raises the anisotropy p95 from 2.42 to 3.06, past
-// the rule's 10%, so with the whole-map rule alone all 44 would stay. Taken cluster by cluster, 11
+// the rule's 12% (injective.h), so with the whole-map rule alone all 44 would stay. Taken cluster by cluster, 11
 // of 12 clusters are kept and 18 folds stay (measured 2026-12-25, the smooth field with its
 // renormalised rounds: within 20% 0.901, p95 2.494, inside the rule; the case was 0.3 m before
 // them, where 3 folds are now left and no cluster is refused). Bounds: the folds as measured; the
@@ -592,7 +592,7 @@ TEST(TilingInjective, FoldsAreUnfoldedClusterByClusterWhereAllAtOnceStretchesToo
   EXPECT_EQ(t.stats.defect_edges, 0u);
   EXPECT_LE(t.stats.flipped_faces, 18u);  // 44 with the whole-map rule alone
   EXPECT_GE(t.stats.scale_within_20, 0.895);
-  EXPECT_LE(t.stats.anisotropy_95, 1.1 * 2.42);  // the rule's own limit on the input's p95 (2.42)
+  EXPECT_LE(t.stats.anisotropy_95, detail::kWorstAnisotropyGrowth * 2.42);  // the rule's own limit on the input's p95 (2.42)
   bool said = false;
   for (const auto& w : t.warnings) said |= w.find("cluster by cluster") != std::string::npos;
   EXPECT_TRUE(said) << "the folds left must be reported with why they stay";
@@ -606,7 +606,7 @@ TEST(TilingInjective, FoldsAreUnfoldedClusterByClusterWhereAllAtOnceStretchesToo
 // anisotropy p95 3.155). Merging the clusters near the folds leaves 4 at best (15 cones, 0.35
 // tiles); merging every cluster within a quarter tile: 18 cones, no fold, within 20% 0.920, p95
 // 2.723 (before those rounds: 3 and 12 cones, no fold, 0.941, 1.549). Bounds: the folds
-// as measured, the stretch the rule allows (p95 at most 1.1x the unmerged, scale at most 0.05
+// as measured, the stretch the rule allows (p95 at most 1.12x the unmerged, scale at most 0.05
 // below), Poincare-Hopf and no cone past +-1/2 (the merge's own limit). Where nothing folds
 // (genus2 at 0.1 m) the coordinates must be the field's own, bit for bit.
 TEST(TilingConeMerge, ConesAFractionOfATileApartAreMergedWhereTheyFold) {
@@ -631,7 +631,7 @@ TEST(TilingConeMerge, ConesAFractionOfATileApartAreMergedWhereTheyFold) {
   EXPECT_EQ(after.stats.defect_edges, 0u);
   EXPECT_EQ(after.stats.cone_index_sum_quarters, 4 * after.stats.euler_characteristic);
   for (const Cone& c : after.cones) EXPECT_LE(std::abs(c.index_quarters), 2) << "cone at vertex " << c.vertex;
-  EXPECT_LE(after.stats.anisotropy_95, 1.1 * before.stats.anisotropy_95);
+  EXPECT_LE(after.stats.anisotropy_95, detail::kWorstAnisotropyGrowth * before.stats.anisotropy_95);
   EXPECT_GE(after.stats.scale_within_20, before.stats.scale_within_20 - 0.05);
   EXPECT_LE(after.stats.anisotropy_95, 2.75);
   // The tries run two at a time (near the folds, its radii 0.25 and 0.35 merge the same clusters):

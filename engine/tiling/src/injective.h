@@ -27,10 +27,9 @@
 //      Boundaries" (SIGGRAPH 2015, section 4: the largest step before a determinant reaches 0),
 //      then backtracking on the energy; kept only where it lowers the anisotropy p95.
 // The result is kept only with fewer folds and an anisotropy p95 at most 12% worse than the input
-// (kWorstAnisotropyGrowth);
-// where the whole result is not, its moved vertices are taken cluster by cluster (those that share
-// a triangle), least harm per fold removed first, each kept where the whole map still meets that
-// rule (docs/TILING.md, "Folds", step 4).
+// (kWorstAnisotropyGrowth); where the whole result is not, its moved vertices are taken cluster by
+// cluster (those that share a triangle), least harm per fold removed first, each kept where the
+// whole map still meets that rule (docs/TILING.md, "Folds", step 4).
 // A fold whose triangle has no free vertex (every corner a cone) cannot be removed by moving
 // vertices: it is reported with the cones' vertices and tile positions.
 #pragma once

@@ -2357,7 +2357,7 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   // post-process may (anisotropy p95 at most 12% above the field's own cones', injective.h) and
   // keep the scale on all but 5% more of the area. Spot with the bricks' settings: cancelling four
   // pairs removed its one fold but took p95 2.47 -> 2.79 and the courses on its face off the
-  // level, so it keeps the fold.
+  // level, so the merge is not kept (since the 12% rule the post-process removes that fold).
   const TilingStats unmerged = first.stats;
   const std::size_t field_cones = first.cones.size();
   Try kept{0.0, true};

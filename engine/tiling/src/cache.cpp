@@ -32,7 +32,8 @@ namespace {
 // (separate_cones' cone trees). 11: where the coordinates fold, the field's cones within a
 // fraction of a tile are merged (TilingOptions::cone_merge). 12: the smoothest field's inverse
 // iteration ends with three rounds renormalised face by face (parametrization.cpp). 13: the
-// post-process and the cone merge allow 12% more anisotropy p95 for fewer folds (10% before).
+// post-process and the cone merge allow 12% more anisotropy p95 for fewer folds (10% before),
+// and both tries of a cone-merge round are judged.
 constexpr std::uint32_t kTilingVersion = 13;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);

@@ -2372,7 +2372,9 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
         if (r < options.cone_merge - 1e-9) tries.push_back({r, near_folds});
       if (options.cone_merge > 0) tries.push_back({options.cone_merge, near_folds});
     }
-    // Two tries at a time, one on each core, judged in order as one after the other would be.
+    // Two tries at a time, one on each core, judged in order; both tries of a round are judged
+    // (the second costs nothing more once it ran), so where the first ends the folds the second
+    // is still kept if it folds no more with less anisotropy.
     std::size_t next = 0;
     while (folds(first.stats) > 0) {
       std::vector<Try> round;
@@ -2389,7 +2391,7 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
       if (other.valid()) other.get();
       for (std::size_t j = 0; j < round.size(); ++j)
         if (tried[j]) tried_cones.insert(hash[j]);
-      for (std::size_t j = 0; j < round.size() && folds(first.stats) > 0; ++j) {
+      for (std::size_t j = 0; j < round.size(); ++j) {
         if (!tried[j]) continue;
         const TilingStats& t = tried[j]->stats;
         const bool within = t.anisotropy_95 <= detail::kWorstAnisotropyGrowth * unmerged.anisotropy_95 &&

@@ -603,9 +603,11 @@ TEST(TilingInjective, FoldsAreUnfoldedClusterByClusterWhereAllAtOnceStretchesToo
 // handles) has 24 cones, several pairs of them closer than a quarter of a tile; with the field's
 // own cones the rounding folds 19 triangles the post-process cannot all unfold (measured
 // 2026-12-25 with the smooth field's renormalised rounds: 19 flipped, within 20% 0.921,
-// anisotropy p95 3.155). Merging the clusters near the folds leaves 4 at best (15 cones, 0.35
+// anisotropy p95 3.155). Merging the clusters near the folds leaves 3 at best (15 cones, 0.35
 // tiles); merging every cluster within a quarter tile: 18 cones, no fold, within 20% 0.920, p95
-// 2.723 (before those rounds: 3 and 12 cones, no fold, 0.941, 1.549). Bounds: the folds
+// 2.723, and within 0.35 tiles, the same round's other try: 12 cones, no fold, 0.945, 1.509, kept
+// (both tries of a round are judged; before those rounds: 3 and 12 cones, no fold, 0.941, 1.549).
+// Bounds: the folds
 // as measured, the stretch the rule allows (p95 at most 1.12x the unmerged, scale at most 0.05
 // below), Poincare-Hopf and no cone past +-1/2 (the merge's own limit). Where nothing folds
 // (genus2 at 0.1 m) the coordinates must be the field's own, bit for bit.
@@ -623,8 +625,8 @@ TEST(TilingConeMerge, ConesAFractionOfATileApartAreMergedWhereTheyFold) {
   EXPECT_GE(before.stats.flipped_faces, 10u) << "the case must fold with the field's own cones";
   EXPECT_EQ(before.stats.cones_merged_within, 0.0);
   EXPECT_EQ(before.stats.field_cones, before.cones.size());
-  EXPECT_DOUBLE_EQ(after.stats.cones_merged_within, 0.25);
-  EXPECT_TRUE(after.stats.cones_merged_everywhere) << "near the folds alone leaves 4";
+  EXPECT_DOUBLE_EQ(after.stats.cones_merged_within, 0.35);
+  EXPECT_TRUE(after.stats.cones_merged_everywhere) << "near the folds alone leaves 3";
   EXPECT_EQ(after.stats.flipped_faces, 0u);
   EXPECT_EQ(after.stats.degenerate_faces, 0u);
   EXPECT_LT(after.cones.size(), before.cones.size());
@@ -633,9 +635,9 @@ TEST(TilingConeMerge, ConesAFractionOfATileApartAreMergedWhereTheyFold) {
   for (const Cone& c : after.cones) EXPECT_LE(std::abs(c.index_quarters), 2) << "cone at vertex " << c.vertex;
   EXPECT_LE(after.stats.anisotropy_95, detail::kWorstAnisotropyGrowth * before.stats.anisotropy_95);
   EXPECT_GE(after.stats.scale_within_20, before.stats.scale_within_20 - 0.05);
-  EXPECT_LE(after.stats.anisotropy_95, 2.75);
-  // The tries run two at a time (near the folds, its radii 0.25 and 0.35 merge the same clusters):
-  // the result, and the radius it names, must not depend on which finished first.
+  EXPECT_LE(after.stats.anisotropy_95, 1.55);
+  // The tries run two at a time (everywhere, 0.25 and 0.35 both end the folds; the second is
+  // kept): the result, and the radius it names, must not depend on which finished first.
   const auto again = parametrize(*genus2, with(0.5, 4, Alignment::Smooth), "genus2");
   EXPECT_TRUE(again.corner_tiles == after.corner_tiles);
   EXPECT_EQ(again.stats.cones_merged_within, after.stats.cones_merged_within);

@@ -338,7 +338,7 @@ TEST(TilingGeneratedMeshes, EveryGeneratedMeshTilesSeamlessly) {
 // eigenvalues of the field's system are nearly equal, and inverse iteration alone put the eight
 // cones within 0.06 of the poles (four at each, 0.09 apart): no tile size fits such a cap, and
 // 14.6% of the area was within 20% of the tile size, anisotropy p95 1.817. Renormalised face by
-// face for three rounds, the cones stand 0.8 of the way to the poles, 0.5 apart (measured
+// face for three rounds, the cones stand at 0.8 of the poles' height, 0.5 apart (measured
 // 2026-12-25): 98.9%, p95 1.223. Bounds: cones at least 0.3 apart (3D), the scale and
 // anisotropy targets; without the rounds every bound fails.
 TEST(TilingGeneratedMeshes, RenormalisedFieldKeepsTheCapsulesConesApart) {

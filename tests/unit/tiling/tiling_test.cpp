@@ -571,14 +571,14 @@ TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept)
 }
 
 // The post-process's do-no-harm rule judged cluster by cluster (docs/TILING.md, "Folds", step 4).
-// The generated genus-2 mesh at a coarse tile (0.45 m, about three tiles across) folds 44 triangles
-// next to its cones; unfolding them all at once raises the anisotropy p95 from 2.42 to 3.06, past
-// the rule's 12% (injective.h), so with the whole-map rule alone all 44 would stay. Taken cluster by cluster, 11
-// of 12 clusters are kept and 18 folds stay (measured 2026-12-25, the smooth field with its
-// renormalised rounds: within 20% 0.901, p95 2.494, inside the rule; the case was 0.3 m before
-// them, where 3 folds are now left and no cluster is refused). Bounds: the folds as measured; the
-// warning must say why the rest stay. The cones are left as the field has them (cone_merge 0):
-// merged, the mesh has no fold left for the post-process to judge
+// The generated genus-2 mesh at a coarse tile (0.45 m, about three tiles across) folds 44
+// triangles next to its cones; unfolding them all at once raises the anisotropy p95 from 2.42 to
+// 3.06, past the rule's 12% (injective.h), so with the whole-map rule alone all 44 would stay.
+// Taken cluster by cluster, 11 of 12 clusters are kept and 18 folds stay (measured 2026-12-25, the
+// smooth field with its renormalised rounds: within 20% 0.901, p95 2.494, inside the rule; the
+// case was 0.3 m before them, where 3 folds are now left and no cluster is refused). Bounds: the
+// folds as measured; the warning must say why the rest stay. The cones are left as the field has
+// them (cone_merge 0): merged, the mesh has no fold left for the post-process to judge
 // (ConesAFractionOfATileApartAreMergedWhereTheyFold, below).
 TEST(TilingInjective, FoldsAreUnfoldedClusterByClusterWhereAllAtOnceStretchesTooMuch) {
   const std::optional<geometry::TriangleMesh> genus2 = procedural_mesh("genus2.glb");

@@ -1,8 +1,9 @@
 // mesotile-assets: writes the project's procedural closed meshes (geometry::procedural_assets)
 // as binary glTF into assets/meshes/ (or --out), atomically, and prints what it wrote.
-// Each mesh says extras.mesotile_tiling = "uv": its UVs were laid out for tiling (whole tiles
-// around every wrap, about one UV unit per metre), so the loader keeps them instead of making
-// its own coordinates, which it does for every other model (scene/scene_file.h).
+// Each mesh says which tile coordinates it measures best with, in extras.mesotile_tiling
+// (geometry::ProceduralAsset::uv_for_tiling): "uv" keeps its UVs (the rounded box, whose six
+// charts are whole tiles), "auto" has the engine make them, as for any other model
+// (scene/scene_file.h), since the UVs of the rest are stretched at their poles and rings.
 #include <mesotile/core/error.h>
 #include <mesotile/core/paths.h>
 #include <mesotile/geometry/procedural.h>
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
       const std::filesystem::path path = std::filesystem::path(out) / asset.file_name;
       scene::GlbWriteOptions options;
       options.generator = "mesotile-assets";
-      options.tiling_hint = tiling::TilingMode::Uv;
+      options.tiling_hint = asset.uv_for_tiling ? tiling::TilingMode::Uv : tiling::TilingMode::Auto;
       scene::write_glb(path, asset.mesh, options);
       const geometry::Topology t = geometry::weld(asset.mesh);
       std::cout << path.string() << ": " << asset.mesh.vertex_count() << " vertices, " << asset.mesh.triangle_count()

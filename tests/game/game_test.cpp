@@ -133,8 +133,8 @@ fs::path torus_scene(const fs::path& dir, const fs::path& material) {
   return scene;
 }
 
-// A model as a user brings it: the generated torus without its extras.mesotile_tiling = "uv"
-// (which says its UVs were laid out for tiling), so the loader gives it auto tiling. `fin`: one
+// A model as a user brings it: the generated torus without its extras.mesotile_tiling (the
+// hint mesotile-assets writes), so the loader gives it auto tiling by its default. `fin`: one
 // more triangle on an existing edge, which makes that edge non-manifold (three triangles): the
 // tiling refuses it, the loader falls back to the model's UVs.
 fs::path user_torus(const fs::path& dir, bool fin = false) {

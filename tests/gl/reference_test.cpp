@@ -96,7 +96,8 @@ TEST_F(ReferenceTest, CloseUpsKeepEveryPatch) {
   // dropped chunks left (measured 2026-12-21 before GpuReferenceMesh drew in batches).
   auto loaded = render::load_scene(paths::asset_dir() / "scenes" / "weave-torus.toml");
   scene::DirectionalLight light;
-  const auto camera = scene::orbit_camera(loaded.renderer->bounds(), 30.0f, 20.0f, 1.2f);
+  // 0.62 bounding radii from the centre: 1.2 m on the unit torus, whatever the scene's scale.
+  const auto camera = scene::orbit_camera(loaded.renderer->bounds(), 30.0f, 20.0f, 0.62f * loaded.renderer->bounds().radius());
   auto coverage = [&](const char* mode) {
     const auto frame = render::capture_offscreen({320, 240, 1}, [&] {
       loaded.renderer->render(camera, light, 320, 240, *render::parse_render_mode(mode));

@@ -78,7 +78,9 @@ Views render_views(render::SceneRenderer& renderer, const scene::Camera& camera,
 using SeamsTest = test::GLTest;
 
 TEST_F(SeamsTest, TorusWrapSeamIsInvisible) {
-  // The generated torus's u seam is the meridian facing +Z: an orbit from azimuth 0 looks at it.
+  // The generated torus with engine-made coordinates (its hint, docs/TILING.md "Using it"): the
+  // seams are the cut graph's, where the coordinates jump by a lattice symmetry; 160 pixel pairs
+  // of them face this orbit from azimuth 0 (measured 2026-12-25).
   auto loaded = render::load_scene(paths::asset_dir() / "scenes" / "pebbles-torus.toml");
   const auto camera = scene::orbit_camera(loaded.renderer->bounds(), 0.0f, 25.0f, 1.6f * loaded.renderer->bounds().radius());
   for (auto mode : {render::SurfaceMode::Vdm, render::SurfaceMode::Pom}) {

@@ -330,7 +330,7 @@ std::vector<ProceduralAsset> procedural_assets() {
   assets.push_back({"torus.glb", make_torus(1.0f, 0.35f, 96, 36, 9, 3), 1});
   assets.push_back({"torus_knot.glb", make_torus_knot(2, 3, 1.0f, 0.4f, 0.18f, 384, 24, 2), 1});
   assets.push_back({"genus2.glb", make_genus2(3, 0.4f), 2});
-  assets.push_back({"rounded_box.glb", make_rounded_box({1.0f, 0.6f, 0.6f}, 0.2f, 24.0f, 0.4f), 0});
+  assets.push_back({"rounded_box.glb", make_rounded_box({1.0f, 0.6f, 0.6f}, 0.2f, 24.0f, 0.4f), 0, true});
   assets.push_back({"capsule.glb", make_capsule(0.5f, 1.0f, 64, 12, 16, 4), 0});
   // The gallery of assets/scenes/gallery.toml (mesotile-game's default scene): a floor slab, a
   // wall and a pedestal, closed rounded boxes with about one UV unit per metre, so that a material's

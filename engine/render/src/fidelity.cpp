@@ -83,12 +83,18 @@ scene::Camera close_up_camera(const std::vector<geometry::TriangleMesh>& meshes,
 
 }  // namespace
 
+// The generated meshes with engine-made coordinates (all but the rounded box, whose UVs measure
+// better: docs/TILING.md "Using it") get the tile their UVs gave, the median metres per UV unit
+// (mesotile-inspect) over the material's `repeat`: each case shows its mesostructure at the density
+// it was measured at, as the scene files do by their objects' scale. 0: the material's tile_size
+// (uv mode: `repeat`).
 std::vector<FidelityCase> default_fidelity_cases() {
   const struct {
     const char* material;
     const char* mesh;
-  } pairs[] = {{"bricks", "uv_sphere"}, {"weave", "torus"}, {"rivets", "rounded_box"}, {"pebbles", "genus2"},
-               {"bricks", "torus_knot"}, {"rivets", "capsule"}};
+    double tile_size;
+  } pairs[] = {{"bricks", "uv_sphere", 0.66}, {"weave", "torus", 0.18},      {"rivets", "rounded_box", 0.0},
+               {"pebbles", "genus2", 0.11},   {"bricks", "torus_knot", 0.28}, {"rivets", "capsule", 0.77}};
   std::vector<FidelityCase> cases;
   for (const auto& p : pairs)
     for (const char* view : {"front", "grazing", "close"}) {
@@ -97,6 +103,7 @@ std::vector<FidelityCase> default_fidelity_cases() {
       c.name = std::string(p.material) + "-" + p.mesh + "-" + view;
       c.gltf = paths::asset_dir() / "meshes" / (std::string(p.mesh) + ".glb");
       c.material = paths::material_dir() / (std::string(p.material) + ".toml");
+      if (p.tile_size > 0.0) c.tile_size = p.tile_size;
       c.azimuth = grazing ? 75.0f : 30.0f;
       c.elevation = grazing ? 3.0f : 25.0f;
       c.distance = grazing ? 2.2f : 2.4f;
@@ -112,12 +119,14 @@ std::vector<FidelityCase> shared_material_fidelity_cases() {
   const struct {
     const char* material;
     const char* mesh;
-  } pairs[] = {{"bricks102", "torus"}, {"ground054", "uv_sphere"}, {"facade", "rounded_box"}, {"crate", "rounded_box"}};
+    double tile_size;  // as in default_fidelity_cases (`repeat` = 1)
+  } pairs[] = {{"bricks102", "torus", 0.72}, {"ground054", "uv_sphere", 1.32}, {"facade", "rounded_box", 0.0}, {"crate", "rounded_box", 0.0}};
   for (const auto& p : pairs) {
     FidelityCase c;
     c.name = std::string(p.material) + "-" + p.mesh + "-front";
     c.gltf = paths::asset_dir() / "meshes" / (std::string(p.mesh) + ".glb");
     c.material = paths::material_dir() / "shared" / (std::string(p.material) + ".toml");
+    if (p.tile_size > 0.0) c.tile_size = p.tile_size;
     c.azimuth = 30.0f;
     c.elevation = 25.0f;
     c.distance = 2.4f;

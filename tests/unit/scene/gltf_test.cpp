@@ -230,17 +230,20 @@ TEST(Gltf, TilingHintOfTheMeshOverridesTheAssetsAndABadOneIsAnError) {
   }
 }
 
-TEST(Gltf, GeneratedMeshesSayTheirUvsAreForTiling) {
-  // assets/meshes/*.glb (mesotile-assets) keep uv mode through this hint (scene/scene_file.h).
+TEST(Gltf, GeneratedMeshesSayWhichTileCoordinatesTheyMeasureBestWith) {
+  // assets/meshes/*.glb (mesotile-assets) carry this hint (scene/scene_file.h): uv where their
+  // UVs measure better for tiling (geometry::ProceduralAsset::uv_for_tiling), auto elsewhere.
   const fs::path dir = fs::path(MESOTILE_TEST_SOURCE_DIR) / ".." / "assets" / "meshes";
   GltfOptions o = quiet();
   o.prepare_surfaces = false;
-  int n = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    if (entry.path().extension() != ".glb") continue;
-    const Scene s = load_gltf(entry.path(), o);
-    for (const auto& m : s.meshes) EXPECT_EQ(m.tiling_hint, tiling::TilingMode::Uv) << entry.path() << ": rerun mesotile-assets";
+  int n = 0, uv = 0;
+  for (const auto& asset : geometry::procedural_assets()) {
+    const Scene s = load_gltf(dir / asset.file_name, o);
+    const auto expected = asset.uv_for_tiling ? tiling::TilingMode::Uv : tiling::TilingMode::Auto;
+    for (const auto& m : s.meshes) EXPECT_EQ(m.tiling_hint, expected) << asset.file_name << ": rerun mesotile-assets";
     ++n;
+    uv += asset.uv_for_tiling;
   }
-  EXPECT_GE(n, 9);
+  EXPECT_EQ(n, 9);
+  EXPECT_EQ(uv, 1) << "the rounded box alone keeps its UVs (docs/TILING.md \"Using it\")";
 }

@@ -94,7 +94,7 @@ TEST(SceneFile, TilingPrecedenceIsObjectThenMaterialThenModelThenAuto) {
   using tiling::TilingMode;
   const std::optional<TilingMode> none;
   EXPECT_EQ(scene::effective_tiling_mode(none, none, none), TilingMode::Auto) << "a model's UVs are an atlas unless it says so";
-  EXPECT_EQ(scene::effective_tiling_mode(none, none, TilingMode::Uv), TilingMode::Uv) << "the generated meshes keep their UVs";
+  EXPECT_EQ(scene::effective_tiling_mode(none, none, TilingMode::Uv), TilingMode::Uv) << "a model that says uv keeps its UVs (the rounded box)";
   EXPECT_EQ(scene::effective_tiling_mode(none, TilingMode::Auto, TilingMode::Uv), TilingMode::Auto) << "the material over the model";
   EXPECT_EQ(scene::effective_tiling_mode(none, TilingMode::Uv, TilingMode::Auto), TilingMode::Uv);
   EXPECT_EQ(scene::effective_tiling_mode(TilingMode::Uv, TilingMode::Auto, TilingMode::Auto), TilingMode::Uv) << "the scene over all";

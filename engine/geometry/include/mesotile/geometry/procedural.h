@@ -51,6 +51,12 @@ struct ProceduralAsset {
   std::string file_name;  // e.g. "torus.glb"
   TriangleMesh mesh;
   int genus = 0;
+  // Its UVs measure better for tiling than engine-made coordinates by issue 12's measures
+  // (anisotropy p95, area within 20% of the tile width; docs/TILING.md "Using it"): only the
+  // rounded box, whose six charts are whole tiles with no pole. The others are stretched in uv
+  // (the caps' and the sphere's poles, the torus's rings, the knot's tube, the gallery's thin
+  // sides), so mesotile-assets marks them for auto tiling.
+  bool uv_for_tiling = false;
 };
 std::vector<ProceduralAsset> procedural_assets();
 

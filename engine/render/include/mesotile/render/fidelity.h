@@ -45,8 +45,8 @@ struct FidelityCase {
   float light_azimuth = 45.0f, light_elevation = 45.0f;
   int width = 640, height = 480;
   int samples = 4;      // MSAA: silhouettes are compared anti-aliased
-  // Tile coordinates: unset, as the scene loader decides (the generated meshes keep their UVs,
-  // other models get engine-made coordinates); `tile_size` overrides the material's (metres).
+  // Tile coordinates: unset, as the scene loader decides (the model's hint, else engine-made
+  // coordinates); `tile_size` overrides the material's (metres).
   std::optional<tiling::TilingMode> tiling;
   std::optional<double> tile_size;
   FidelityDiagnostics diagnostics{};

@@ -26,8 +26,9 @@
 // extras.mesotile_tiling: scene::MeshInstance::tiling_hint), then "auto". "uv" uses TEXCOORD_0
 // times the material's `repeat`; "auto" makes tile coordinates on the welded mesh
 // (tiling/tiling.h) from the material's tile_size, symmetry and align. A model's UVs are an atlas
-// made for painted textures unless it says otherwise, hence auto last; the project's generated
-// meshes (mesotile-assets) say "uv", since their UVs were laid out for tiling.
+// made for painted textures unless it says otherwise, hence auto last. The project's generated
+// meshes (mesotile-assets) say which they measure better with: "uv" on the rounded box (six charts
+// of whole tiles), "auto" on the rest (geometry::ProceduralAsset::uv_for_tiling).
 #pragma once
 
 #include <mesotile/core/file.h>

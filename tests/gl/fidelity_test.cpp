@@ -26,18 +26,20 @@ struct Measured {
   double iou, color, interior, rim;  // vdm's, as measured (colour in levels)
 };
 
-// mesotile-fidelity on this machine (docs/FIDELITY.md, 2026-12-24: vdm refined with the
+// mesotile-fidelity on this machine (docs/FIDELITY.md, 2026-12-25: vdm refined with the
 // silhouette march, its convex rays following the curvature along their path, its view ray from
 // the nearest curvature slice, a bracket it stays above throughout ending at its far end; the
-// per-sample reference of half-pixel pieces). pebbles-genus2-grazing's IoU and rim fail on the
-// shaders before the curvature along the path (0.9933, 10.00).
+// per-sample reference of half-pixel pieces; engine-made tile coordinates on every generated mesh
+// but the rounded box, at the tile their UVs gave). With the meshes' UVs (2026-12-24) the first
+// five measured 0.9923 / 5.10 / 4.58 / 15.84, 0.9972 / 4.53 / 4.32 / 7.56, 0.9957 / 5.94 / 5.86 /
+// 7.05, 0.9952 / 3.32 / 2.95 / 8.67 and 0.9912 / 5.47 / 5.12 / 7.86.
 constexpr Measured kMeasured[] = {
-    {"bricks-uv_sphere-grazing", 0.9923, 5.10, 4.58, 15.84},
-    {"weave-torus-front", 0.9972, 4.53, 4.32, 7.56},
-    {"pebbles-genus2-grazing", 0.9957, 5.94, 5.86, 7.05},
-    {"rivets-capsule-close", 0.9952, 3.32, 2.95, 8.67},
+    {"bricks-uv_sphere-grazing", 0.9931, 9.05, 8.80, 14.19},
+    {"weave-torus-front", 0.9972, 3.95, 3.69, 7.60},
+    {"pebbles-genus2-grazing", 0.9956, 6.28, 6.24, 6.89},
+    {"rivets-capsule-close", 0.9909, 5.06, 4.74, 8.34},
+    {"bricks-torus_knot-front", 0.9904, 5.18, 4.82, 7.56},
     {"rivets-rounded_box-close", 0.9945, 3.34, 3.02, 14.79},
-    {"bricks-torus_knot-front", 0.9912, 5.47, 5.12, 7.86},
 };
 
 std::vector<render::FidelityCase> test_cases() {
@@ -80,7 +82,7 @@ TEST_P(FidelityTest, VdmIsCloserToRealGeometryThanPomAndNormalMapping) {
   }
   EXPECT_LT(r.vdm.mean_color_error, r.normal.mean_color_error) << c.name;
   // Closer than POM over the whole union, on the rim and inside the outlines (measured margins
-  // 0.30 to 1.57, 2.1 to 7.8 and 0.11 to 0.76 levels, docs/FIDELITY.md 2026-12-24).
+  // 0.34 to 1.88, 2.3 to 7.9 and 0.14 to 1.01 levels on these six, docs/FIDELITY.md 2026-12-25).
   EXPECT_LT(r.vdm.mean_color_error, r.pom.mean_color_error) << c.name;
   EXPECT_LT(r.vdm.rim_color_error, r.pom.rim_color_error) << c.name;
   EXPECT_LT(r.vdm.interior_color_error, r.pom.interior_color_error) << c.name;

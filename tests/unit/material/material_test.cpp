@@ -271,7 +271,7 @@ TEST(MaterialTiling, EveryShippedMaterialWritesItsTileSizeAndSymmetry) {
     }
     EXPECT_GT(m.line_of("tiling.tile_size"), 0) << "tiling.tile_size not written";
     EXPECT_GT(m.line_of("tiling.symmetry"), 0) << "tiling.symmetry not written";
-    EXPECT_FALSE(m.tiling.mode) << "shipped materials leave the mode to the scene and the model, so the generated meshes keep uv";
+    EXPECT_FALSE(m.tiling.mode) << "shipped materials leave the mode to the scene and the model (the rounded box keeps uv by its hint)";
     ++n;
   }
   EXPECT_EQ(n, 8);

@@ -30,15 +30,15 @@ struct Measured {
 // silhouette march, its convex rays following the curvature along their path, its view ray from
 // the nearest curvature slice, a bracket it stays above throughout ending at its far end; the
 // per-sample reference of half-pixel pieces; engine-made tile coordinates on every generated mesh
-// but the rounded box, at the tile their UVs gave). With the meshes' UVs (2026-12-24) the first
-// five measured 0.9923 / 5.10 / 4.58 / 15.84, 0.9972 / 4.53 / 4.32 / 7.56, 0.9957 / 5.94 / 5.86 /
-// 7.05, 0.9952 / 3.32 / 2.95 / 8.67 and 0.9912 / 5.47 / 5.12 / 7.86.
+// but the rounded box, at the tile their UVs gave; the bricks on the knot keep its UVs). With the
+// meshes' UVs (2026-12-24) the first four measured 0.9923 / 5.10 / 4.58 / 15.84, 0.9972 / 4.53 /
+// 4.32 / 7.56, 0.9957 / 5.94 / 5.86 / 7.05 and 0.9952 / 3.32 / 2.95 / 8.67.
 constexpr Measured kMeasured[] = {
     {"bricks-uv_sphere-grazing", 0.9931, 9.05, 8.80, 14.19},
     {"weave-torus-front", 0.9972, 3.95, 3.69, 7.60},
     {"pebbles-genus2-grazing", 0.9956, 6.28, 6.24, 6.89},
     {"rivets-capsule-close", 0.9909, 5.06, 4.74, 8.34},
-    {"bricks-torus_knot-front", 0.9904, 5.18, 4.82, 7.56},
+    {"bricks-torus_knot-front", 0.9912, 5.47, 5.12, 7.86},
     {"rivets-rounded_box-close", 0.9945, 3.34, 3.02, 14.79},
 };
 

@@ -87,14 +87,17 @@ scene::Camera close_up_camera(const std::vector<geometry::TriangleMesh>& meshes,
 // better: docs/TILING.md "Using it") get the tile their UVs gave, the median metres per UV unit
 // (mesotile-inspect) over the material's `repeat`: each case shows its mesostructure at the density
 // it was measured at, as the scene files do by their objects' scale. 0: the material's tile_size
-// (uv mode: `repeat`).
+// (uv mode: `repeat`). `uv`: the mesh's UVs over its hint, where they measure better with this
+// material's own settings: the bricks' (symmetry 2, courses level) bend the knot's tube
+// (anisotropy p95 2.04 against its UVs' 1.52), as the scene bricks-torus_knot.toml says too.
 std::vector<FidelityCase> default_fidelity_cases() {
   const struct {
     const char* material;
     const char* mesh;
     double tile_size;
-  } pairs[] = {{"bricks", "uv_sphere", 0.66}, {"weave", "torus", 0.18},      {"rivets", "rounded_box", 0.0},
-               {"pebbles", "genus2", 0.11},   {"bricks", "torus_knot", 0.28}, {"rivets", "capsule", 0.77}};
+    bool uv;
+  } pairs[] = {{"bricks", "uv_sphere", 0.66, false}, {"weave", "torus", 0.18, false},     {"rivets", "rounded_box", 0.0, false},
+               {"pebbles", "genus2", 0.11, false},   {"bricks", "torus_knot", 0.0, true}, {"rivets", "capsule", 0.77, false}};
   std::vector<FidelityCase> cases;
   for (const auto& p : pairs)
     for (const char* view : {"front", "grazing", "close"}) {
@@ -104,6 +107,7 @@ std::vector<FidelityCase> default_fidelity_cases() {
       c.gltf = paths::asset_dir() / "meshes" / (std::string(p.mesh) + ".glb");
       c.material = paths::material_dir() / (std::string(p.material) + ".toml");
       if (p.tile_size > 0.0) c.tile_size = p.tile_size;
+      if (p.uv) c.tiling = tiling::TilingMode::Uv;
       c.azimuth = grazing ? 75.0f : 30.0f;
       c.elevation = grazing ? 3.0f : 25.0f;
       c.distance = grazing ? 2.2f : 2.4f;

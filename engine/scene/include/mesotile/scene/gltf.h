@@ -87,7 +87,8 @@ struct MeshInstance {
   bool skinned = false;   // node has a skin: the bind pose is used, node transform ignored
   // The model's own word on its UVs: extras.mesotile_tiling of the mesh, else of the asset.
   // "uv": they were laid out for tiling (the generated rounded box); "auto": make tile
-  // coordinates (the other generated meshes); none: an atlas as far as anyone knows. The third voice in the precedence of scene_file.h (after the scene and the material).
+  // coordinates (the other generated meshes); none: an atlas as far as anyone knows. The third
+  // voice in the precedence of scene_file.h (after the scene and the material).
   std::optional<tiling::TilingMode> tiling_hint;
 };
 

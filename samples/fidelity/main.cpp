@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   app.add_flag("--sample-shading", diagnostics.sample_shading, "diagnostics: shade every MSAA sample (every mode)");
   app.add_option("--depth-scale", diagnostics.depth_scale, "diagnostics: times the material's depth, every mode (0: the base surfaces)")
       ->check(CLI::Range(0.0, 4.0));
-  app.add_flag("--dump", dump, "also write each mode's image and the reference (CASE-MODE.png) next to the sheets");
+  app.add_flag("--dump", dump, "also write each mode's image and the reference (CASE-MODE.png; with --convergence the finer reference too, CASE-reference-finer.png) next to the sheets");
   CLI11_PARSE(app, argc, argv);
   reference.base = reference_base == "drawn" ? render::ReferenceParams::Base::Drawn : render::ReferenceParams::Base::Limit;
   diagnostics.shadows = !no_shadows;
@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
       if (dump) {
         write_png8(fs::path(out_dir) / (c.name + "-reference.png"), r.reference_color);
         write_png8(fs::path(out_dir) / (c.name + "-reference-mask.png"), r.reference_mask);
+        if (r.convergence) write_png8(fs::path(out_dir) / (c.name + "-reference-finer.png"), r.finer_reference_color);
         for (const auto& extra : r.extra) {
           write_png8(fs::path(out_dir) / (c.name + "-" + extra.mode + ".png"), extra.color);
           write_png8(fs::path(out_dir) / (c.name + "-" + extra.mode + "-mask.png"), extra.mask);

@@ -254,6 +254,7 @@ FidelityResult run_fidelity_case(const FidelityCase& c, const fs::path& atlas_di
     auto finer = make_renderer(reference_params.finer());
     const Shot finer_reference = shoot(*finer, c, camera, light, *parse_render_mode("reference"));
     result.convergence = measure_fidelity(finer_reference.color, reference.color, finer_reference.mask, reference.mask);
+    result.finer_reference_color = finer_reference.color;
   }
   return result;
 }

@@ -68,6 +68,7 @@ struct FidelityResult {
   // The reference's convergence (when measured): the finer reference (ReferenceParams::finer:
   // one more base level, half the target edges) against the reference.
   std::optional<FidelityMetrics> convergence;
+  Image finer_reference_color;  // that finer reference's image (sRGB values); empty unless measured
   // The reference's cost on this machine: CPU build (build_reference and upload), one frame
   // (shadow and colour passes), the refined base's triangles and those the tessellation made.
   double reference_build_seconds = 0.0, reference_frame_seconds = 0.0;

@@ -30,14 +30,15 @@ struct Measured {
 // silhouette march, its convex rays following the curvature along their path, its view ray from
 // the nearest curvature slice, a bracket it stays above throughout ending at its far end; the
 // per-sample reference of half-pixel pieces; engine-made tile coordinates on every generated mesh
-// but the rounded box, at the tile their UVs gave; the bricks on the knot keep its UVs). With the
+// but the rounded box, at the tile their UVs gave (FidelityCase::tile_from_uvs); the bricks on the
+// knot keep its UVs). With the
 // meshes' UVs (2026-12-24) the first four measured 0.9923 / 5.10 / 4.58 / 15.84, 0.9972 / 4.53 /
 // 4.32 / 7.56, 0.9957 / 5.94 / 5.86 / 7.05 and 0.9952 / 3.32 / 2.95 / 8.67.
 constexpr Measured kMeasured[] = {
-    {"bricks-uv_sphere-grazing", 0.9931, 9.05, 8.80, 14.19},
-    {"weave-torus-front", 0.9972, 3.95, 3.69, 7.60},
-    {"pebbles-genus2-grazing", 0.9956, 6.28, 6.24, 6.89},
-    {"rivets-capsule-close", 0.9909, 5.06, 4.74, 8.34},
+    {"bricks-uv_sphere-grazing", 0.9931, 9.06, 8.80, 14.19},
+    {"weave-torus-front", 0.9970, 3.93, 3.67, 7.66},
+    {"pebbles-genus2-grazing", 0.9949, 6.05, 6.00, 6.67},
+    {"rivets-capsule-close", 0.9913, 5.06, 4.73, 8.40},
     {"bricks-torus_knot-front", 0.9912, 5.47, 5.12, 7.86},
     {"rivets-rounded_box-close", 0.9945, 3.34, 3.02, 14.79},
 };
@@ -82,7 +83,7 @@ TEST_P(FidelityTest, VdmIsCloserToRealGeometryThanPomAndNormalMapping) {
   }
   EXPECT_LT(r.vdm.mean_color_error, r.normal.mean_color_error) << c.name;
   // Closer than POM over the whole union, on the rim and inside the outlines (measured margins
-  // 0.34 to 1.88, 2.3 to 7.9 and 0.14 to 1.01 levels on these six, docs/FIDELITY.md 2026-12-25).
+  // 0.33 to 1.87, 2.3 to 7.9 and 0.12 to 1.01 levels on these six, docs/FIDELITY.md 2026-12-25).
   EXPECT_LT(r.vdm.mean_color_error, r.pom.mean_color_error) << c.name;
   EXPECT_LT(r.vdm.rim_color_error, r.pom.rim_color_error) << c.name;
   EXPECT_LT(r.vdm.interior_color_error, r.pom.interior_color_error) << c.name;

@@ -83,21 +83,19 @@ scene::Camera close_up_camera(const std::vector<geometry::TriangleMesh>& meshes,
 
 }  // namespace
 
-// The generated meshes with engine-made coordinates (all but the rounded box, whose UVs measure
-// better: docs/TILING.md "Using it") get the tile their UVs gave, the median metres per UV unit
-// (mesotile-inspect) over the material's `repeat`: each case shows its mesostructure at the density
-// it was measured at, as the scene files do by their objects' scale. 0: the material's tile_size
-// (uv mode: `repeat`). `uv`: the mesh's UVs over its hint, where they measure better with this
-// material's own settings: the bricks' (symmetry 2, courses level) bend the knot's tube
-// (anisotropy p95 2.04 against its UVs' 1.52), as the scene bricks-torus_knot.toml says too.
+// The generated meshes get engine-made coordinates at the tile their UVs gave
+// (FidelityCase::tile_from_uvs): each case shows its mesostructure at the density it was measured
+// at, as the scene files do by their objects' scale. `uv`: the mesh's UVs, where they measure
+// better with this material's own settings: on the rounded box (its hint), and the bricks'
+// (symmetry 2, courses level) bend the knot's tube (anisotropy p95 2.04 against its UVs' 1.52),
+// as the scene bricks-torus_knot.toml says too (docs/TILING.md "Using it").
 std::vector<FidelityCase> default_fidelity_cases() {
   const struct {
     const char* material;
     const char* mesh;
-    double tile_size;
     bool uv;
-  } pairs[] = {{"bricks", "uv_sphere", 0.66, false}, {"weave", "torus", 0.18, false},     {"rivets", "rounded_box", 0.0, false},
-               {"pebbles", "genus2", 0.11, false},   {"bricks", "torus_knot", 0.0, true}, {"rivets", "capsule", 0.77, false}};
+  } pairs[] = {{"bricks", "uv_sphere", false}, {"weave", "torus", false},     {"rivets", "rounded_box", true},
+               {"pebbles", "genus2", false},   {"bricks", "torus_knot", true}, {"rivets", "capsule", false}};
   std::vector<FidelityCase> cases;
   for (const auto& p : pairs)
     for (const char* view : {"front", "grazing", "close"}) {
@@ -106,8 +104,10 @@ std::vector<FidelityCase> default_fidelity_cases() {
       c.name = std::string(p.material) + "-" + p.mesh + "-" + view;
       c.gltf = paths::asset_dir() / "meshes" / (std::string(p.mesh) + ".glb");
       c.material = paths::material_dir() / (std::string(p.material) + ".toml");
-      if (p.tile_size > 0.0) c.tile_size = p.tile_size;
-      if (p.uv) c.tiling = tiling::TilingMode::Uv;
+      if (p.uv)
+        c.tiling = tiling::TilingMode::Uv;
+      else
+        c.tile_from_uvs = true;
       c.azimuth = grazing ? 75.0f : 30.0f;
       c.elevation = grazing ? 3.0f : 25.0f;
       c.distance = grazing ? 2.2f : 2.4f;
@@ -123,14 +123,17 @@ std::vector<FidelityCase> shared_material_fidelity_cases() {
   const struct {
     const char* material;
     const char* mesh;
-    double tile_size;  // as in default_fidelity_cases (`repeat` = 1)
-  } pairs[] = {{"bricks102", "torus", 0.72}, {"ground054", "uv_sphere", 1.32}, {"facade", "rounded_box", 0.0}, {"crate", "rounded_box", 0.0}};
+    bool uv;  // as in default_fidelity_cases
+  } pairs[] = {{"bricks102", "torus", false}, {"ground054", "uv_sphere", false}, {"facade", "rounded_box", true}, {"crate", "rounded_box", true}};
   for (const auto& p : pairs) {
     FidelityCase c;
     c.name = std::string(p.material) + "-" + p.mesh + "-front";
     c.gltf = paths::asset_dir() / "meshes" / (std::string(p.mesh) + ".glb");
     c.material = paths::material_dir() / "shared" / (std::string(p.material) + ".toml");
-    if (p.tile_size > 0.0) c.tile_size = p.tile_size;
+    if (p.uv)
+      c.tiling = tiling::TilingMode::Uv;
+    else
+      c.tile_from_uvs = true;
     c.azimuth = 30.0f;
     c.elevation = 25.0f;
     c.distance = 2.4f;
@@ -181,6 +184,11 @@ FidelityResult run_fidelity_case(const FidelityCase& c, const fs::path& atlas_di
   scene::Scene loaded = scene::load_gltf(c.gltf, gltf_options);
   material::Material material = material::load_material(c.material);
   if (c.tile_size) material.tiling.options.tile_size = *c.tile_size;
+  if (c.tile_from_uvs) {
+    if (loaded.meshes.empty() || !loaded.meshes[0].surface.has_uvs)
+      throw Error(ErrorId::MeshInvalid, c.gltf.string(), "tile_from_uvs needs a mesh with UVs", "TEXCOORD_0");
+    material.tiling.options.tile_size = double(loaded.meshes[0].surface.tile_scale.median) / material.tiling.repeat;
+  }
   const FidelityDiagnostics& diagnostics = c.diagnostics;
   if (diagnostics.constant_albedo) material.textures.albedo.reset();  // the base colour alone
   const auto gpu_material = GpuMaterial::load(material, atlas_dir);

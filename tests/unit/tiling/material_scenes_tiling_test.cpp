@@ -3,7 +3,9 @@
 // UVs have the lower anisotropy p95 (issue 12's measure, docs/TILING.md "Using it"). The mode is
 // the one the scene loader takes (scene::effective_tiling_mode: the object's `tiling`, the
 // material's, the mesh's hint), the coordinates those of the mesh as the scene places it (its
-// scale sets the tile count of engine-made coordinates), measured by tiling::measure on both.
+// scale sets the tile count of engine-made coordinates), measured by tiling::measure on both. The
+// scale is the one each scene states: the material's tile_size over the tile its UVs give
+// (median metres per UV unit over `repeat`), to the two digits written (5%).
 #include <mesotile/core/paths.h>
 #include <mesotile/material/material.h>
 #include <mesotile/scene/gltf.h>
@@ -36,6 +38,9 @@ TEST(MaterialScenes, EachShowsItsMeshWithTheTileCoordinatesThatMeasureBetter) {
       geometry::TriangleMesh mesh = gltf.meshes[0].mesh;
       mesh.transform(object.transform);  // world metres, as the scene loader tiles it
       const material::Material material = material::load_material(*object.material);
+      const double scale = glm::length(glm::vec3(object.transform[0]));
+      const double uv_tile = double(gltf.meshes[0].surface.tile_scale.median) / material.tiling.repeat;
+      EXPECT_NEAR(scale, material.tiling.options.tile_size / uv_tile, 0.05 * scale) << "the scene's scale";
       const tiling::TilingMode mode = scene::effective_tiling_mode(object.tiling, material.tiling.mode, gltf.meshes[0].tiling_hint);
 
       const double automatic = tiling::parametrize(mesh, material.tiling.options, name).stats.anisotropy_95;

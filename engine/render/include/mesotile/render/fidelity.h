@@ -49,6 +49,10 @@ struct FidelityCase {
   // coordinates); `tile_size` overrides the material's (metres).
   std::optional<tiling::TilingMode> tiling;
   std::optional<double> tile_size;
+  // Over both: the tile the mesh's own UVs give with the material's `repeat` (the first mesh's
+  // median metres per UV unit over `repeat`, geometry::SurfaceReport::tile_scale), for engine-made
+  // coordinates at the density a UV layout had.
+  bool tile_from_uvs = false;
   FidelityDiagnostics diagnostics{};
 };
 

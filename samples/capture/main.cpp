@@ -160,6 +160,9 @@ int main(int argc, char** argv) {
       const auto mode = render::parse_render_mode(mode_name.empty() ? loaded.description.mode : mode_name);
       frame = render::capture_offscreen({width, height, msaa},
                                         [&] { loaded.renderer->render(camera, light, width, height, *mode); });
+      // A model whose tiles come out a few pixels wide shows no relief: say why (scene_renderer.h).
+      for (std::size_t i = 0; i < loaded.renderer->object_count(); ++i)
+        if (auto why = render::minified_relief_warning(loaded.renderer->object(i), camera, width, height)) log::warn(*why);
     }
     warn_if_empty(frame.color, camera, bounds);
     render::write_color(out, frame.color);

@@ -340,6 +340,9 @@ int run(const Options& o) {
     const auto render_start = Clock::now();
     world.renderer().set_shadows(state.shadows);
     world.render(camera, state.light(), state.mode, rw, rh, state.msaa);
+    state.frame_camera = camera;
+    state.frame_width = rw;
+    state.frame_height = rh;
     if (unattended) {
       render::finish_gl();
       if (path_frames) render_ms.push_back(seconds_since(render_start) * 1000.0);

@@ -23,6 +23,12 @@
 // Cones (singular points of the tile parametrization) one draw of the tile view marks at most.
 #define MT_MAX_CONES 64
 
+// VDM's minification fade (DESIGN 5.8, surface/vdm.frag): where a tile spans fewer pixels than
+// MT_VDM_FADE_PIXELS along either screen axis vdm starts fading to normal mapping, and at
+// MT_VDM_FADED_PIXELS it is normal mapping (render::largest_tile_pixels warns below it).
+#define MT_VDM_FADE_PIXELS 8
+#define MT_VDM_FADED_PIXELS 3
+
 // Texture units.
 #define MT_TEX_ALBEDO 0
 #define MT_TEX_NORMAL 1

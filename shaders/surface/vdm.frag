@@ -127,13 +127,14 @@ float vdm_path_curvature(float c, float g, float cos_theta) {
   return disc > 0.0 ? 0.5 * c + sqrt(disc) : 0.0;
 }
 
-// The rate of change per tile, along the unit tile-space direction `along`, of a quantity whose
-// screen derivatives are `dq` (dFdx, dFdy), at a fragment whose tile coordinates change by dx, dy
-// per pixel: the tile-space gradient solves (dx . grad, dy . grad) = dq.
-float vdm_rate_along(vec2 dq, vec2 dx, vec2 dy, vec2 along) {
-  mat2 jt = transpose(mat2(dx, dy));
-  float det = determinant(jt);
-  return abs(det) > 1e-20 ? dot(inverse(jt) * dq, along) : 0.0;
+// The rate of change per tile, along the unit tile-space direction `along`, of any quantity q
+// whose screen derivatives are dq = (dFdx q, dFdy q), at a fragment whose tile coordinates change
+// by dx, dy per pixel, is dot(dq, w) with the w returned: the tile-space gradient g solves
+// (dx . g, dy . g) = dq, g = J^-T dq with J = (dx dy), so g . along = dq . (J^-1 along).
+vec2 vdm_rate_weights(vec2 dx, vec2 dy, vec2 along) {
+  mat2 j = mat2(dx, dy);
+  float det = determinant(j);
+  return abs(det) > 1e-20 ? inverse(j) * along : vec2(0.0);
 }
 
 void main() {
@@ -155,23 +156,31 @@ void main() {
   float r_xy = length(r.xy);
   vec2 azimuth = r_xy > 1e-7 ? r.xy / r_xy : vec2(1.0, 0.0);
   float c = u_vdm_options.y > 0.5 ? normal_curvature_along(v_in.curvature, azimuth) * tile_length : 0.0;
-  vec2 dc = vec2(dFdx(c), dFdy(c));  // (uniform control flow) the curvature's change across pixels
+  // (Uniform control flow) the curvature tensor's change across pixels, for the rate of c along
+  // the ray (vdm_path_curvature below) with the ray's direction held: the derivatives of c itself
+  // also carry the turn of the view's azimuth from pixel to pixel, which near outlines, where
+  // it turns fastest, gave neighbouring pixels different paths (docs/VDM.md "Where the curvature
+  // ends").
+  vec3 k_tile = v_in.curvature * tile_length;
+  vec3 dkx = dFdx(k_tile), dky = dFdy(k_tile);
 
   // Minification (DESIGN 5.8): where a tile covers few pixels along either screen axis its
   // mesostructure is sub-pixel and the lookups alias, so VDM fades to (mipmapped) normal mapping:
-  // from 8 pixels per tile (a narrower band drew a visible line across walls whose tile size
-  // changes slowly, VDM's self-shadowed mortar against normal mapping's) to fully at 3; beyond the material's LOD fade distance (metres, 0:
-  // none) too. Faded pixels still test the silhouette where a miss is possible at all: only
+  // from MT_VDM_FADE_PIXELS (8) pixels per tile (a narrower band drew a visible line across walls
+  // whose tile size changes slowly, VDM's self-shadowed mortar against normal mapping's) to fully
+  // at MT_VDM_FADED_PIXELS (3; common/bindings.h); beyond the material's LOD fade distance
+  // (metres, 0: none) too. Faded pixels still test the silhouette where a miss is possible at all: only
   // convex rays (c > 0) steeper than asin(1 - depth c) can leave the shell (DESIGN 3).
   float pixels_per_tile = 1.0 / max(max(length(dx), length(dy)), 1e-6);
-  float fade = clamp((8.0 - pixels_per_tile) / 5.0, 0.0, 1.0);
+  float fade = clamp((float(MT_VDM_FADE_PIXELS) - pixels_per_tile) / float(MT_VDM_FADE_PIXELS - MT_VDM_FADED_PIXELS), 0.0, 1.0);
   if (u_vdm_options.z > 0.0)
     fade = max(fade, clamp((distance_to_eye - u_vdm_options.z) / max(u_vdm_options.w, 1e-3), 0.0, 1.0));
   bool may_miss = u_vdm_options.x > 0.5 && c > 0.0 && theta > asin(clamp(1.0 - DEPTH * c, 0.0, 1.0)) - 0.05;
   // A ray that may leave the shell follows the curvature it meets on the way (vdm_path_curvature);
   // the others keep the fragment's (their hit is near, and the interiors measured no better).
   if (may_miss) {
-    c = vdm_path_curvature(c, vdm_rate_along(dc, dx, dy, azimuth), cos_theta);
+    vec2 w = vdm_rate_weights(dx, dy, azimuth);
+    c = vdm_path_curvature(c, normal_curvature_along(dkx * w.x + dky * w.y, azimuth), cos_theta);
     may_miss = c > 0.0 && theta > asin(clamp(1.0 - DEPTH * c, 0.0, 1.0)) - 0.05;
   }
   // Fully faded pixels that cannot miss stay on the reference surface (d = 0, covered). One code

@@ -29,5 +29,14 @@ add_test(NAME gl.capture_empty_frame_says_why
           --out ${PROJECT_BINARY_DIR}/tests/scratch/capture/empty.png)
 set_tests_properties(gl.capture_empty_frame_says_why PROPERTIES
   PASS_REGULAR_EXPRESSION "warning: no surface in the frame: the camera at \\([^)]*\\) looks at \\(0, 0, 0\\); .* radius 1\\.73, so the camera is inside it")
+# Tiles a fraction of a pixel wide show no relief: the capture says so, with the numbers (the
+# generated knot, 4.3 m across, from 60 m: its 0.31 m brick tiles are 0.31 px at 48 px high).
+add_test(NAME gl.capture_minified_relief_says_why
+  COMMAND $<TARGET_FILE:mesotile-capture> --gltf ${PROJECT_SOURCE_DIR}/assets/meshes/torus_knot.glb
+          --material ${PROJECT_SOURCE_DIR}/materials/bricks.toml --orbit 30,20,60 --size 64x48
+          --out ${PROJECT_BINARY_DIR}/tests/scratch/capture/minified.png)
+set_tests_properties(gl.capture_minified_relief_says_why PROPERTIES
+  PASS_REGULAR_EXPRESSION "warning: torus_knot[^ ]*: its tiles come out at most 0\\.3[0-9]* px wide from this camera \\(0\\.31[0-9]* m a tile at the median, on a model 4\\.3[0-9]* m across\\), so vdm has faded toward normal mapping everywhere \\(from 8 px per tile, fully at 3\\) and the relief does not show")
 set_tests_properties(gl.capture_headless_without_display gl.capture_bad_size_is_a_clear_error gl.capture_empty_frame_says_why
+                     gl.capture_minified_relief_says_why
   PROPERTIES LABELS gl)

@@ -3,10 +3,15 @@
 #include <mesotile/render/scene_renderer.h>
 #include <mesotile/vdm/height_field.h>
 
+#include <common/bindings.h>
 #include <epoxy/gl.h>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
 
 namespace mesotile::render {
 
@@ -22,6 +27,56 @@ std::string RenderMode::name() const {
   if (debug == DebugView::Tile && surface != SurfaceMode::Vdm) return "tile-" + surface_name;
   if (debug != DebugView::None) return debug_view_name(debug);
   return surface_name;
+}
+
+namespace {
+float uniform_scale(const glm::mat4& model) {  // a non-uniform one: the geometric mean
+  return std::cbrt(std::abs(glm::determinant(glm::mat3(model))));
+}
+float median_tile_metres(const geometry::TriangleMesh& mesh, double repeat, const glm::mat4& model) {
+  std::vector<float> widths = mesh.tile_scales;
+  std::nth_element(widths.begin(), widths.begin() + std::ptrdiff_t(widths.size() / 2), widths.end());
+  return widths[widths.size() / 2] / float(repeat) * uniform_scale(model);
+}
+}  // namespace
+
+float largest_tile_pixels(const geometry::TriangleMesh& mesh, const glm::mat4& model, double repeat,
+                          const scene::Camera& camera, int width, int height) {
+  if (width <= 0 || height <= 0 || !(repeat > 0) || mesh.tile_scales.empty() || mesh.tile_scales.size() != mesh.positions.size())
+    return 0.0f;
+  const glm::mat4 view_model = camera.view() * model;
+  const glm::mat4 projection = camera.projection(float(width) / float(height));
+  float nearest = std::numeric_limits<float>::infinity();
+  for (const glm::vec3& p : mesh.positions) {
+    const glm::vec4 eye = view_model * glm::vec4(p, 1.0f);
+    const float depth = -eye.z;
+    if (depth < camera.near_plane || depth > camera.far_plane) continue;
+    const glm::vec4 clip = projection * eye;
+    if (std::abs(clip.x) <= clip.w && std::abs(clip.y) <= clip.w) nearest = std::min(nearest, depth);
+  }
+  if (!std::isfinite(nearest)) return 0.0f;
+  const float pixels_per_unit_at_depth_1 = float(height) / (2.0f * std::tan(glm::radians(camera.fov_y_degrees) * 0.5f));
+  return median_tile_metres(mesh, repeat, model) / nearest * pixels_per_unit_at_depth_1;
+}
+
+std::optional<std::string> minified_relief_warning(const SceneObject& object, const scene::Camera& camera, int width,
+                                                   int height) {
+  if (!object.material || object.mesh.tile_scales.empty()) return std::nullopt;
+  const double repeat = object.material->params().repeat;
+  const float pixels = largest_tile_pixels(object.mesh, object.model, repeat, camera, width, height);
+  if (pixels <= 0.0f || pixels >= float(MT_VDM_FADE_PIXELS)) return std::nullopt;
+  geometry::Bounds bounds;
+  for (const glm::vec3& p : object.mesh.positions) bounds.extend(glm::vec3(object.model * glm::vec4(p, 1.0f)));
+  const float tile = median_tile_metres(object.mesh, repeat, object.model);
+  std::ostringstream text;
+  text.precision(3);
+  text << object.name << ": its tiles come out at most " << pixels << " px wide from this camera (" << tile
+       << " m a tile at the median, on a model " << 2.0f * bounds.radius() << " m across), so vdm has faded toward normal "
+       << "mapping everywhere (from " << MT_VDM_FADE_PIXELS << " px per tile, fully at " << MT_VDM_FADED_PIXELS
+       << ") and the relief " << (pixels < float(MT_VDM_FADED_PIXELS) ? "does not show" : "barely shows")
+       << ". glTF positions are metres: for a model in other units give a larger tile size (--tile-size, the material's "
+          "tiling.tile_size) or scale it in a scene file; or move the camera closer";
+  return text.str();
 }
 
 const char* render_mode_names() {

@@ -28,6 +28,9 @@ struct GameState {
   bool screenshot_requested = false;
   std::string load_request;   // a scene or glTF to load next frame (panel list, drag and drop)
   std::string gltf_material;  // the material a dropped glTF gets
+  // The last frame's camera and size (the panel says when an object's tiles are too small to show).
+  scene::Camera frame_camera;
+  int frame_width = 0, frame_height = 0;
 
   // Frame times (ms), most recent last.
   std::deque<float> frame_ms;

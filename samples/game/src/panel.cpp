@@ -20,11 +20,13 @@ std::string label_of(const fs::path& file) {
   return parent == "shared" ? "shared/" + file.stem().string() : file.stem().string();
 }
 
-void error_text(const std::string& text) {
-  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+void coloured_text(const std::string& text, const ImVec4& colour) {
+  ImGui::PushStyleColor(ImGuiCol_Text, colour);
   ImGui::TextWrapped("%s", text.c_str());
   ImGui::PopStyleColor();
 }
+void error_text(const std::string& text) { coloured_text(text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f)); }
+void warning_text(const std::string& text) { coloured_text(text, ImVec4(1.0f, 0.8f, 0.35f, 1.0f)); }
 
 void mode_section(GameState& state) {
   int current = 0;
@@ -93,7 +95,7 @@ void params_editor(World& world, MaterialSlot& slot) {
 // The selected object's tile coordinates: how they were made and what they measure, and the
 // controls that rebuild them in the background (World::set_object_tiling). The controls show the
 // tiling asked for; the numbers are those of the mesh on screen until the new one is swapped in.
-void tiling_editor(World& world, std::size_t object) {
+void tiling_editor(const GameState& state, World& world, std::size_t object) {
   const render::ObjectTiling* record = world.tiling_of(object);
   const TilingSlot* slot = world.tiling_slot(object);
   if (!record || !slot) {
@@ -165,6 +167,9 @@ void tiling_editor(World& world, std::size_t object) {
                        "%zu triangles tiled in %.2f s",
                        100.0 * st.scale_within_20, st.tile_width_median, st.anisotropy_95, st.faces, st.seconds);
   }
+  if (auto why = render::minified_relief_warning(world.renderer().object(object), state.frame_camera, state.frame_width,
+                                                  state.frame_height))
+    warning_text(*why);
   if (!slot->error.empty()) error_text(slot->error);
 }
 
@@ -199,7 +204,7 @@ void objects_section(GameState& state, World& world) {
       params_editor(world, it->second);
     }
   }
-  tiling_editor(world, std::size_t(selected));
+  tiling_editor(state, world, std::size_t(selected));
 }
 
 void reload_section(World& world) {

@@ -45,10 +45,14 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <set>
 #include <sstream>
 #include <thread>
+
+// OpenBLAS's own thread count (declared weak: CHOLMOD may run on another BLAS, which lacks it).
+extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 
 namespace mesotile::tiling {
 namespace {
@@ -62,6 +66,50 @@ using SparseMatrix = Eigen::SparseMatrix<double>;
 // dense blocks. A 90k-triangle torus: 12.1 s with Eigen's SimplicialLDLT and a factorization per
 // solve, 3.1 s with CHOLMOD, one symbolic analysis for every position solve and the field in
 // complex arithmetic (2 cores, docs/PERFORMANCE.md).
+// CHOLMOD's supernodal factorizations call the BLAS, and OpenBLAS starts a thread per core. On
+// these systems (factors of a few million nonzeros, supernodes of tens of columns) a second
+// thread throughout costs more than it gives: at 100k triangles on 2 cores, nearly idle, the
+// bench's tiling took 40 CPU s against 22 with one thread, 15 s of it in the kernel, and no less
+// wall time (docs/TILING.md "Time"), most of it lost in the solves, one vector each. So the
+// tiling pins OpenBLAS to one thread once, unless the user chose a count (OPENBLAS_NUM_THREADS,
+// or OMP_NUM_THREADS, which OpenBLAS also reads); its own concurrent parts use the cores instead.
+// Process-wide, and the tiling is OpenBLAS's only user in the engine.
+std::atomic<bool> blas_pinned{false};
+std::atomic<int> parametrizations_running{0};
+
+void pin_blas_threads() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (openblas_set_num_threads && !std::getenv("OPENBLAS_NUM_THREADS") && !std::getenv("OMP_NUM_THREADS")) {
+      openblas_set_num_threads(1);
+      blas_pinned = true;
+    }
+  });
+}
+
+// The two numeric factorizations (the field's and the positions') are where a second BLAS thread
+// pays: their top supernodes are dense blocks of hundreds of columns. Within this scope OpenBLAS
+// runs on two threads, where the tiling pinned it, has two cores, and nothing else may call the
+// BLAS meanwhile: this parametrize() is the process's only one and `alone` says that no try of
+// its own runs beside it (the count is global in OpenBLAS). Measured 2026-12-25 (docs/TILING.md
+// "Time"): the factorizations 0.40-0.59 s -> 0.29-0.46 s at 100k triangles, every statistic of
+// the bench's 15 rows the same to the last digit.
+class FactorizationThreads {
+ public:
+  explicit FactorizationThreads(bool alone)
+      : on_(alone && blas_pinned && parametrizations_running.load() == 1 && std::thread::hardware_concurrency() >= 2) {
+    if (on_) openblas_set_num_threads(2);
+  }
+  ~FactorizationThreads() {
+    if (on_) openblas_set_num_threads(1);
+  }
+  FactorizationThreads(const FactorizationThreads&) = delete;
+  FactorizationThreads& operator=(const FactorizationThreads&) = delete;
+
+ private:
+  bool on_;
+};
+
 using CholeskyBase = Eigen::CholmodSupernodalLLT<SparseMatrix>;
 using ComplexMatrix = Eigen::SparseMatrix<std::complex<double>>;
 using ComplexCholesky = Eigen::CholmodSupernodalLLT<ComplexMatrix>;
@@ -321,6 +369,8 @@ class ComponentSolver {
   // merge_close_cones changed the field's cones.
   bool merged() const { return merged_; }
   std::uint64_t cones_hash() const { return cones_hash_; }
+  // No other solve of this parametrize() runs beside this one (FactorizationThreads).
+  void set_alone(bool alone) { alone_ = alone; }
 
   // only_if_merged: stop after the field where nothing was merged (the rest would repeat the
   // solve without merging) or where `tried` (the hashes of earlier tries' merged cones) holds
@@ -667,6 +717,7 @@ class ComponentSolver {
     return true;
   }
   std::uint64_t cones_hash_ = 0;
+  bool alone_ = false;
 
   void solve_field_for_transport() {
     const int faces = int(faces_.size());
@@ -707,7 +758,9 @@ class ComponentSolver {
       }
       h.setFromTriplets(t.begin(), t.end());
       timer_.mark("field:assemble");
+      std::optional<FactorizationThreads> threads(std::in_place, alone_);
       ComplexCholesky solver(h);
+      threads.reset();
       if (solver.info() != Eigen::Success) throw Error(ErrorId::MeshInvalid, what_, "the orientation field's system is singular");
       timer_.mark("field:factor");
       u = solver.solve(rhs);
@@ -725,7 +778,9 @@ class ComponentSolver {
       for (int i = 0; i < faces; ++i) t.emplace_back(i, i, 1e-6);
       h.setFromTriplets(t.begin(), t.end());
       timer_.mark("field:assemble");
+      std::optional<FactorizationThreads> threads(std::in_place, alone_);
       ComplexCholesky solver(h);
+      threads.reset();
       if (solver.info() != Eigen::Success) throw Error(ErrorId::MeshInvalid, what_, "the orientation field's system is singular");
       timer_.mark("field:factor");
       log::debug(what_, ": field system ", faces, " columns, factor ", solver.cholmod().lnz, " nonzeros, ", solver.cholmod().fl, " flops");
@@ -1963,7 +2018,10 @@ class ComponentSolver {
     // past a few million triangles the default would win again.
     solver.analyze_with_last(normal, root_cols);
     timer_.mark("pos:analyze");
-    solver.factorize(normal);
+    {
+      const FactorizationThreads threads(alone_);
+      solver.factorize(normal);
+    }
     if (solver.info() != Eigen::Success)
       throw Error(ErrorId::MeshInvalid, what_, "the tile coordinates' system could not be factored");
     timer_.mark("pos:factor");
@@ -2154,32 +2212,13 @@ void alignment_targets(const geometry::TriangleMesh& mesh, const SurfaceGraph& g
 
 }  // namespace
 
-// OpenBLAS's own thread count (declared weak: CHOLMOD may run on another BLAS, which lacks it).
-extern "C" void openblas_set_num_threads(int) __attribute__((weak));
-
-namespace {
-
-// CHOLMOD's supernodal factorizations call the BLAS, and OpenBLAS starts a thread per core. On
-// these systems (factors of a few million nonzeros, supernodes of tens of columns) the second
-// thread costs more than it gives: at 100k triangles on 2 cores, nearly idle, the bench's tiling
-// took 40 CPU s against 22 with one thread, 15 s of it in the kernel, and no less wall time
-// (docs/TILING.md "Time"). So the tiling pins OpenBLAS to one thread once, unless the user chose
-// a count (OPENBLAS_NUM_THREADS, or OMP_NUM_THREADS, which OpenBLAS also reads); its own
-// concurrent parts use the cores instead. Process-wide, and the tiling is OpenBLAS's only user
-// in the engine.
-void pin_blas_threads() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    if (openblas_set_num_threads && !std::getenv("OPENBLAS_NUM_THREADS") && !std::getenv("OMP_NUM_THREADS"))
-      openblas_set_num_threads(1);
-  });
-}
-
-}  // namespace
-
 TileParametrization parametrize(const geometry::TriangleMesh& mesh, const TilingOptions& options, const std::string& what) {
   const auto start = std::chrono::steady_clock::now();
   pin_blas_threads();
+  struct Running {  // FactorizationThreads: how many parametrize() calls the process runs now
+    Running() { ++parametrizations_running; }
+    ~Running() { --parametrizations_running; }
+  } running;
   if (options.symmetry != 1 && options.symmetry != 2 && options.symmetry != 4)
     throw Error(ErrorId::InvalidValue, what, "tiling symmetry " + std::to_string(options.symmetry) + " is not supported", "1, 2 or 4");
   if (!(options.tile_size > 0) || !std::isfinite(options.tile_size))
@@ -2307,8 +2346,8 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
   // field has them), near the folds only or everywhere. With `merge` > 0 and nothing to merge (or
   // the same merged cones as an earlier round's try: everywhere, where near the folds already
   // took every cluster), returns nothing; `hash`: its merged cones (one component).
-  const auto solve = [&](double merge, bool near_folds, std::uint64_t& hash,
-                         PhaseTimer& clock) -> std::optional<TileParametrization> {
+  const auto solve = [&](double merge, bool near_folds, std::uint64_t& hash, PhaseTimer& clock,
+                         bool alone) -> std::optional<TileParametrization> {
     TileParametrization r = result;
     std::vector<glm::vec2> greedy_tiles(mesh.indices.size(), glm::vec2(0.0f));
     bool separated = false, merged = false;
@@ -2316,6 +2355,7 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
     for (const auto& faces : components) {
       ComponentSolver solver(g, frames, faces, options, aligned ? &targets : nullptr, aligned ? &confidence : nullptr, r,
                              greedy_tiles, what, clock, merge, near_folds ? &fold_points : nullptr);
+      solver.set_alone(alone);
       solver.run(merge > 0 && components.size() == 1, &tried_cones);
       hash = solver.cones_hash();
       separated |= solver.separated();
@@ -2348,7 +2388,7 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
     return r;
   };
   std::uint64_t no_hash = 0;
-  TileParametrization first = *solve(0.0, false, no_hash, timer);
+  TileParametrization first = *solve(0.0, false, no_hash, timer, true);
   // Folds left: cones the field put a fraction of a tile apart, which the rounding either put on
   // one lattice point or pulled apart (docs/TILING.md, "Cones a fraction of a tile apart"). The
   // field's cones are merged within growing radii, up to options.cone_merge tiles, first only
@@ -2386,8 +2426,8 @@ TileParametrization parametrize(const geometry::TriangleMesh& mesh, const Tiling
       std::future<void> other;
       if (round.size() > 1)
         other = std::async(std::launch::async,
-                           [&] { tried[1] = solve(round[1].merge, round[1].near_folds, hash[1], other_timer); });
-      tried[0] = solve(round[0].merge, round[0].near_folds, hash[0], timer);
+                           [&] { tried[1] = solve(round[1].merge, round[1].near_folds, hash[1], other_timer, false); });
+      tried[0] = solve(round[0].merge, round[0].near_folds, hash[0], timer, round.size() == 1);
       if (other.valid()) other.get();
       for (std::size_t j = 0; j < round.size(); ++j)
         if (tried[j]) tried_cones.insert(hash[j]);

@@ -499,6 +499,30 @@ TEST(Tiling, PinsOpenBlasToOneThreadUnlessTheUserChoseACount) {
   EXPECT_EQ(openblas_get_num_threads(), 1);
 }
 
+// A parametrize() alone in the process factors on two BLAS threads (parametrization.cpp,
+// FactorizationThreads), and OpenBLAS's count is process-wide: two at once must keep one thread
+// each and still give every bit they give one after the other (the game tiles several objects on
+// worker threads). The 40k-triangle torus's top supernodes are large enough for OpenBLAS to thread.
+TEST(Tiling, ConcurrentParametrizationsGiveTheBitsTheyGiveAlone) {
+  const auto torus = geometry::make_torus(1.0f, 0.35f, 200, 100, 8, 3);
+  const auto knot = geometry::make_torus(1.0f, 0.3f, 120, 60, 6, 2);
+  const TileParametrization torus_alone = parametrize(torus, kSquare, "torus");
+  const TileParametrization knot_alone = parametrize(knot, kSquare, "knot");
+  std::optional<TileParametrization> torus_beside, knot_beside;
+  std::thread other([&] { knot_beside = parametrize(knot, kSquare, "knot"); });
+  torus_beside = parametrize(torus, kSquare, "torus");
+  other.join();
+  const auto same = [](const TileParametrization& a, const TileParametrization& b) {
+    return a.corner_tiles.size() == b.corner_tiles.size() &&
+           std::memcmp(a.corner_tiles.data(), b.corner_tiles.data(), a.corner_tiles.size() * sizeof(glm::vec2)) == 0;
+  };
+  EXPECT_TRUE(same(torus_alone, *torus_beside));
+  EXPECT_TRUE(same(knot_alone, *knot_beside));
+  if (openblas_get_num_threads && !std::getenv("OPENBLAS_NUM_THREADS") && !std::getenv("OMP_NUM_THREADS")) {
+    EXPECT_EQ(openblas_get_num_threads(), 1);  // back to the pin once both are done
+  }
+}
+
 TEST(TilingInjective, DeliberateFoldsComeOutFoldFreeWithTransitionsAndConesKept) {
   // A sphere's tiling (8 cones, turning seams). Its coordinates are made exact in double (each
   // corner R(q) p + s of its node), then free vertices, some on turning seams, are thrown across

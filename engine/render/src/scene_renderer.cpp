@@ -74,8 +74,9 @@ std::optional<std::string> minified_relief_warning(const SceneObject& object, co
        << " m a tile at the median, on a model " << 2.0f * bounds.radius() << " m across), so vdm has faded toward normal "
        << "mapping everywhere (from " << MT_VDM_FADE_PIXELS << " px per tile, fully at " << MT_VDM_FADED_PIXELS
        << ") and the relief " << (pixels < float(MT_VDM_FADED_PIXELS) ? "does not show" : "barely shows")
-       << ". glTF positions are metres: for a model in other units give a larger tile size (--tile-size, the material's "
-          "tiling.tile_size) or scale it in a scene file; or move the camera closer";
+       << ". glTF positions are metres: for a model in other units give a larger tile size (mesotile-capture --tile-size, "
+          "the game panel's tile size, or the material's tiling.tile_size) or scale it in a scene file; or move the camera "
+          "closer";
   return text.str();
 }
 

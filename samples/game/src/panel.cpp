@@ -108,6 +108,9 @@ void tiling_editor(const GameState& state, World& world, std::size_t object) {
   ImGui::Separator();
   ImGui::Text("tiling: %s%s", tiling::tiling_mode_name(record->mode),
               record->mode == tiling::TilingMode::Auto ? " (engine-made coordinates)" : " (the model's UVs x repeat)");
+  const render::SceneObject& shown = world.renderer().object(object);
+  if (auto why = render::minified_relief_warning(shown, state.frame_camera, state.frame_width, state.frame_height))
+    warning_text(*why);
   if (slot->has_uvs) {
     int mode = edit.mode == tiling::TilingMode::Auto ? 0 : 1;
     changed |= ImGui::RadioButton("auto##tiling", &mode, 0);
@@ -125,7 +128,12 @@ void tiling_editor(const GameState& state, World& world, std::size_t object) {
     static bool dragging = false;
     if (!dragging || tile_size_object != object) tile_size = float(edit.options.tile_size);
     tile_size_object = object;
-    ImGui::SliderFloat("tile size", &tile_size, 0.01f, 2.0f, "%.3f m", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+    // 1 cm to 2 m, or to a quarter of the object for models in other units than metres (Fox.glb,
+    // 176 units long, needs tens of "metres" for a brick to show).
+    geometry::Bounds bounds;
+    for (const glm::vec3& p : shown.mesh.positions) bounds.extend(p);
+    const float largest = std::max(2.0f, bounds.empty() ? 0.0f : 0.5f * bounds.radius());
+    ImGui::SliderFloat("tile size", &tile_size, 0.01f, largest, "%.3f m", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
     dragging = ImGui::IsItemActive();
     if (ImGui::IsItemDeactivatedAfterEdit()) {
       edit.options.tile_size = tile_size;
@@ -167,9 +175,6 @@ void tiling_editor(const GameState& state, World& world, std::size_t object) {
                        "%zu triangles tiled in %.2f s",
                        100.0 * st.scale_within_20, st.tile_width_median, st.anisotropy_95, st.faces, st.seconds);
   }
-  if (auto why = render::minified_relief_warning(world.renderer().object(object), state.frame_camera, state.frame_width,
-                                                  state.frame_height))
-    warning_text(*why);
   if (!slot->error.empty()) error_text(slot->error);
 }
 

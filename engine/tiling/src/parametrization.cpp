@@ -758,9 +758,11 @@ class ComponentSolver {
       }
       h.setFromTriplets(t.begin(), t.end());
       timer_.mark("field:assemble");
-      std::optional<FactorizationThreads> threads(std::in_place, alone_);
-      ComplexCholesky solver(h);
-      threads.reset();
+      ComplexCholesky solver;
+      {
+        const FactorizationThreads threads(alone_);
+        solver.compute(h);
+      }
       if (solver.info() != Eigen::Success) throw Error(ErrorId::MeshInvalid, what_, "the orientation field's system is singular");
       timer_.mark("field:factor");
       u = solver.solve(rhs);
@@ -778,9 +780,11 @@ class ComponentSolver {
       for (int i = 0; i < faces; ++i) t.emplace_back(i, i, 1e-6);
       h.setFromTriplets(t.begin(), t.end());
       timer_.mark("field:assemble");
-      std::optional<FactorizationThreads> threads(std::in_place, alone_);
-      ComplexCholesky solver(h);
-      threads.reset();
+      ComplexCholesky solver;
+      {
+        const FactorizationThreads threads(alone_);
+        solver.compute(h);
+      }
       if (solver.info() != Eigen::Success) throw Error(ErrorId::MeshInvalid, what_, "the orientation field's system is singular");
       timer_.mark("field:factor");
       log::debug(what_, ": field system ", faces, " columns, factor ", solver.cholmod().lnz, " nonzeros, ", solver.cholmod().fl, " flops");

@@ -12,6 +12,7 @@
 #define MT_ATTRIB_TILE_SCALE 5  // metres per UV unit (|dP/du|, geometric mean of u and v)
 #define MT_ATTRIB_REFERENCE 7   // mode reference only: welded s (metres per tile), welded offset (metres), seam flag
 #define MT_ATTRIB_MODEL_UV 6    // the model's own TEXCOORD_0, kept beside the tile coordinates (textures = "model")
+#define MT_ATTRIB_CURVATURE_RATE 8  // (c111, c112, c122, c222): the tensor's derivative, a cubic form in the corner's frame, 1/metres^2
 
 #define MT_UBO_FRAME 0
 #define MT_UBO_OBJECT 1

@@ -21,6 +21,7 @@ out SurfaceVarying {
   vec3 curvature;  // the reference's: the base point (world) this point was displaced from (reference.frag's footprint)
   float tile_scale;
   vec2 model_uv;  // the reference refines the tile UVs only: the model's own UVs are those
+  vec4 curvature_rate;  // unused by the reference
 } v_out;
 
 // Interpolation written so that both triangles of a shared edge compute bit-identical values
@@ -52,5 +53,6 @@ void main() {
   v_out.curvature = (u_model * vec4(base, 1.0)).xyz;
   v_out.tile_scale = INTERPOLATE(tile_scale);
   v_out.model_uv = uv;
+  v_out.curvature_rate = vec4(0.0);
   gl_Position = u_view_projection * world;
 }

@@ -10,6 +10,7 @@ layout(location = MT_ATTRIB_UV) in vec2 a_uv;
 layout(location = MT_ATTRIB_CURVATURE) in vec3 a_curvature;
 layout(location = MT_ATTRIB_TILE_SCALE) in float a_tile_scale;
 layout(location = MT_ATTRIB_MODEL_UV) in vec2 a_model_uv;  // the model's own TEXCOORD_0 (= a_uv unless the engine made the tile coordinates)
+layout(location = MT_ATTRIB_CURVATURE_RATE) in vec4 a_curvature_rate;
 
 out SurfaceVarying {
   vec3 world_position;
@@ -19,6 +20,7 @@ out SurfaceVarying {
   vec3 curvature;
   float tile_scale;
   vec2 model_uv;
+  vec4 curvature_rate;
 } v_out;
 
 void main() {
@@ -30,5 +32,6 @@ void main() {
   v_out.curvature = a_curvature;
   v_out.tile_scale = a_tile_scale;
   v_out.model_uv = a_model_uv;
+  v_out.curvature_rate = a_curvature_rate;
   gl_Position = u_view_projection * world;
 }

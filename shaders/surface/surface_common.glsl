@@ -30,6 +30,7 @@ in SurfaceVarying {
   vec3 curvature;
   float tile_scale;
   vec2 model_uv;
+  vec4 curvature_rate;
 } v_in;
 
 layout(location = 0) out vec4 o_color;  // linear

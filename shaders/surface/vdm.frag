@@ -127,16 +127,6 @@ float vdm_path_curvature(float c, float g, float cos_theta) {
   return disc > 0.0 ? 0.5 * c + sqrt(disc) : 0.0;
 }
 
-// The rate of change per tile, along the unit tile-space direction `along`, of any quantity q
-// whose screen derivatives are dq = (dFdx q, dFdy q), at a fragment whose tile coordinates change
-// by dx, dy per pixel, is dot(dq, w) with the w returned: the tile-space gradient g solves
-// (dx . g, dy . g) = dq, g = J^-T dq with J = (dx dy), so g . along = dq . (J^-1 along).
-vec2 vdm_rate_weights(vec2 dx, vec2 dy, vec2 along) {
-  mat2 j = mat2(dx, dy);
-  float det = determinant(j);
-  return abs(det) > 1e-20 ? inverse(j) * along : vec2(0.0);
-}
-
 void main() {
   TangentFrame f = surface_frame();
   vec2 tile0 = v_in.uv * REPEAT;
@@ -156,13 +146,6 @@ void main() {
   float r_xy = length(r.xy);
   vec2 azimuth = r_xy > 1e-7 ? r.xy / r_xy : vec2(1.0, 0.0);
   float c = u_vdm_options.y > 0.5 ? normal_curvature_along(v_in.curvature, azimuth) * tile_length : 0.0;
-  // (Uniform control flow) the curvature tensor's change across pixels, for the rate of c along
-  // the ray (vdm_path_curvature below) with the ray's direction held: the derivatives of c itself
-  // also carry the turn of the view's azimuth from pixel to pixel, which near outlines, where
-  // it turns fastest, gave neighbouring pixels different paths (docs/VDM.md "Where the curvature
-  // ends").
-  vec3 k_tile = v_in.curvature * tile_length;
-  vec3 dkx = dFdx(k_tile), dky = dFdy(k_tile);
 
   // Minification (DESIGN 5.8): where a tile covers few pixels along either screen axis its
   // mesostructure is sub-pixel and the lookups alias, so VDM fades to (mipmapped) normal mapping:
@@ -179,8 +162,10 @@ void main() {
   // A ray that may leave the shell follows the curvature it meets on the way (vdm_path_curvature);
   // the others keep the fragment's (their hit is near, and the interiors measured no better).
   if (may_miss) {
-    vec2 w = vdm_rate_weights(dx, dy, azimuth);
-    c = vdm_path_curvature(c, normal_curvature_along(dkx * w.x + dky * w.y, azimuth), cos_theta);
+    // g: the change of c per tile along the path, from the mesh's per-vertex derivative of the
+    // tensor (continuous across triangles; docs/VDM.md "Where the curvature ends").
+    float g = normal_curvature_rate_along(v_in.curvature_rate, azimuth) * tile_length * tile_length;
+    c = vdm_path_curvature(c, g, cos_theta);
     may_miss = c > 0.0 && theta > asin(clamp(1.0 - DEPTH * c, 0.0, 1.0)) - 0.05;
   }
   // Fully faded pixels that cannot miss stay on the reference surface (d = 0, covered). One code

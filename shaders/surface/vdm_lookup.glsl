@@ -183,6 +183,14 @@ float normal_curvature_along(vec3 k, vec2 azimuth) {  // azimuth = (cos(phi), si
   return k.x * c * c + 2.0 * k.y * c * s + k.z * s * s;
 }
 
+// How that normal curvature changes per unit moved along the same azimuth (the direction held):
+// the tensor's derivative, the cubic form (c111, c112, c122, c222) in the (T, B) frame
+// (geometry::TriangleMesh::curvature_rates), at (d, d, d).
+float normal_curvature_rate_along(vec4 r, vec2 azimuth) {
+  float c = azimuth.x, s = -azimuth.y;
+  return r.x * c * c * c + 3.0 * r.y * c * c * s + 3.0 * r.z * c * s * s + r.w * s * s * s;
+}
+
 // Where a ray is after travelling t (tile units) with polar angle theta over a reference surface
 // of curvature c: x = arc position along the azimuth, y = depth below the reference surface
 // (DESIGN 3: the circle of radius 1/|c| in the plane of N and the azimuth).

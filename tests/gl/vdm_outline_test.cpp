@@ -53,25 +53,30 @@ int holes_inside(render::SceneRenderer& renderer, const scene::Camera& camera) {
 
 // The generated genus-2 mesh with pebbles at 0.5 m tiles (engine-made coordinates: a tile about
 // the size of its arms' radius, so the curved rays leave the shell at many places): 50 holes
-// before, 18 after (2026-12-21, llvmpipe), at the inner rims where the arms meet.
+// before, 18 after (2026-12-21, llvmpipe), at the inner rims where the arms meet; 22 on the
+// generated meshes' engine-made coordinates, 19 with the rate of c from the tensor's screen
+// derivatives with the direction held, 14 with the mesh's per-vertex derivative of the tensor
+// (2026-12-25, continuous across triangles).
 TEST_F(VdmOutlineTest, CurvedRaysDoNotMissWhereTheSurfaceFlattensAhead) {
   auto loaded = render::load_scene(paths::asset_dir() / "meshes" / "genus2.glb", paths::material_dir() / "pebbles.toml", {},
                                    tiling::TilingMode::Auto, 0.5);
   const scene::Camera camera = scene::orbit_camera(loaded.renderer->bounds(), 30.0f, 20.0f, 4.0f);
   const int holes = holes_inside(*loaded.renderer, camera);
   std::printf("genus2, pebbles at 0.5 m: %d vdm holes %d px inside the base outline\n", holes, kInside);
-  EXPECT_LE(holes, 25);
+  EXPECT_LE(holes, 17);
 }
 
 // The rounded box with rivets (its own UVs) at the grazing view of docs/FIDELITY.md
 // (rivets-rounded_box-grazing): a 2-3 px slit along the bevel next to the side face, where the
 // bevel's curvature (about one per tile) ends in the flat face: 385 holes before, 18 after
-// (two specks on the vertical crease).
+// (two specks on the vertical crease), 0 since the rate of c is the mesh's per-vertex
+// derivative of the tensor (2026-12-25: the screen derivatives of c, linear per triangle, did
+// not see the flat face coming from the bevel's last triangle).
 TEST_F(VdmOutlineTest, CurvedRaysDoNotMissAlongABevelIntoAFlatFace) {
   auto loaded = render::load_scene(paths::asset_dir() / "meshes" / "rounded_box.glb", paths::material_dir() / "rivets.toml");
   const scene::Camera camera =
       scene::orbit_camera(loaded.renderer->bounds(), 75.0f, 3.0f, 2.6f * loaded.renderer->bounds().radius());
   const int holes = holes_inside(*loaded.renderer, camera);
   std::printf("rounded box, rivets, grazing: %d vdm holes %d px inside the base outline\n", holes, kInside);
-  EXPECT_LE(holes, 40);
+  EXPECT_LE(holes, 8);
 }

@@ -9,6 +9,7 @@
 #include <mesotile/geometry/tangents.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace mesotile::geometry {
@@ -188,6 +189,85 @@ void store_curvatures(TriangleMesh& mesh, const std::vector<glm::mat3>& tensors)
     glm::vec3 t, b;
     tangent_frame(mesh.normals[v], mesh.tangents[v], t, b);
     mesh.curvatures[v] = tensor_in_frame(tensors[v], t, b);
+  }
+}
+
+float cubic_form(const glm::vec4& c, const glm::vec2& x, const glm::vec2& y, const glm::vec2& z) {
+  // The symmetric tensor's components by how many of the three indices are 2: c111, c112, c122, c222.
+  float sum = 0.0f;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k) sum += c[i + j + k] * x[i] * y[j] * z[k];
+  return sum;
+}
+
+void store_curvature_rates(TriangleMesh& mesh, const Topology& topology, const std::vector<glm::mat3>& tensors) {
+  const std::size_t welded = topology.welded_positions.size();
+  // Per welded vertex, the area-weighted sum of its triangles' forms as a world-space 3x3x3 tensor.
+  std::vector<std::array<double, 27>> sum(welded);
+  for (auto& s : sum) s.fill(0.0);
+  std::vector<double> weight(welded, 0.0);
+  for (std::size_t f = 0; f + 2 < mesh.indices.size(); f += 3) {
+    const std::uint32_t v[3] = {mesh.indices[f], mesh.indices[f + 1], mesh.indices[f + 2]};
+    if (v[0] >= tensors.size() || v[1] >= tensors.size() || v[2] >= tensors.size()) continue;
+    const glm::dvec3 p0 = mesh.positions[v[0]], p1 = mesh.positions[v[1]], p2 = mesh.positions[v[2]];
+    const glm::dvec3 cross = glm::cross(p1 - p0, p2 - p0);
+    const double area = 0.5 * glm::length(cross);
+    if (!(area > 1e-20)) continue;
+    const glm::dvec3 n = cross / (2.0 * area), e1 = glm::normalize(p1 - p0), e2 = glm::cross(n, e1);
+    glm::dvec3 ii[3];  // each corner's (k11, k12, k22) in the triangle's frame (e1, e2)
+    for (int c = 0; c < 3; ++c) {
+      const glm::dmat3 s = tensors[v[c]];
+      ii[c] = {glm::dot(e1, s * e1), glm::dot(e1, s * e2), glm::dot(e2, s * e2)};
+    }
+    // dII along edge (x, y): (a x + b y, b x + c y, c x + d y) for C = (a, b, c, d); normal equations.
+    glm::dmat4 ata(0.0);
+    glm::dvec4 atb(0.0);
+    for (int c = 0; c < 3; ++c) {
+      const int from = c, to = (c + 1) % 3;
+      const glm::dvec3 e = glm::dvec3(mesh.positions[v[to]]) - glm::dvec3(mesh.positions[v[from]]);
+      const double x = glm::dot(e, e1), y = glm::dot(e, e2);
+      const glm::dvec3 d = ii[to] - ii[from];
+      const glm::dvec4 rows[3] = {{x, y, 0, 0}, {0, x, y, 0}, {0, 0, x, y}};
+      for (int r = 0; r < 3; ++r) {
+        ata += glm::outerProduct(rows[r], rows[r]);
+        atb += rows[r] * d[r];
+      }
+    }
+    if (!(std::abs(glm::determinant(ata)) > 1e-30)) continue;
+    const glm::dvec4 form = glm::inverse(ata) * atb;
+    // The form in world space: T_ijk = sum over frame indices of C_abc e_a,i e_b,j e_c,k.
+    const glm::dvec3 basis[2] = {e1, e2};
+    std::array<double, 27> world{};
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        for (int c = 0; c < 2; ++c) {
+          const double value = form[a + b + c];
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+              for (int k = 0; k < 3; ++k) world[std::size_t(9 * i + 3 * j + k)] += value * basis[a][i] * basis[b][j] * basis[c][k];
+        }
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t w = topology.welded_index[v[c]];
+      for (std::size_t q = 0; q < 27; ++q) sum[w][q] += area * world[q];
+      weight[w] += area;
+    }
+  }
+  mesh.curvature_rates.assign(mesh.vertex_count(), glm::vec4(0.0f));
+  for (std::size_t v = 0; v < mesh.vertex_count() && v < topology.welded_index.size(); ++v) {
+    const std::uint32_t w = topology.welded_index[v];
+    if (!(weight[w] > 0.0) || v >= mesh.tangents.size()) continue;
+    glm::vec3 t, b;
+    tangent_frame(mesh.normals[v], mesh.tangents[v], t, b);
+    const auto at = [&](const glm::dvec3& x, const glm::dvec3& y, const glm::dvec3& z) {
+      double s = 0.0;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          for (int k = 0; k < 3; ++k) s += sum[w][std::size_t(9 * i + 3 * j + k)] * x[i] * y[j] * z[k];
+      return float(s / weight[w]);
+    };
+    const glm::dvec3 tt = t, bb = b;
+    mesh.curvature_rates[v] = {at(tt, tt, tt), at(tt, tt, bb), at(tt, bb, bb), at(bb, bb, bb)};
   }
 }
 

@@ -219,6 +219,7 @@ TriangleMesh subdivide(const TriangleMesh& mesh, int level) {
 TriangleMesh subdivide_linear(const TriangleMesh& mesh, int level) {
   TriangleMesh out = mesh;
   out.curvatures.clear();
+  out.curvature_rates.clear();
   for (int l = 0; l < level; ++l) {
     const TriangleMesh in = std::move(out);
     out = TriangleMesh{};

@@ -101,6 +101,7 @@ SurfaceReport prepare_surface(TriangleMesh& mesh, const std::string& what, const
   report.topology = weld(mesh, options.weld);
   const auto tensors = estimate_curvature_tensors(mesh, report.topology, options.curvature);
   store_curvatures(mesh, tensors);
+  store_curvature_rates(mesh, report.topology, tensors);
   compute_tile_scales(mesh);
   if (report.has_uvs) count_charts(mesh, report.topology, report);
 

@@ -44,6 +44,7 @@ void duplicate_vertex(TriangleMesh& mesh, std::uint32_t v) {
   if (v < mesh.uvs.size()) mesh.uvs.push_back(mesh.uvs[v]);
   if (v < mesh.tangents.size()) mesh.tangents.push_back(mesh.tangents[v]);
   if (v < mesh.curvatures.size()) mesh.curvatures.push_back(mesh.curvatures[v]);
+  if (v < mesh.curvature_rates.size()) mesh.curvature_rates.push_back(mesh.curvature_rates[v]);
   if (v < mesh.tile_scales.size()) mesh.tile_scales.push_back(mesh.tile_scales[v]);
   if (v < mesh.tile_anisotropy.size()) mesh.tile_anisotropy.push_back(mesh.tile_anisotropy[v]);
 }

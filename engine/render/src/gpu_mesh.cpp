@@ -18,6 +18,7 @@ struct Vertex {
   glm::vec3 curvature;  // (k11, k12, k22); zero when the mesh has none (flat)
   float tile_scale;     // metres per UV unit; 1 when the mesh has none (geometry::prepare_surface fills both)
   glm::vec2 model_uv;   // the model's own UV
+  glm::vec4 curvature_rate;  // (c111, c112, c122, c222); zero when the mesh has none
 };
 }  // namespace
 
@@ -39,6 +40,7 @@ GpuMesh::GpuMesh(const geometry::TriangleMesh& mesh, std::span<const glm::vec2> 
     vertices[i].curvature = i < mesh.curvatures.size() ? mesh.curvatures[i] : glm::vec3(0.0f);
     vertices[i].tile_scale = i < mesh.tile_scales.size() && mesh.tile_scales[i] > 0.0f ? mesh.tile_scales[i] : 1.0f;
     vertices[i].model_uv = i < model_uvs.size() ? model_uvs[i] : vertices[i].uv;
+    vertices[i].curvature_rate = i < mesh.curvature_rates.size() ? mesh.curvature_rates[i] : glm::vec4(0.0f);
   }
   index_count_ = int(mesh.indices.size());
   const VertexArrayNames names = create_vertex_array(vertices, mesh.indices,
@@ -48,7 +50,8 @@ GpuMesh::GpuMesh(const geometry::TriangleMesh& mesh, std::span<const glm::vec2> 
                                                       {MT_ATTRIB_UV, 2, offsetof(Vertex, uv)},
                                                       {MT_ATTRIB_CURVATURE, 3, offsetof(Vertex, curvature)},
                                                       {MT_ATTRIB_TILE_SCALE, 1, offsetof(Vertex, tile_scale)},
-                                                      {MT_ATTRIB_MODEL_UV, 2, offsetof(Vertex, model_uv)}});
+                                                      {MT_ATTRIB_MODEL_UV, 2, offsetof(Vertex, model_uv)},
+                                                      {MT_ATTRIB_CURVATURE_RATE, 4, offsetof(Vertex, curvature_rate)}});
   vao_ = names.vao;
   vertex_buffer_ = names.vertex_buffer;
   index_buffer_ = names.index_buffer;

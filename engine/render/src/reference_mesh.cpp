@@ -78,6 +78,7 @@ ReferenceMesh build_reference(const geometry::TriangleMesh& base, const vdm::Hei
   if (mesh.tile_scales.size() != mesh.vertex_count()) geometry::compute_tile_scales(mesh);
   if (mesh.tangents.size() != mesh.vertex_count()) geometry::generate_tangents(mesh);
   mesh.curvatures.clear();  // the reference has no use for them (the GPU vertex holds directions there)
+  mesh.curvature_rates.clear();
   const geometry::Topology topology = geometry::weld(mesh);
 
   // Per welded vertex: mean normal, mean s, mean displacement, and whether the copies' tile

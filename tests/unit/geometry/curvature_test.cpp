@@ -177,3 +177,47 @@ TEST(Curvature, EulerFormulaAndPrincipalDecomposition) {
   EXPECT_NEAR(p.k1 + p.k2, k.x + k.z, 1e-5f);
   EXPECT_NEAR(p.k1 * p.k2, k.x * k.z - k.y * k.y, 1e-5f);
 }
+
+// The derivative of the tensor (store_curvature_rates, Rusinkiewicz 2004 section 5) on a torus,
+// whose lines of curvature are its ring and tube circles: with u along the ring and v around the
+// tube (phi up from the outer equator), k_ring = cos(phi) / (R + r cos(phi)) changes along the
+// tube by C(v, u, u) = C(u, u, v) = d k_ring / (r d phi) = -R sin(phi) / (r (R + r cos(phi))^2),
+// and nothing else changes (C(u, u, u) = C(u, v, v) = C(v, v, v) = 0: the tube's 1/r is constant,
+// the ring's curvature does not change along the ring). Errors relative to the largest |C| over
+// the torus.
+TEST(Curvature, TorusCurvatureRatesMatchTheDerivativeOfItsRingCurvature) {
+  const TorusCase c = torus_case(200);
+  ASSERT_EQ(c.mesh.curvature_rates.size(), c.mesh.vertex_count());
+  double largest = 0.0;
+  for (int i = 0; i <= 360; ++i) {
+    const double phi = glm::radians(double(i));
+    largest = std::max(largest, std::abs(c.R * std::sin(phi) / (c.r * std::pow(c.R + c.r * std::cos(phi), 2.0))));
+  }
+  std::vector<double> e_uuv, e_uuu, e_uvv, e_vvv;
+  for (std::size_t v = 0; v < c.mesh.vertex_count(); ++v) {
+    const glm::dvec3 p = c.mesh.positions[v];
+    const double rho = std::sqrt(p.x * p.x + p.z * p.z);
+    const double phi = std::atan2(p.y, rho - c.R);
+    const glm::dvec3 radial(p.x / rho, 0.0, p.z / rho);
+    const glm::dvec3 ring(p.z / rho, 0.0, -p.x / rho), tube = -std::sin(phi) * radial + glm::dvec3(0.0, std::cos(phi), 0.0);
+    glm::vec3 t, b;
+    tangent_frame(c.mesh.normals[v], c.mesh.tangents[v], t, b);
+    const glm::vec2 u(float(glm::dot(ring, glm::dvec3(t))), float(glm::dot(ring, glm::dvec3(b))));
+    const glm::vec2 w(float(glm::dot(tube, glm::dvec3(t))), float(glm::dot(tube, glm::dvec3(b))));
+    const glm::vec4 rate = c.mesh.curvature_rates[v];
+    const double expected = -c.R * std::sin(phi) / (c.r * std::pow(c.R + c.r * std::cos(phi), 2.0));
+    e_uuv.push_back((cubic_form(rate, u, u, w) - expected) / largest);
+    e_uuu.push_back(cubic_form(rate, u, u, u) / largest);
+    e_uvv.push_back(cubic_form(rate, u, w, w) / largest);
+    e_vvv.push_back(cubic_form(rate, w, w, w) / largest);
+  }
+  const ErrorStats uuv = error_stats(e_uuv), uuu = error_stats(e_uuu), uvv = error_stats(e_uvv), vvv = error_stats(e_vvv);
+  std::printf("curvature rates on a %zu-vertex torus, |error| / %.2f per m^2, median / p95: C(u,u,v) %.4f / %.4f, "
+              "C(u,u,u) %.4f / %.4f, C(u,v,v) %.4f / %.4f, C(v,v,v) %.4f / %.4f\n",
+              c.mesh.vertex_count(), largest, uuv.median, uuv.p95, uuu.median, uuu.p95, uvv.median, uvv.p95, vvv.median, vvv.p95);
+  // Measured 0.0013-0.0028 (median) and 0.0021-0.0045 (p95).
+  for (const ErrorStats& e : {uuv, uuu, uvv, vvv}) {
+    EXPECT_LT(e.median, 0.01);
+    EXPECT_LT(e.p95, 0.02);
+  }
+}

@@ -40,6 +40,17 @@ glm::mat3 tensor_from_frame(const glm::vec3& k, const glm::vec3& t, const glm::v
 // Writes mesh.curvatures: each vertex's tensor in its tangent frame (needs normals and tangents).
 void store_curvatures(TriangleMesh& mesh, const std::vector<glm::mat3>& tensors);
 
+// Writes mesh.curvature_rates from the tensors of estimate_curvature_tensors, after Rusinkiewicz
+// 2004 (section 5, the derivatives): per triangle, the cubic form C whose change of the tensor
+// along each edge, dII(e) = C(e, ., .), fits the three corners' tensors (projected into the
+// triangle's plane) in least squares; per welded vertex, the area-weighted mean of its triangles'
+// forms (kept in world space, so that vertices split at seams agree); then each vertex's form in
+// its tangent frame. Zero where a vertex has no triangle with area.
+void store_curvature_rates(TriangleMesh& mesh, const Topology& topology, const std::vector<glm::mat3>& tensors);
+
+// C(x, y, z) of the cubic form (c111, c112, c122, c222) at frame coordinates x, y, z.
+float cubic_form(const glm::vec4& c, const glm::vec2& x, const glm::vec2& y, const glm::vec2& z);
+
 struct PrincipalCurvatures {
   float k1 = 0, k2 = 0;            // k1 >= k2
   glm::vec2 direction1{1, 0};      // unit direction of k1 in the tangent frame (T, B)

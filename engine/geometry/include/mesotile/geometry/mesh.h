@@ -34,6 +34,10 @@ struct TriangleMesh {
   // curvatures[i] = (k11, k12, k22): the second fundamental form at vertex i in that vertex's
   // tangent frame (T = tangent.xyz, B = cross(N, T) * tangent.w), 1/metres, positive = convex.
   std::vector<glm::vec3> curvatures;
+  // curvature_rates[i] = (c111, c112, c122, c222): the derivative of the second fundamental form
+  // at vertex i, a symmetric cubic form in the same frame (Codazzi), 1/metres^2: the normal
+  // curvature along the unit tangent d changes by C(u, d, d) per metre moved along u.
+  std::vector<glm::vec4> curvature_rates;
   // tile_scales[i] = |dP/du| at vertex i in metres per UV unit (geometric mean of the u and v
   // densities); the renderer divides by the material's `repeat`. 0 where the mesh has no UVs.
   std::vector<float> tile_scales;

@@ -49,9 +49,10 @@ struct SceneObject {
 // (geometry::TriangleMesh::tile_scales over `repeat`, times the model matrix's scale; the median,
 // since a cone's vertices can have any scale) over a pixel's width at the view depth of the
 // nearest vertex in front of the camera and inside the frame. 0 where no vertex is in view or the
-// mesh has no tile scales. Below MT_VDM_FADED_PIXELS (shaders/common/bindings.h) vdm is normal mapping there
-// (the minification fade, DESIGN 5.8) and the relief cannot show at all, a model in centimetres
-// with tiles in metres, say: mesotile-capture and the game's panel (the selected object) say so.
+// mesh has no tile scales. Below MT_VDM_FADED_PIXELS (shaders/common/bindings.h) vdm is normal
+// mapping there (the minification fade, DESIGN 5.8) and the relief cannot show at all, a model
+// in centimetres with tiles in metres, say: mesotile-capture and the game's panel (the selected
+// object) say so.
 float largest_tile_pixels(const geometry::TriangleMesh& mesh, const glm::mat4& model, double repeat,
                           const scene::Camera& camera, int width, int height);
 // What a user is told where an object's tiles are under MT_VDM_FADE_PIXELS, where vdm starts

@@ -61,11 +61,7 @@ using detail::FaceFrame;
 using detail::SurfaceGraph;
 using detail::face_frames;
 using SparseMatrix = Eigen::SparseMatrix<double>;
-// CHOLMOD's supernodal Cholesky (with OpenBLAS: the reference BLAS halves its speed). The
-// translation columns couple whole cut paths and fill the factor; supernodes turn that fill into
-// dense blocks. A 90k-triangle torus: 12.1 s with Eigen's SimplicialLDLT and a factorization per
-// solve, 3.1 s with CHOLMOD, one symbolic analysis for every position solve and the field in
-// complex arithmetic (2 cores, docs/PERFORMANCE.md).
+
 // CHOLMOD's supernodal factorizations call the BLAS, and OpenBLAS starts a thread per core. On
 // these systems (factors of a few million nonzeros, supernodes of tens of columns) a second
 // thread throughout costs more than it gives: at 100k triangles on 2 cores, nearly idle, the
@@ -110,6 +106,11 @@ class FactorizationThreads {
   bool on_;
 };
 
+// CHOLMOD's supernodal Cholesky (with OpenBLAS: the reference BLAS halves its speed). The
+// translation columns couple whole cut paths and fill the factor; supernodes turn that fill into
+// dense blocks. A 90k-triangle torus: 12.1 s with Eigen's SimplicialLDLT and a factorization per
+// solve, 3.1 s with CHOLMOD, one symbolic analysis for every position solve and the field in
+// complex arithmetic (2 cores, docs/PERFORMANCE.md).
 using CholeskyBase = Eigen::CholmodSupernodalLLT<SparseMatrix>;
 using ComplexMatrix = Eigen::SparseMatrix<std::complex<double>>;
 using ComplexCholesky = Eigen::CholmodSupernodalLLT<ComplexMatrix>;

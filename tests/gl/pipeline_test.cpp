@@ -9,6 +9,8 @@
 #include <mesotile/render/capture.h>
 #include <mesotile/render/scene_loader.h>
 
+#include <sstream>
+
 using namespace mesotile;
 
 namespace {
@@ -129,4 +131,27 @@ TEST_F(PipelineTest, EverySceneRendersInEveryMode) {
     ++scenes;
   }
   EXPECT_GE(scenes, 16);
+}
+
+// A primitive's surface warnings are said once per scene load, however many objects use its
+// file: the gallery's five pedestals (uv mode, 60 of 6048 vertices with anisotropic UVs) said the
+// same line five times in scripts/run.sh's log.
+TEST_F(PipelineTest, ASharedModelsSurfaceWarningIsSaidOnce) {
+  const fs::path dir = scratch() / "shared_warning";
+  fs::create_directories(dir);
+  const std::string pedestal = (paths::asset_dir() / "meshes" / "pedestal.glb").generic_string();
+  std::ostringstream text;  // (a stream: GCC 12 misreads chains of string additions, -Wrestrict)
+  text << "name = \"three pedestals\"\n";
+  for (int i = 0; i < 3; ++i)
+    text << "\n[[objects]]\nname = \"pedestal_" << i << "\"\ngltf = \"" << pedestal
+         << "\"\nmaterial = \"rivets\"\ntiling = \"uv\"\nposition = [" << 2 * i << ".0, 0.5, 0.0]\n";
+  write_file_atomic(dir / "pedestals.toml", text.str());
+  const log::Capture capture;
+  const auto loaded = render::load_scene(dir / "pedestals.toml");
+  ASSERT_EQ(loaded.renderer->object_count(), 3u);
+  std::size_t said = 0;
+  for (std::size_t at = capture.text().find("UV density differs"); at != std::string::npos;
+       at = capture.text().find("UV density differs", at + 1))
+    ++said;
+  EXPECT_EQ(said, 1u) << capture.text();
 }

@@ -7,6 +7,8 @@
 #include <mesotile/scene/gltf.h>
 #include <mesotile/tiling/tiling.h>
 
+#include <set>
+
 namespace mesotile::render {
 namespace {
 
@@ -44,7 +46,7 @@ std::optional<fs::path> binding(const scene::SceneObjectDesc& object, const scen
 ObjectTiling apply_tiling(geometry::TriangleMesh& mesh, const material::Material& material,
                           std::optional<tiling::TilingMode> object_mode, std::optional<tiling::TilingMode> model_hint,
                           const geometry::SurfaceReport& surface, const std::string& what, const fs::path& cache_dir,
-                          std::vector<glm::vec3>& cones) {
+                          std::vector<glm::vec3>& cones, bool warn) {
   ObjectTiling record;
   record.source = mesh;
   record.mode = scene::effective_tiling_mode(object_mode, material.tiling.mode, model_hint);
@@ -67,7 +69,7 @@ ObjectTiling apply_tiling(geometry::TriangleMesh& mesh, const material::Material
   }
   if (record.mode == tiling::TilingMode::Uv) {
     geometry::require_vdm_attributes(mesh, what);
-    geometry::warn_if_anisotropic_uvs(surface, mesh.vertex_count(), what);
+    if (warn) geometry::warn_if_anisotropic_uvs(surface, mesh.vertex_count(), what);
   }
   return record;
 }
@@ -107,6 +109,9 @@ LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& mate
   loaded.renderer = std::make_unique<SceneRenderer>();
   loaded.renderer->set_clear_color(loaded.description.clear_color);
   std::vector<std::pair<std::string, scene::Camera>> file_cameras;
+  // A primitive's surface warnings once, however many objects use its file (the gallery's five
+  // pedestals said the same thing five times).
+  std::set<std::string> warned;
   for (const auto& object : loaded.description.objects) {
     // Surface warnings after the tiling mode is known: the UVs' anisotropy matters in uv mode only.
     scene::GltfOptions gltf_options;
@@ -127,15 +132,17 @@ LoadedScene load_scene(const fs::path& path, const std::optional<fs::path>& mate
       std::vector<glm::vec3> cones;
       std::shared_ptr<const ModelLook> look;
       std::vector<glm::vec2> model_uvs;
-      geometry::warn_if_not_closed_manifold(instance.surface.topology, object.gltf.string() + ": " + instance.element);
+      const std::string what = object.gltf.string() + ": " + instance.element;
+      const bool first = warned.insert(what).second;
+      if (first) geometry::warn_if_not_closed_manifold(instance.surface.topology, what);
       if (file) {
         gpu = material_for(loaded, *file, atlas_dir);
         material::Material config = loaded.material_files.at(*file);
         if (tile_size) config.tiling.options.tile_size = *tile_size;
-        ObjectTiling record = apply_tiling(instance.mesh, config, object.tiling, instance.tiling_hint,
-                                           instance.surface, object.gltf.string() + ": " + instance.element, atlas_dir, cones);
+        ObjectTiling record =
+            apply_tiling(instance.mesh, config, object.tiling, instance.tiling_hint, instance.surface, what, atlas_dir, cones, first);
         // textures = "model": the model's own textures through its own UVs, carried past the tiling.
-        look = load_model_look(config, gltf, instance.material, object.gltf.string() + ": " + instance.element);
+        look = load_model_look(config, gltf, instance.material, what);
         if (look) model_uvs = carried_uvs(record.source, instance.mesh);
         record.object = name;
         record.object_index = loaded.renderer->object_count();

@@ -65,13 +65,12 @@ std::optional<std::string> minified_relief_warning(const SceneObject& object, co
   const double repeat = object.material->params().repeat;
   const float pixels = largest_tile_pixels(object.mesh, object.model, repeat, camera, width, height);
   if (pixels <= 0.0f || pixels >= float(MT_VDM_FADE_PIXELS)) return std::nullopt;
-  geometry::Bounds bounds;
-  for (const glm::vec3& p : object.mesh.positions) bounds.extend(glm::vec3(object.model * glm::vec4(p, 1.0f)));
+  const float across = 2.0f * object.mesh.bounds().radius() * uniform_scale(object.model);
   const float tile = median_tile_metres(object.mesh, repeat, object.model);
   std::ostringstream text;
   text.precision(3);
   text << object.name << ": its tiles come out at most " << pixels << " px wide from this camera (" << tile
-       << " m a tile at the median, on a model " << 2.0f * bounds.radius() << " m across), so vdm has faded toward normal "
+       << " m a tile at the median, on a model " << across << " m across), so vdm has faded toward normal "
        << "mapping everywhere (from " << MT_VDM_FADE_PIXELS << " px per tile, fully at " << MT_VDM_FADED_PIXELS
        << ") and the relief " << (pixels < float(MT_VDM_FADED_PIXELS) ? "does not show" : "barely shows")
        << ". glTF positions are metres: for a model in other units give a larger tile size (mesotile-capture --tile-size, "

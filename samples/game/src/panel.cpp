@@ -130,8 +130,7 @@ void tiling_editor(const GameState& state, World& world, std::size_t object) {
     tile_size_object = object;
     // 1 cm to 2 m, or to a quarter of the object for models in other units than metres (Fox.glb,
     // 176 units long, needs tens of "metres" for a brick to show).
-    geometry::Bounds bounds;
-    for (const glm::vec3& p : shown.mesh.positions) bounds.extend(p);
+    const geometry::Bounds bounds = shown.mesh.bounds();
     const float largest = std::max(2.0f, bounds.empty() ? 0.0f : 0.5f * bounds.radius());
     ImGui::SliderFloat("tile size", &tile_size, 0.01f, largest, "%.3f m", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
     dragging = ImGui::IsItemActive();

@@ -33,8 +33,9 @@ namespace {
 // fraction of a tile are merged (TilingOptions::cone_merge). 12: the smoothest field's inverse
 // iteration ends with three rounds renormalised face by face (parametrization.cpp). 13: the
 // post-process and the cone merge allow 12% more anisotropy p95 for fewer folds (10% before),
-// and both tries of a cone-merge round are judged.
-constexpr std::uint32_t kTilingVersion = 13;
+// and both tries of a cone-merge round are judged. 14: the smooth quarter-turn field also starts
+// from the world's cube and keeps it where it has no more cones and needs less conformal scale.
+constexpr std::uint32_t kTilingVersion = 14;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);
 

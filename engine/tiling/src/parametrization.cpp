@@ -720,6 +720,61 @@ class ComponentSolver {
   std::uint64_t cones_hash_ = 0;
   bool alone_ = false;
 
+  // How much conformal scale a seamless map with given cones needs: the log scale phi of the
+  // flattening with those cone angles solves L phi = K - K~ (cotangent Laplacian L, angle defects
+  // K, the cones' defects K~ = k 2 pi / N; Ben-Chen, Gotsman, Bunin, "Conformal Flattening by
+  // Curvature Prescription and Metric Scaling", 2008), and its spread is the area-weighted
+  // variance of phi. A map of one tile size has to turn that scale into stretch. Constructed (the
+  // Laplacian factored) beside the field's solves, used once both fields' cones are known.
+  class ConformalScale {
+   public:
+    explicit ConformalScale(const ComponentSolver& c) : c_(c), defect_(c.angle_defects()), area_(c.vertices_.size(), 0.0) {
+      const int nv = int(c.vertices_.size());
+      std::vector<Triplet> t;
+      for (std::uint32_t f : c.faces_) {
+        const FaceFrame& fr = c.frames_[f];
+        for (int i = 0; i < 3; ++i) {
+          const glm::dvec2 p = fr.corners[std::size_t(i)], a = fr.corners[std::size_t((i + 1) % 3)] - p,
+                           b = fr.corners[std::size_t((i + 2) % 3)] - p;
+          area_[std::size_t(c.vertex_local_[c.g_.faces[f][std::size_t(i)]])] += fr.area / 3.0;
+          // The corner's cotangent weighs the opposite edge (clamped as in smooth_curvature).
+          const double w = 0.5 * std::clamp(glm::dot(a, b) / std::max(std::abs(a.x * b.y - a.y * b.x), 1e-300), 0.0, 1e3);
+          const int u = c.vertex_local_[c.g_.faces[f][std::size_t((i + 1) % 3)]];
+          const int v = c.vertex_local_[c.g_.faces[f][std::size_t((i + 2) % 3)]];
+          t.emplace_back(u, u, w);
+          t.emplace_back(v, v, w);
+          t.emplace_back(u, v, -w);
+          t.emplace_back(v, u, -w);
+        }
+      }
+      for (int v = 0; v < nv; ++v) t.emplace_back(v, v, 1e-9);  // the constants' null space
+      for (double x : area_) total_area_ += x;
+      SparseMatrix laplacian(nv, nv);
+      laplacian.setFromTriplets(t.begin(), t.end());
+      solver_.compute(laplacian);
+    }
+    // The spread for cones `k` (per local vertex, in units of 1/N); nullopt where L did not factor.
+    std::optional<double> spread(const std::vector<int>& k) {
+      if (solver_.info() != Eigen::Success) return std::nullopt;
+      const int nv = int(area_.size());
+      Eigen::VectorXd rhs(nv);
+      for (int v = 0; v < nv; ++v) rhs[v] = c_.boundary_[std::size_t(v)] ? 0.0 : defect_[std::size_t(v)] - c_.phi() * k[std::size_t(v)];
+      rhs.array() -= rhs.mean();
+      const Eigen::VectorXd x = solver_.solve(rhs);
+      double mean = 0, variance = 0;
+      for (int v = 0; v < nv; ++v) mean += area_[std::size_t(v)] * x[v];
+      mean /= total_area_;
+      for (int v = 0; v < nv; ++v) variance += area_[std::size_t(v)] * (x[v] - mean) * (x[v] - mean);
+      return variance / total_area_;
+    }
+
+   private:
+    const ComponentSolver& c_;
+    std::vector<double> defect_, area_;
+    double total_area_ = 0;
+    CholeskyBase solver_;
+  };
+
   void solve_field_for_transport() {
     const int faces = int(faces_.size());
     // The Hermitian form in complex arithmetic (half the unknowns of its real embedding: the
@@ -775,8 +830,7 @@ class ComponentSolver {
         const FaceFrame& fr = frames_[faces_[std::size_t(i)]];
         glm::dvec3 axis(1, 0, 0);
         if (std::abs(glm::dot(axis, fr.n)) > 0.9) axis = glm::dvec3(0, 0, 1);
-        const double psi = std::atan2(glm::dot(axis, fr.e2), glm::dot(axis, fr.e1));
-        u[i] = std::polar(1.0, n_ * psi);
+        u[i] = std::polar(1.0, n_ * std::atan2(glm::dot(axis, fr.e2), glm::dot(axis, fr.e1)));
       }
       for (int i = 0; i < faces; ++i) t.emplace_back(i, i, 1e-6);
       h.setFromTriplets(t.begin(), t.end());
@@ -789,14 +843,23 @@ class ComponentSolver {
       if (solver.info() != Eigen::Success) throw Error(ErrorId::MeshInvalid, what_, "the orientation field's system is singular");
       timer_.mark("field:factor");
       log::debug(what_, ": field system ", faces, " columns, factor ", solver.cholmod().lnz, " nonzeros, ", solver.cholmod().fl, " flops");
+      // The second start's conformal scale (below), factored on the other core while this one
+      // solves, where this parametrization runs alone; else only when it is needed.
+      const bool sphere = std::none_of(boundary_.begin(), boundary_.end(), [](char b) { return b != 0; }) &&
+                          std::ptrdiff_t(vertices_.size()) - std::ptrdiff_t(edges_.size()) + faces == 2;
+      std::future<std::unique_ptr<ConformalScale>> conformal;
+      if (n_ == 4 && sphere && !merged_)
+        conformal = std::async(alone_ ? std::launch::async : std::launch::deferred,
+                               [this] { return std::make_unique<ConformalScale>(*this); });
+      const auto diffuse = [&](Eigen::VectorXcd& v) {
+        v = solver.solve(v);
+        v /= std::max(v.norm(), 1e-300);
+        v *= std::sqrt(double(faces));
+      };
       // Twelve iterations, not "until converged": on a torus the two smallest eigenvalues are
       // nearly equal and the iterate still moves by 0.07 per face in the twelfth (measured
       // 2026-12-21), so the count is part of the method's definition; changing it moves cones.
-      for (int it = 0; it < 12; ++it) {
-        u = solver.solve(u);
-        u /= std::max(u.norm(), 1e-300);
-        u *= std::sqrt(double(faces));
-      }
+      for (int it = 0; it < 12; ++it) diffuse(u);
       // Then kUnitLengthSteps rounds that set every face's value to unit length before the solve:
       // diffuse and renormalise, the threshold dynamics of Merriman, Bence and Osher (1992) as
       // Viertel and Osting (2019, "An approach to quad meshing based on harmonic cross-valued
@@ -815,9 +878,56 @@ class ComponentSolver {
       constexpr int kUnitLengthSteps = 3;
       for (int it = 0; it < kUnitLengthSteps; ++it) {
         for (int i = 0; i < faces; ++i) u[i] /= std::max(std::abs(u[i]), 1e-12);
-        u = solver.solve(u);
-        u /= std::max(u.norm(), 1e-300);
-        u *= std::sqrt(double(faces));
+        diffuse(u);
+      }
+      // A second start for quarter-turn tiles, the world's cube (docs/TILING.md, "Two starts for
+      // the smooth field"). On a mesh symmetric about an axis the smallest eigenvalues are nearly
+      // equal and the eigenvector is the mesh's choice: a uv sphere's has its eight cones on the
+      // equator, a regular octagon, from any start that iterates, and with the caps two flat
+      // squares its tiles stretch (anisotropy p95 1.46 at 64 x 32). Each face takes the cube face
+      // its normal points to and that face's next axis, so the start's zeros sit where the
+      // normal points to a cube's corner. One solve smooths it (a renormalised round: the start
+      // has unit length); every further round drifts its cones toward the same eigenvector (on
+      // the uv sphere from 39 degrees of latitude to 28 after one, 22 after two or three). It is
+      // kept where it has no more cones (the sum of their indices' sizes) and a seamless map with
+      // its cones needs less conformal scale (ConformalScale). Only on a closed component with a
+      // sphere's topology, where eight quarter cones can sit at a cube's corners: on genus 2 at
+      // coarse tiles the cube's field measured smoother and folded more (75 triangles against 18
+      // at 0.45 m). Not where merged cones are prescribed (merge_close_cones): both starts give them.
+      if (conformal.valid()) {
+        timer_.mark("field:solve");
+        Eigen::VectorXcd cube(faces);
+        for (int i = 0; i < faces; ++i) {
+          const FaceFrame& fr = frames_[faces_[std::size_t(i)]];
+          const glm::dvec3 a = glm::abs(fr.n);
+          const int major = a.x >= a.y ? (a.x >= a.z ? 0 : 2) : (a.y >= a.z ? 1 : 2);
+          glm::dvec3 axis(0);
+          axis[(major + 1) % 3] = 1;
+          cube[i] = std::polar(1.0, n_ * std::atan2(glm::dot(axis, fr.e2), glm::dot(axis, fr.e1)));
+        }
+        diffuse(cube);
+        const auto cones_of = [&](const Eigen::VectorXcd& v) {
+          std::vector<double> angles(static_cast<std::size_t>(faces));
+          for (int i = 0; i < faces; ++i) angles[std::size_t(i)] = std::arg(v[i]) / n_;
+          return vertex_indices(angles);
+        };
+        const std::vector<int> from_axis = cones_of(u), from_cube = cones_of(cube);
+        const auto total = [](const std::vector<int>& k) {
+          int sum = 0;
+          for (int x : k) sum += std::abs(x);
+          return sum;
+        };
+        timer_.mark("field:cube");
+        if (from_axis != from_cube && total(from_cube) <= total(from_axis)) {
+          const std::unique_ptr<ConformalScale> scale = conformal.get();
+          const std::optional<double> axis_spread = scale->spread(from_axis), cube_spread = scale->spread(from_cube);
+          timer_.mark("field:conformal-scale");
+          if (axis_spread && cube_spread) {
+            log::debug(what_, ": smooth field from the x axis: ", total(from_axis), " cones' quarters, conformal scale spread ",
+                       *axis_spread, "; from the cube: ", total(from_cube), ", ", *cube_spread);
+            if (*cube_spread < *axis_spread) u = std::move(cube);
+          }
+        }
       }
     }
     Eigen::VectorXd x(2 * faces);

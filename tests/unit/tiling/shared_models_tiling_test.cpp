@@ -84,11 +84,14 @@ TEST(TilingSharedModels, EveryModelTilesSeamlessly) {
       // 20% 0.986 -> 0.974), the torus knot 1.380 -> 1.397 (the one shared model it raises),
       // ClearcoatWicker 1.269 -> 1.247; docs/TILING.md, "The smooth scale". The smooth field's
       // renormalised rounds (2026-12-25, docs/TILING.md "The field's renormalised rounds"): Spot
-      // within 20% 0.981 -> 0.984, p95 1.442 -> 1.452; the geosphere 0.974 -> 0.998.
+      // within 20% 0.981 -> 0.984, p95 1.442 -> 1.452; the geosphere 0.974 -> 0.998. The smooth
+      // field's second start, the world's cube (2026-12-25, docs/TILING.md "Two starts for the
+      // smooth field"): ClearcoatWicker within 20% 0.986 -> 0.988, p95 1.247 -> 1.212; the rest
+      // keep the field from the x axis.
       {"models/spot/spot_triangulated.gltf", {"spot", 0.1, 0.975, 1.46, 0}},
       {"models/geosphere.gltf", {"geosphere", 2.5, 0.99, 1.29, 0}},
       {"models/torusknot.gltf", {"torusknot", 3.0, 0.98, 1.41, 0}},
-      {"models/ClearcoatWicker.glb", {"wicker", 0.06, 0.98, 1.26, 0}},
+      {"models/ClearcoatWicker.glb", {"wicker", 0.06, 0.98, 1.22, 0}},
       // Fox: 6 folds to 5 when the post-process began to unfold cluster by cluster (2026-12-21c; within
       // 20% 0.903 -> 0.902, anisotropy p95 2.983 -> 2.994), 5 to 4 with the smooth scale (2026-12-21d;
       // within 20% 0.902 -> 0.879, p95 2.994 -> 2.621), 4 to 0 (and 24 of no area to 2) with its cones
@@ -318,9 +321,14 @@ TEST(TilingGeneratedMeshes, EveryGeneratedMeshTilesSeamlessly) {
       // The smooth field's renormalised rounds (2026-12-25): the capsule's cones off its poles
       // (within 20% 0.146 -> 0.989, p95 1.817 -> 1.223), torus p95 1.276 -> 1.238, genus2 within
       // 20% 0.965 -> 0.973 (p95 1.288 -> 1.280), torus_knot 1.192 -> 1.196; the rest unchanged.
-      {"uv_sphere.glb", 0.1, 0.975, 1.48, 0},     {"torus.glb", 0.1, 0.99, 1.25, 0},
+      // The cube's start for smooth quarter-turn fields on closed genus-0 components (2026-12-25,
+      // docs/TILING.md "Two starts for the smooth field"): the uv sphere's cones off its equator
+      // (within 20% 0.979 -> 0.984, p95 1.462 -> 1.234); the capsule's cones at a cube's corners,
+      // which need less conformal scale but stretch a little more (0.989 -> 0.991, p95 1.223 ->
+      // 1.284); the other genus-0 meshes keep the field from the x axis.
+      {"uv_sphere.glb", 0.1, 0.975, 1.25, 0},     {"torus.glb", 0.1, 0.99, 1.25, 0},
       {"torus_knot.glb", 0.1, 0.99, 1.21, 0},     {"genus2.glb", 0.1, 0.97, 1.30, 0},
-      {"rounded_box.glb", 0.1, 0.99, 1.11, 0},    {"capsule.glb", 0.1, 0.98, 1.24, 0},
+      {"rounded_box.glb", 0.1, 0.99, 1.11, 0},    {"capsule.glb", 0.1, 0.98, 1.30, 0},
       {"gallery_floor.glb", 0.1, 0.99, 1.01, 0},  {"gallery_wall.glb", 0.1, 0.99, 1.03, 0},
       {"pedestal.glb", 0.1, 0.99, 1.10, 0},
   };
@@ -364,10 +372,12 @@ TEST(TilingGeneratedMeshes, RenormalisedFieldKeepsTheCapsulesConesApart) {
 // The smooth scale of the Poisson target (parametrization.cpp, ScaleSmoother; docs/TILING.md, "The
 // smooth scale") on a mesh that needs no shared asset: the generated uv sphere, 8 cones at 0.1 m
 // tiles. With a fixed tile size its target is far from integrable around the cones: anisotropy p95
-// 1.534 (2026-12-21c); the scale, which may vary by -2% to +12% of the density, brings it to 1.462
-// at 0.979 of the area within 20% of the tile size (0.983 before). Bounds: p95 1.48, between the two
-// (fails without the scale), and the area within 20% no lower than 0.975 (the scale must not buy
-// the anisotropy with the scale target: 0.95 is the issue's bound, 0.975 what it keeps here).
+// 1.534 with its cones on the equator (2026-12-21c); the scale, which may vary by -2% to +12% of
+// the density, brought it to 1.462 at 0.979 of the area within 20% of the tile size (0.983
+// before). With its cones at a cube's corners (2026-12-25, the field's start from the cube) p95 is
+// 1.275 without the scale (0.990 within 20%) and 1.234 with it (0.984). Bounds: p95 1.255, between
+// the two (fails without the scale), and the area within 20% no lower than 0.975 (the scale must
+// not buy the anisotropy with the scale target: 0.95 is the issue's bound, 0.975 what it keeps).
 TEST(TilingScale, SmoothScaleLowersTheUvSpheresAnisotropyAndKeepsItsScale) {
   const geometry::ProceduralAsset* sphere = nullptr;
   const auto assets = geometry::procedural_assets();
@@ -379,7 +389,7 @@ TEST(TilingScale, SmoothScaleLowersTheUvSpheresAnisotropyAndKeepsItsScale) {
   const TileParametrization t = parametrize(sphere->mesh, o, "uv_sphere");
   std::printf("uv_sphere: within20 %.3f aniso95 %.3f median width %.4f m folds %zu\n", t.stats.scale_within_20,
               t.stats.anisotropy_95, t.stats.tile_width_median, t.stats.flipped_faces);
-  EXPECT_LE(t.stats.anisotropy_95, 1.48);
+  EXPECT_LE(t.stats.anisotropy_95, 1.255);
   EXPECT_GE(t.stats.scale_within_20, 0.975);
   EXPECT_EQ(t.stats.flipped_faces, 0u);
   EXPECT_EQ(t.stats.defect_edges, 0u);

@@ -12,6 +12,7 @@
 #include "tiling_options.h"
 #include "surface_graph.h"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,6 +23,7 @@
 #include <fstream>
 #include <optional>
 #include <random>
+#include <string>
 #include <thread>
 #include <unistd.h>
 
@@ -96,6 +98,40 @@ TEST(Tiling, SphereConesAddUpToTheEulerCharacteristic) {
   EXPECT_EQ(t.cones.size(), 8u);  // the smoothest 4-field on a sphere: a cube's corners
   EXPECT_GE(t.stats.scale_within_20, 0.95);
   EXPECT_EQ(t.stats.flipped_faces, 0u);
+}
+
+// The smooth quarter-turn field's second start, the world's cube (parametrization.cpp,
+// solve_field_for_transport; docs/TILING.md, "Two starts for the smooth field"). A uv sphere is
+// symmetric about its axis, and its field's smallest eigenvector is the regular octagon of eight
+// cones on the equator (45 degrees apart), from any start that iterates: the caps are two flat
+// squares, anisotropy p95 1.44-1.55 on these spheres (1.462 on the generated 64 x 32 until
+// 2026-12-25). The cube's field starts with its cones at a cube's corners (70.5 degrees apart, 53
+// to 68 after its round), and is kept where it needs less conformal scale: p95 1.22-1.34. Bounds, on the spheres a modelling
+// tool makes (Blender's default is 32 x 16), upright and turned by an odd rotation: no two cones
+// nearer than 50 degrees, the scale target, no fold, and p95 at most 1.3 from 48
+// segments (1.35 at 32, where a triangle is two tiles wide and the cones' one-rings stretch).
+TEST(Tiling, UvSpheresSmoothFieldKeepsItsConesApart) {
+  const glm::mat4 turned = glm::rotate(glm::mat4(1.0f), glm::radians(37.0f), glm::normalize(glm::vec3(1, 2, 3)));
+  for (const auto& [segments, rings] : {std::pair{32, 16}, {48, 24}, {64, 32}, {96, 48}}) {
+    for (const bool turn : {false, true}) {
+      auto m = geometry::make_uv_sphere(1.0f, segments, rings);
+      if (turn) m.transform(turned);
+      const auto t = parametrize(m, with(0.1, 4, Alignment::Smooth), "sphere");
+      double closest = 180;
+      for (const Cone& a : t.cones)
+        for (const Cone& b : t.cones)
+          if (a.vertex < b.vertex)
+            closest = std::min(closest, glm::degrees(std::acos(std::clamp(double(glm::dot(glm::normalize(a.position), glm::normalize(b.position))), -1.0, 1.0))));
+      const std::string what = std::to_string(segments) + " x " + std::to_string(rings) + (turn ? ", turned" : "");
+      std::printf("uv sphere %s: %zu cones, the closest two %.1f degrees apart, within20 %.3f, aniso95 %.3f\n", what.c_str(),
+                  t.cones.size(), closest, t.stats.scale_within_20, t.stats.anisotropy_95);
+      EXPECT_EQ(t.cones.size(), 8u) << what;
+      EXPECT_GE(closest, 50.0) << what;
+      EXPECT_GE(t.stats.scale_within_20, 0.95) << what;
+      EXPECT_LE(t.stats.anisotropy_95, segments < 48 ? 1.35 : 1.3) << what;
+      EXPECT_EQ(t.stats.flipped_faces + t.stats.degenerate_faces, 0u) << what;
+    }
+  }
 }
 
 TEST(Tiling, MergedPoleSingularitiesAreSplit) {

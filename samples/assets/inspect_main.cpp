@@ -55,7 +55,7 @@ struct TilingRequest {
 
 TilingRequest parse_tiling_request(const std::string& mode, const std::string& tile_size, const std::string& symmetry,
                                    const std::string& align, const std::string& hard_edges, const std::string& cone_merge,
-                                   const std::string& write) {
+                                   const std::string& refine, const std::string& write) {
   TilingRequest r;
   if (!mode.empty()) {
     const auto m = tiling::parse_tiling_mode(mode);
@@ -69,6 +69,7 @@ TilingRequest parse_tiling_request(const std::string& mode, const std::string& t
                            : !align.empty()      ? "--align"
                            : !hard_edges.empty() ? "--hard-edges"
                            : !cone_merge.empty() ? "--cone-merge"
+                           : !refine.empty()     ? "--refine"
                            : !write.empty()      ? "--write"
                                                  : nullptr;
   if (needs_auto && !r.enabled) throw Error(ErrorId::CommandLine, "", std::string(needs_auto) + " without --tiling auto", std::string("--tiling auto ") + needs_auto + " ...");
@@ -102,6 +103,11 @@ TilingRequest parse_tiling_request(const std::string& mode, const std::string& t
       throw Error(ErrorId::CommandLine, "", "--cone-merge '" + cone_merge + "'", "tiles in [0, 2]: 0 never merges cones, the default 0.7");
     r.options.cone_merge = v;
   }
+  if (!refine.empty()) {
+    if (refine != "0" && refine != "1" && refine != "2" && refine != "3")
+      throw Error(ErrorId::CommandLine, "", "--refine '" + refine + "'", "0 to 3 levels of midpoint subdivision before the tiling (default 0)");
+    r.options.refine = std::atoi(refine.c_str());
+  }
   if (!write.empty()) {
     const std::filesystem::path p(write);
     std::string ext = p.extension().string();
@@ -123,7 +129,8 @@ json tiling_json(const MeshTiling& mt, const tiling::TilingOptions& o, bool clos
               {"tile_size", o.tile_size},
               {"symmetry", o.symmetry},
               {"align", tiling::alignment_name(o.align)},
-              {"hard_edges", tiling::hard_edges_name(o.hard_edges)}};
+              {"hard_edges", tiling::hard_edges_name(o.hard_edges)},
+              {"refine", o.refine}};
   if (!mt.result) {
     out["error"] = mt.error;
     return out;
@@ -170,7 +177,9 @@ json tiling_json(const MeshTiling& mt, const tiling::TilingOptions& o, bool clos
 
 void print_tiling(const MeshTiling& mt, const tiling::TilingOptions& o, bool closed) {
   std::cout << "  tiling auto (tile " << o.tile_size << " m, symmetry " << o.symmetry << ", align " << tiling::alignment_name(o.align)
-            << ", hard edges " << tiling::hard_edges_name(o.hard_edges) << ")";
+            << ", hard edges " << tiling::hard_edges_name(o.hard_edges);
+  if (o.refine > 0) std::cout << ", refined " << o.refine << (o.refine == 1 ? " level: " : " levels: ") << (mt.result ? mt.result->stats.faces : 0) << " triangles";
+  std::cout << ")";
   if (!mt.result) {
     std::cout << ": refused\n    " << mt.error << "\n";
     return;
@@ -210,13 +219,14 @@ void print_tiling(const MeshTiling& mt, const tiling::TilingOptions& o, bool clo
 }
 
 // Every mesh of the model, in world space, as one mesh with its tile coordinates in uvs.
-geometry::TriangleMesh merged_tiled_mesh(const scene::Scene& s, const std::vector<MeshTiling>& tilings, const std::string& name) {
+geometry::TriangleMesh merged_tiled_mesh(const scene::Scene& s, const std::vector<MeshTiling>& tilings,
+                                         const tiling::TilingOptions& options, const std::string& name) {
   geometry::TriangleMesh out;
   out.name = name;
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     // repeat 1: uvs = (t.x, -t.y), one UV unit per tile (tiling::apply); a material with
     // repeat = 1 then draws exactly the engine's tiles.
-    const geometry::TriangleMesh m = tiling::apply(s.meshes[i].mesh, *tilings[i].result, 1.0);
+    const geometry::TriangleMesh m = tiling::apply(tiling::tiling_mesh(s.meshes[i].mesh, options), *tilings[i].result, 1.0);
     const auto base = std::uint32_t(out.positions.size());
     out.positions.insert(out.positions.end(), m.positions.begin(), m.positions.end());
     out.normals.insert(out.normals.end(), m.normals.begin(), m.normals.end());
@@ -236,7 +246,7 @@ geometry::TriangleMesh merged_tiled_mesh(const scene::Scene& s, const std::vecto
 
 int main(int argc, char** argv) {
   CLI::App app{"mesotile-inspect: topology, UVs and curvature of the meshes of a glTF file, and (--tiling auto) the engine's own tile coordinates"};
-  std::string file, tiling_mode, tile_size, symmetry, align, hard_edges, cone_merge, write;
+  std::string file, tiling_mode, tile_size, symmetry, align, hard_edges, cone_merge, refine, write;
   bool as_json = false;
   app.add_option("FILE", file, "a .gltf or .glb file")->required();
   app.add_flag("--json", as_json, "print JSON");
@@ -248,10 +258,13 @@ int main(int argc, char** argv) {
                  "with --tiling auto: at the model's hard edges the pattern starts again (cut) or runs on (continue); auto (default): cut for symmetry 1 and 2");
   app.add_option("--cone-merge", cone_merge,
                  "with --tiling auto: where the coordinates fold, merge the field's cones within up to this many tiles (default 0.7; 0: never)");
+  app.add_option("--refine", refine,
+                 "with --tiling auto: levels of midpoint subdivision of each mesh before its tile coordinates are made, 0 to 3 "
+                 "(default 0; for coarse models, docs/TILING.md \"Coarse models\"; --write writes the subdivided mesh)");
   app.add_option("--write", write, "with --tiling auto: write every mesh, merged into one in world space, with the tile coordinates as TEXCOORD_0 (.glb)");
   CLI11_PARSE(app, argc, argv);
   try {
-    const TilingRequest request = parse_tiling_request(tiling_mode, tile_size, symmetry, align, hard_edges, cone_merge, write);
+    const TilingRequest request = parse_tiling_request(tiling_mode, tile_size, symmetry, align, hard_edges, cone_merge, refine, write);
     scene::GltfOptions options;
     options.load_images = false;
     const scene::Scene s = scene::load_gltf(file, options);
@@ -266,7 +279,7 @@ int main(int argc, char** argv) {
         // One mesh refused (non-manifold, empty) is reported and the others still measured;
         // the exit status says so, and --write writes nothing.
         try {
-          tilings[i].result = tiling::parametrize(m.mesh, request.options, file + ": " + m.element);
+          tilings[i].result = tiling::parametrize(tiling::tiling_mesh(m.mesh, request.options), request.options, file + ": " + m.element);
         } catch (const Error& e) {
           tilings[i].error = e.what();
           tiling_failed = true;
@@ -292,7 +305,10 @@ int main(int argc, char** argv) {
                      {"k2", range_json(r.k2)},
                      {"tangents_generated", r.tangents_generated},
                      {"flat_normals_generated", m.flat_normals_generated}};
-        if (request.enabled) mesh["tiling"] = tiling_json(tilings[i], request.options, t.closed());
+        if (request.enabled) {
+          mesh["tiling"] = tiling_json(tilings[i], request.options, t.closed());
+          mesh["tiling"]["median_edge_tiles"] = tiling::median_edge_tiles(m.mesh, request.options);
+        }
         report["meshes"].push_back(std::move(mesh));
       } else {
         std::cout << m.name << " (" << m.element << ")\n"
@@ -309,7 +325,11 @@ int main(int argc, char** argv) {
                   << ".." << r.k2.max << " (median " << r.k2.median << ") 1/m\n"
                   << "  tangents " << (r.tangents_generated ? "generated" : "from the file")
                   << (m.flat_normals_generated ? "; flat normals generated (file had none)" : "") << "\n";
-        if (request.enabled) print_tiling(tilings[i], request.options, t.closed());
+        if (request.enabled) {
+          print_tiling(tilings[i], request.options, t.closed());
+          // About 1: triangles a tile wide, where --refine (tiling.refine) gives the coordinates room.
+          std::cout << "    the model's median edge " << tiling::median_edge_tiles(m.mesh, request.options) << " tiles\n";
+        }
       }
     }
     std::string written;
@@ -317,7 +337,7 @@ int main(int argc, char** argv) {
       if (s.meshes.empty())
         throw Error(ErrorId::CommandLine, file, "--write: the file has no triangle meshes to write", "a glTF with at least one triangle mesh");
       const std::string name = s.meshes.size() == 1 ? s.meshes[0].name : std::filesystem::path(file).stem().string();
-      const geometry::TriangleMesh merged = merged_tiled_mesh(s, tilings, name);
+      const geometry::TriangleMesh merged = merged_tiled_mesh(s, tilings, request.options, name);
       scene::GlbWriteOptions wo;
       wo.generator = "mesotile-inspect --tiling auto";
       // The coordinates were made for tiling: a loader keeps them (with the material's repeat)

@@ -393,13 +393,22 @@ TEST(Game, PanelTileSizeRebuildsAnAutoTiledModelInTheBackground) {
   ASSERT_TRUE(settle(world, 90)) << log.text();
   EXPECT_EQ(world.tiling_of(object)->options.symmetry, 4);
   EXPECT_EQ(world.tiling_of(object)->options.align, tiling::Alignment::Smooth);
+  // The panel's refine: the object drawn subdivided once, four times the triangles of its source
+  // (a request that differed only there was taken for the same before 2026-12-25c, and dropped).
+  game::TilingRequest refined = world.tiling_request(object);
+  refined.options.refine = 1;
+  ASSERT_TRUE(world.set_object_tiling(object, refined));
+  ASSERT_TRUE(settle(world, 90)) << log.text();
+  EXPECT_EQ(world.tiling_of(object)->options.refine, 1);
+  EXPECT_EQ(world.tiling_of(object)->stats.faces, 4 * world.tiling_of(object)->source.triangle_count());
+  EXPECT_EQ(world.renderer().object(object).mesh.triangle_count(), 4 * world.tiling_of(object)->source.triangle_count());
   game::TilingRequest uv = world.tiling_request(object);
   uv.mode = tiling::TilingMode::Uv;
   world.set_object_tiling(object, uv);
   ASSERT_TRUE(settle(world, 30)) << log.text();
   EXPECT_EQ(world.tiling_of(object)->mode, tiling::TilingMode::Uv);
   EXPECT_EQ(world.renderer().object(object).mesh.uvs, world.tiling_of(object)->source.uvs) << "the model's own UVs";
-  EXPECT_EQ(world.tiling_events(), 3);
+  EXPECT_EQ(world.tiling_events(), 4);
 }
 
 // The loader could not tile the model (a non-manifold edge) and fell back to its UVs; asking for

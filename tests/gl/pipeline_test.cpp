@@ -9,6 +9,7 @@
 #include <mesotile/render/capture.h>
 #include <mesotile/render/scene_loader.h>
 
+#include <cstring>
 #include <sstream>
 
 using namespace mesotile;
@@ -131,6 +132,33 @@ TEST_F(PipelineTest, EverySceneRendersInEveryMode) {
     ++scenes;
   }
   EXPECT_GE(scenes, 16);
+}
+
+// tiling.refine through the scene loader: a material asking for one level of midpoint subdivision
+// draws the capsule with four times its triangles and their tile coordinates (docs/TILING.md,
+// "Coarse models"), and the record keeps the unrefined source for the game's rebuilds.
+TEST_F(PipelineTest, AMaterialsRefineDrawsTheModelSubdivided) {
+  const fs::path dir = scratch() / "refine";
+  fs::create_directories(dir);
+  std::string material = read_text_file(paths::material_dir() / "pebbles.toml");
+  const std::string textures = (paths::asset_dir() / "textures").generic_string() + "/";
+  for (std::size_t at = material.find("../assets/textures/"); at != std::string::npos; at = material.find("../assets/textures/"))
+    material.replace(at, std::strlen("../assets/textures/"), textures);
+  material.replace(material.find("name = \"pebbles\""), std::strlen("name = \"pebbles\""), "name = \"pebbles_refined\"");
+  material.replace(material.find("[tiling]\n"), std::strlen("[tiling]\n"), "[tiling]\nrefine = 1\n");
+  write_file_atomic(dir / "pebbles_refined.toml", material);
+  std::ostringstream text;  // (a stream: GCC 12 misreads chains of string additions, -Wrestrict)
+  text << "name = \"refined capsule\"\n\n[[objects]]\nname = \"capsule\"\ngltf = \""
+       << (paths::asset_dir() / "meshes" / "capsule.glb").generic_string() << "\"\nmaterial = \""
+       << (dir / "pebbles_refined.toml").generic_string() << "\"\n";
+  write_file_atomic(dir / "capsule.toml", text.str());
+  const auto loaded = render::load_scene(dir / "capsule.toml");
+  ASSERT_EQ(loaded.tilings.size(), 1u);
+  const render::ObjectTiling& t = loaded.tilings[0];
+  EXPECT_EQ(t.options.refine, 1);
+  EXPECT_EQ(t.stats.faces, 4 * t.source.triangle_count());
+  EXPECT_EQ(t.stats.defect_edges, 0u);
+  EXPECT_EQ(loaded.renderer->object(t.object_index).mesh.triangle_count(), 4 * t.source.triangle_count());
 }
 
 // A primitive's surface warnings are said once per scene load, however many objects use its

@@ -88,7 +88,9 @@ void expect_written_tiling_matches(const fs::path& out, const nlohmann::json& re
   ASSERT_TRUE(m.tiling_hint.has_value());
   EXPECT_EQ(*m.tiling_hint, tiling::TilingMode::Uv) << "written coordinates are for tiling: loaders keep them";
   std::size_t triangles = 0;
-  for (const auto& mesh : report.at("meshes")) triangles += mesh.at("triangles").get<std::size_t>();
+  // The model's triangles, four times over for every level of --refine (written subdivided).
+  for (const auto& mesh : report.at("meshes"))
+    triangles += mesh.at("triangles").get<std::size_t>() << (2 * mesh.at("tiling").value("refine", 0));
   EXPECT_EQ(m.mesh.triangle_count(), triangles);
   if (report.at("meshes").size() != 1) return;  // measure() compares with one mesh's report
   std::vector<glm::vec2> corners(m.mesh.indices.size());
@@ -197,7 +199,8 @@ TEST(GltfValidator, InspectTilingWriteWithOtherOptions) {
   std::vector<fs::path> outs;
   int i = 0;
   for (const auto& [args, symmetry, align] : {std::tuple{"--symmetry 2 --align curvature --tile-size 0.075", 2, tiling::Alignment::Curvature},
-                                              std::tuple{"--symmetry 1 --align up --tile-size 0.25", 1, tiling::Alignment::Up}}) {
+                                              std::tuple{"--symmetry 1 --align up --tile-size 0.25", 1, tiling::Alignment::Up},
+                                              std::tuple{"--refine 1 --tile-size 0.2", 4, tiling::Alignment::Smooth}}) {
     SCOPED_TRACE(args);
     const auto out = dir / ("knot" + std::to_string(i++) + ".glb");
     const auto report = inspect_write(knot, out, args);

@@ -88,7 +88,10 @@ std::string explain_material(const Material& m) {
     << "  # tiles, [0, 2]: where the coordinates fold, cones within up to this distance are merged until nothing folds; 0: never\n"
     << "hard_edges = " << quoted(tiling::hard_edges_name(tl.options.hard_edges))
     << "  # auto | cut | continue: at the model's hard edges (split normals, >= 30 degrees) the pattern starts again (cut) "
-       "or runs on with cones at the corners (continue); auto: cut for symmetry 1 and 2\n\n"
+       "or runs on with cones at the corners (continue); auto: cut for symmetry 1 and 2\n"
+    << "refine = " << tl.options.refine
+    << "  # 0 to 3: levels of midpoint subdivision of the model before its tile coordinates are made (4x the triangles each), "
+       "for coarse models whose triangles are about a tile wide\n\n"
     << "[bake]\n"
     << "texels = " << b.texels << "  # table texels along x, [4, 2048]\n"
     << "polar_angles = " << b.polar_angles << "  # [2, 64]\n"

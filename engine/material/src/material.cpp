@@ -164,6 +164,8 @@ Material parse_material(std::string_view text, const fs::path& path) {
   for (tiling::HardEdges h : {tiling::HardEdges::Auto, tiling::HardEdges::Cut, tiling::HardEdges::Continue})
     hard_edges.push_back(tiling::hard_edges_name(h));
   tl.options.hard_edges = *tiling::parse_hard_edges(r.choice("tiling.hard_edges", tiling::hard_edges_name(defaults.hard_edges), hard_edges));
+  // Levels of midpoint subdivision before the tiling, for coarse models (each 4x the triangles).
+  tl.options.refine = int(r.integer("tiling.refine", defaults.refine, 0, 3));
 
   // [bake]
   vdm::BakeParameters& b = m.bake.parameters;

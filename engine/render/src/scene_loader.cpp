@@ -55,8 +55,9 @@ ObjectTiling apply_tiling(geometry::TriangleMesh& mesh, const material::Material
   cones.clear();
   if (record.mode == tiling::TilingMode::Auto) {
     try {
-      const tiling::TileParametrization t = tiling::parametrize_cached(mesh, material.tiling.options, what, cache_dir);
-      mesh = tiling::apply(mesh, t, material.tiling.repeat);
+      const geometry::TriangleMesh base = tiling::tiling_mesh(mesh, material.tiling.options);
+      const tiling::TileParametrization t = tiling::parametrize_cached(base, material.tiling.options, what, cache_dir);
+      mesh = tiling::apply(base, t, material.tiling.repeat);
       for (const tiling::Cone& c : t.cones) cones.push_back(c.position);
       record.stats = t.stats;
       record.cones = t.cones.size();

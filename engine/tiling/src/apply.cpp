@@ -1,12 +1,31 @@
 #include <mesotile/core/error.h>
+#include <mesotile/geometry/subdivision.h>
 #include <mesotile/geometry/surface.h>
 #include <mesotile/geometry/tangents.h>
 #include <mesotile/tiling/tiling.h>
 
+#include <algorithm>
 #include <cstring>
 #include <unordered_map>
+#include <vector>
 
 namespace mesotile::tiling {
+
+geometry::TriangleMesh tiling_mesh(const geometry::TriangleMesh& mesh, const TilingOptions& options) {
+  MESOTILE_ASSERT(options.refine >= 0 && options.refine <= 3, "tiling.refine is 0 to 3");
+  return options.refine > 0 ? geometry::subdivide_linear(mesh, options.refine) : mesh;
+}
+
+double median_edge_tiles(const geometry::TriangleMesh& mesh, const TilingOptions& options) {
+  std::vector<float> lengths;
+  lengths.reserve(mesh.indices.size());
+  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+    for (std::size_t k = 0; k < 3; ++k)
+      lengths.push_back(glm::length(mesh.positions[mesh.indices[t + k]] - mesh.positions[mesh.indices[t + (k + 1) % 3]]));
+  if (lengths.empty()) return 0.0;
+  std::nth_element(lengths.begin(), lengths.begin() + std::ptrdiff_t(lengths.size() / 2), lengths.end());
+  return double(lengths[lengths.size() / 2]) / options.tile_size;
+}
 
 geometry::TriangleMesh apply(const geometry::TriangleMesh& mesh, const TileParametrization& tiling, double repeat) {
   MESOTILE_ASSERT(tiling.corner_tiles.size() == mesh.indices.size(), "tile coordinates of another mesh");

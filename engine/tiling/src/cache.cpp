@@ -45,7 +45,7 @@ std::uint64_t cache_key(const geometry::TriangleMesh& mesh, const TilingOptions&
   h.u64(mesh.positions.size()).bytes(mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
   h.u64(mesh.indices.size()).bytes(mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
   h.f64(o.tile_size).u64(std::uint64_t(o.symmetry)).u64(std::uint64_t(o.align));
-  h.f64(o.up.x).f64(o.up.y).f64(o.up.z).f64(o.cone_smoothing).f64(o.cone_merge);
+  h.f64(o.up.x).f64(o.up.y).f64(o.up.z).f64(o.cone_smoothing).f64(o.cone_merge).u64(std::uint64_t(o.refine));
   // Hard edges are found from the normals (only read when they are cut).
   h.u64(std::uint64_t(o.cuts_hard_edges()));
   if (o.cuts_hard_edges()) h.u64(mesh.normals.size()).bytes(mesh.normals.data(), mesh.normals.size() * sizeof(glm::vec3));

@@ -73,8 +73,10 @@ MaterialRebake::~MaterialRebake() {
 bool same_tiling(const TilingRequest& a, const TilingRequest& b) {
   if (a.mode != b.mode) return false;
   if (a.mode == tiling::TilingMode::Uv) return true;  // the source as loaded, whatever the options
-  return a.repeat == b.repeat && a.options.tile_size == b.options.tile_size && a.options.symmetry == b.options.symmetry &&
-         a.options.align == b.options.align && a.options.up == b.options.up;
+  // Every option the coordinates depend on (the panel's hard-edges and refine choices too).
+  const tiling::TilingOptions &x = a.options, &y = b.options;
+  return a.repeat == b.repeat && x.tile_size == y.tile_size && x.symmetry == y.symmetry && x.align == y.align && x.up == y.up &&
+         x.cone_smoothing == y.cone_smoothing && x.cone_merge == y.cone_merge && x.hard_edges == y.hard_edges && x.refine == y.refine;
 }
 
 TilingRebuild::TilingRebuild(geometry::TriangleMesh source, TilingRequest request, std::string what, fs::path cache_dir)
@@ -88,8 +90,9 @@ TilingRebuild::TilingRebuild(geometry::TriangleMesh source, TilingRequest reques
   thread_ = std::thread([this] {
     try {
       if (request_.mode == tiling::TilingMode::Auto) {
-        const tiling::TileParametrization t = tiling::parametrize_cached(source_, request_.options, what_, cache_dir_);
-        mesh_ = tiling::apply(source_, t, request_.repeat);
+        const geometry::TriangleMesh base = tiling::tiling_mesh(source_, request_.options);
+        const tiling::TileParametrization t = tiling::parametrize_cached(base, request_.options, what_, cache_dir_);
+        mesh_ = tiling::apply(base, t, request_.repeat);
         for (const tiling::Cone& c : t.cones) cones_.push_back(c.position);
         stats_ = t.stats;
       } else {

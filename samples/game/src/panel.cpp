@@ -153,6 +153,12 @@ void tiling_editor(const GameState& state, World& world, std::size_t object) {
       edit.options.hard_edges = tiling::HardEdges(hard_edges);
       changed = true;
     }
+    // Midpoint subdivision before the tiling, for coarse models (docs/TILING.md, "Coarse models").
+    int refine = edit.options.refine;
+    if (ImGui::Combo("refine", &refine, "0 (the model as it is)\0" "1 (4x the triangles)\0" "2 (16x)\0" "3 (64x)\0")) {
+      edit.options.refine = refine;
+      changed = true;
+    }
   }
   if (changed) world.set_object_tiling(object, edit);
 

@@ -166,16 +166,19 @@ TEST(MaterialTiling, ParsesEveryKey) {
   EXPECT_EQ(c.tiling.options.hard_edges, tiling::HardEdges::Auto) << "unset: cut for symmetry 1 and 2, continue for 4";
   const Material h = load_material(test::write_text(dir / "h.toml", kHeader + "[tiling]\nhard_edges = \"cut\"\n"));
   EXPECT_EQ(h.tiling.options.hard_edges, tiling::HardEdges::Cut);
+  EXPECT_EQ(h.tiling.options.refine, 0) << "unset: the model as it is";
+  const Material r = load_material(test::write_text(dir / "r.toml", kHeader + "[tiling]\nrefine = 2\n"));
+  EXPECT_EQ(r.tiling.options.refine, 2);
 }
 
 TEST(MaterialTiling, ExplainShowsTheKeysAndParsesToTheSame) {
   const fs::path dir = test::material_scratch("tiling_explain");
   const Material m = load_material(test::write_text(
-      dir / "a.toml", kHeader + "[tiling]\nmode = \"auto\"\ntile_size = 0.075\nsymmetry = 2\nalign = \"up\"\nhard_edges = \"continue\"\n"));
+      dir / "a.toml", kHeader + "[tiling]\nmode = \"auto\"\ntile_size = 0.075\nsymmetry = 2\nalign = \"up\"\nhard_edges = \"continue\"\nrefine = 1\n"));
   EXPECT_EQ(m.tiling.options.hard_edges, tiling::HardEdges::Continue);
   const std::string text = explain_material(m);
   for (const char* key : {"mode = \"auto\"", "tile_size = 0.075", "symmetry = 2", "align = \"up\"", "smooth | curvature | up", "metres",
-                          "hard_edges = \"continue\"", "auto | cut | continue"})
+                          "hard_edges = \"continue\"", "auto | cut | continue", "refine = 1", "midpoint subdivision"})
     EXPECT_NE(text.find(key), std::string::npos) << key << "\n" << text;
   const Material again = load_material(test::write_text(dir / "b.toml", text));
   EXPECT_EQ(again.tiling.mode, m.tiling.mode);
@@ -183,6 +186,7 @@ TEST(MaterialTiling, ExplainShowsTheKeysAndParsesToTheSame) {
   EXPECT_EQ(again.tiling.options.symmetry, m.tiling.options.symmetry);
   EXPECT_EQ(again.tiling.options.align, m.tiling.options.align);
   EXPECT_EQ(again.tiling.options.hard_edges, m.tiling.options.hard_edges);
+  EXPECT_EQ(again.tiling.options.refine, 1);
   EXPECT_EQ(explain_material(again).substr(text.find('\n')), text.substr(text.find('\n')));
 }
 
@@ -216,6 +220,9 @@ TEST(MaterialTiling, BadValuesNameTheLineKeyAndWhatIsAllowed) {
       {"hard_edges = \"sharp\"\n", ErrorId::ConfigRange, "tiling.hard_edges = \"sharp\" is not allowed"},
       {"hard_edges = \"sharp\"\n", ErrorId::ConfigRange, "\"auto\" \"cut\" \"continue\""},
       {"hard_edges = false\n", ErrorId::ConfigType, "tiling.hard_edges is a boolean"},
+      {"refine = 4\n", ErrorId::ConfigRange, "tiling.refine = 4 is out of range"},
+      {"refine = -1\n", ErrorId::ConfigRange, "[0, 3]"},
+      {"refine = 1.5\n", ErrorId::ConfigType, "tiling.refine is a number"},
       {"mode = \"atlas\"\n", ErrorId::ConfigRange, "tiling.mode = \"atlas\" is not allowed"},
       {"mode = \"Auto\"\n", ErrorId::ConfigRange, "one of \"auto\" \"uv\""},
       {"mode = true\n", ErrorId::ConfigType, "tiling.mode is a boolean"},

@@ -57,15 +57,27 @@ void check(const geometry::TriangleMesh& mesh, const Expectation& e, bool closed
   EXPECT_LE(s.flipped_faces, e.max_folds) << e.name;
 }
 
-// Spot's mesh (../shared/assets/models/spot), without its images; nullopt on a fresh clone.
-std::optional<geometry::TriangleMesh> shared_spot() {
+// The first mesh of a shared model (`file` under ../shared/assets), without its images; nullopt on
+// a fresh clone.
+std::optional<geometry::TriangleMesh> shared_mesh(const char* file) {
   const auto dir = paths::shared_asset_dir();
   if (!dir) return std::nullopt;
   scene::GltfOptions go;
   go.load_images = false;
   go.surface.warn = false;
-  return scene::load_gltf(*dir / "models/spot/spot_triangulated.gltf", go).meshes.at(0).mesh;
+  return scene::load_gltf(*dir / file, go).meshes.at(0).mesh;
 }
+
+// A generated mesh of assets/meshes/ by its file name (geometry::procedural_assets).
+geometry::TriangleMesh generated_mesh(const std::string& file_name) {
+  for (auto& asset : geometry::procedural_assets())
+    if (asset.file_name == file_name) return std::move(asset.mesh);
+  ADD_FAILURE() << "no generated mesh " << file_name;
+  return {};
+}
+
+// Spot's mesh (../shared/assets/models/spot).
+std::optional<geometry::TriangleMesh> shared_spot() { return shared_mesh("models/spot/spot_triangulated.gltf"); }
 
 }  // namespace
 
@@ -298,16 +310,12 @@ TEST(TilingSharedModels, SubdividedSpotKeepsConesFacesApartOnDistinctLatticePoin
 }
 
 TEST(TilingSharedModels, TorusKnotAlignedToCurvatureHasNoCones) {
-  const auto dir = paths::shared_asset_dir();
-  if (!dir) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
-  scene::GltfOptions go;
-  go.load_images = false;
-  go.surface.warn = false;
-  const scene::Scene s = scene::load_gltf(*dir / "models/torusknot.gltf", go);
+  const auto knot = shared_mesh("models/torusknot.gltf");
+  if (!knot) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
   TilingOptions o;
   o.tile_size = 3.0;
   o.align = Alignment::Curvature;
-  const TileParametrization t = parametrize(s.meshes.at(0).mesh, o, "torusknot");
+  const TileParametrization t = parametrize(*knot, o, "torusknot");
   EXPECT_TRUE(t.cones.empty());
   EXPECT_EQ(t.stats.defect_edges, 0u);
   EXPECT_EQ(t.stats.flipped_faces, 0u);
@@ -350,12 +358,8 @@ TEST(TilingGeneratedMeshes, EveryGeneratedMeshTilesSeamlessly) {
 // 2026-12-25): 98.9%, p95 1.223. Bounds: cones at least 0.3 apart (3D), the issue's scale and
 // anisotropy targets; without the rounds every bound fails.
 TEST(TilingGeneratedMeshes, RenormalisedFieldKeepsTheCapsulesConesApart) {
-  const geometry::TriangleMesh* capsule = nullptr;
-  const auto assets = geometry::procedural_assets();
-  for (const auto& asset : assets)
-    if (asset.file_name == "capsule.glb") capsule = &asset.mesh;
-  ASSERT_NE(capsule, nullptr);
-  const TileParametrization t = parametrize(*capsule, test::with(0.1, 4, Alignment::Smooth), "capsule");
+  const geometry::TriangleMesh capsule = generated_mesh("capsule.glb");
+  const TileParametrization t = parametrize(capsule, test::with(0.1, 4, Alignment::Smooth), "capsule");
   double closest = 1e9;
   for (const Cone& a : t.cones)
     for (const Cone& b : t.cones)
@@ -367,6 +371,51 @@ TEST(TilingGeneratedMeshes, RenormalisedFieldKeepsTheCapsulesConesApart) {
   EXPECT_GE(t.stats.scale_within_20, 0.95);
   EXPECT_LE(t.stats.anisotropy_95, 1.3);
   EXPECT_EQ(t.stats.flipped_faces + t.stats.degenerate_faces, 0u);
+}
+
+// tiling.refine (tiling_mesh; docs/TILING.md, "Coarse models") on the generated capsule at 0.1 m
+// tiles (median edge 0.65 tiles): one level of midpoint subdivision, 4992 -> 19968 triangles of
+// the same shape, takes the anisotropy p95 from 1.284 to 1.178 (within 20% 0.991 -> 0.992; measured
+// 2026-12-25). Bounds: four times the triangles and the same bounding box, every transition a
+// lattice symmetry, p95 at most 1.2 and at least 0.05 below the unrefined one's, the scale
+// target, no fold; level 0 is the mesh itself.
+TEST(TilingGeneratedMeshes, RefinementGivesACoarseModelsCoordinatesRoom) {
+  const geometry::TriangleMesh capsule = generated_mesh("capsule.glb");
+  TilingOptions o = test::with(0.1, 4, Alignment::Smooth);
+  EXPECT_EQ(tiling_mesh(capsule, o).indices, capsule.indices);
+  const TileParametrization coarse = parametrize(capsule, o, "capsule");
+  o.refine = 1;
+  const geometry::TriangleMesh fine_mesh = tiling_mesh(capsule, o);
+  ASSERT_EQ(fine_mesh.triangle_count(), 4 * capsule.triangle_count());
+  EXPECT_EQ(fine_mesh.bounds().min, capsule.bounds().min);
+  EXPECT_EQ(fine_mesh.bounds().max, capsule.bounds().max);
+  const TileParametrization fine = parametrize(fine_mesh, o, "capsule refined");
+  std::printf("capsule: p95 %.3f -> %.3f refined, within20 %.3f -> %.3f, median edge %.2f tiles\n", coarse.stats.anisotropy_95,
+              fine.stats.anisotropy_95, coarse.stats.scale_within_20, fine.stats.scale_within_20, median_edge_tiles(capsule, o));
+  EXPECT_EQ(fine.stats.defect_edges, 0u);
+  EXPECT_LE(fine.stats.anisotropy_95, 1.2);
+  EXPECT_LE(fine.stats.anisotropy_95, coarse.stats.anisotropy_95 - 0.05);
+  EXPECT_GE(fine.stats.scale_within_20, 0.95);
+  EXPECT_EQ(fine.stats.flipped_faces + fine.stats.degenerate_faces, 0u);
+  EXPECT_EQ(apply(fine_mesh, fine, 1.0).triangle_count(), fine_mesh.triangle_count());
+}
+
+// The same on Fox at 10-unit tiles, the table's row that misses both the scale and the anisotropy
+// bound: 576 triangles for 51 cones, a median edge of 0.82 tiles. One level (2304 triangles): within
+// 20% 0.878 -> 0.920, p95 2.276 -> 1.885; two (9216): 0.937 and 1.883 (measured 2026-12-25, "Coarse
+// models"). Bounds: within 20% at least 0.91, p95 at most 1.95, no fold.
+TEST(TilingSharedModels, RefinementLowersFoxsStretch) {
+  const auto fox = shared_mesh("models/Fox.glb");
+  if (!fox) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
+  TilingOptions o = test::with(10.0, 4, Alignment::Smooth);
+  o.refine = 1;
+  const TileParametrization t = parametrize(tiling_mesh(*fox, o), o, "fox refined");
+  std::printf("fox refined: %zu faces, %zu cones, within20 %.3f, aniso95 %.3f\n", t.stats.faces, t.cones.size(), t.stats.scale_within_20,
+              t.stats.anisotropy_95);
+  EXPECT_GE(t.stats.scale_within_20, 0.91);
+  EXPECT_LE(t.stats.anisotropy_95, 1.95);
+  EXPECT_EQ(t.stats.flipped_faces + t.stats.degenerate_faces, 0u);
+  EXPECT_EQ(t.stats.defect_edges, 0u);
 }
 
 // The smooth scale of the Poisson target (parametrization.cpp, ScaleSmoother; docs/TILING.md, "The

@@ -19,7 +19,8 @@ struct ObjectTiling {
   std::string object;               // the renderer's object name
   std::size_t object_index = 0;     // SceneRenderer::object(i)
   // The primitive as loaded (world space, prepared, with the model's own UVs), so that the
-  // coordinates can be rebuilt with other options (tiling::parametrize + tiling::apply).
+  // coordinates can be rebuilt with other options (tiling::tiling_mesh, tiling::parametrize and
+  // tiling::apply).
   geometry::TriangleMesh source;
   tiling::TilingMode mode = tiling::TilingMode::Uv;
   tiling::TilingOptions options;    // the material's (auto mode)

@@ -65,6 +65,12 @@ struct TilingOptions {
   // (docs/TILING.md, "Cones a fraction of a tile apart").
   double cone_merge = 0.7;
   HardEdges hard_edges = HardEdges::Auto;
+  // Levels of midpoint subdivision of the model before its tile coordinates are made (0 to 3,
+  // each 4x the triangles; the shape does not change): on a coarse model whose triangles are
+  // about a tile wide, each cone's one-ring is a large share of the area and stretched by
+  // construction, and a finer mesh gives the coordinates room (docs/TILING.md, "Coarse models").
+  // Callers parametrize and apply to tiling_mesh(mesh, options).
+  int refine = 0;
   // Whether hard edges are cut with these options (Auto resolved by the symmetry).
   bool cuts_hard_edges() const { return hard_edges == HardEdges::Cut || (hard_edges == HardEdges::Auto && symmetry < 4); }
 };
@@ -127,6 +133,15 @@ TileParametrization parametrize_cached(const geometry::TriangleMesh& mesh, const
 // parametrize() stores in stats; tests call it on any coordinates).
 TilingStats measure(const geometry::TriangleMesh& mesh, const std::vector<glm::vec2>& corner_tiles,
                     const TilingOptions& options);
+
+// The mesh the tile coordinates are made for and drawn on: `mesh` itself, or its midpoint
+// subdivision with options.refine levels (geometry::subdivide_linear). What parametrize() and
+// apply() take.
+geometry::TriangleMesh tiling_mesh(const geometry::TriangleMesh& mesh, const TilingOptions& options);
+
+// The median length of the mesh's triangle edges, in units of options.tile_size: about 1 on a
+// model whose triangles are a tile wide, where tiling.refine helps (docs/TILING.md).
+double median_edge_tiles(const geometry::TriangleMesh& mesh, const TilingOptions& options);
 
 // The mesh the renderer draws: vertices split wherever the corner coordinates differ, uvs set to
 // t / repeat (so that the material's `repeat` gives back t, with tile y along the image's down

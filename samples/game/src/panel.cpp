@@ -109,8 +109,25 @@ void tiling_editor(const GameState& state, World& world, std::size_t object) {
   ImGui::Text("tiling: %s%s", tiling::tiling_mode_name(record->mode),
               record->mode == tiling::TilingMode::Auto ? " (engine-made coordinates)" : " (the model's UVs x repeat)");
   const render::SceneObject& shown = world.renderer().object(object);
-  if (auto why = render::minified_relief_warning(shown, state.frame_camera, state.frame_width, state.frame_height))
-    warning_text(*why);
+  // The warning walks the object's vertices and takes a median (about a millisecond at 100k), so
+  // it is asked again when the object, the camera or the frame size changed, and otherwise twice a
+  // second (a rebuild, a material or a scene reload shows within half a second), not every frame.
+  struct Asked {
+    std::size_t object = SIZE_MAX;
+    scene::Camera camera;
+    int width = 0, height = 0;
+    double at = -1.0;
+    std::optional<std::string> warning;
+  };
+  static Asked asked;
+  const scene::Camera& c = state.frame_camera;
+  const bool same_view = asked.object == object && c.eye == asked.camera.eye && c.target == asked.camera.target &&
+                         c.up == asked.camera.up && c.fov_y_degrees == asked.camera.fov_y_degrees &&
+                         asked.width == state.frame_width && asked.height == state.frame_height;
+  if (!same_view || ImGui::GetTime() - asked.at > 0.5)
+    asked = {object, c, state.frame_width, state.frame_height, ImGui::GetTime(),
+             render::minified_relief_warning(shown, c, state.frame_width, state.frame_height)};
+  if (asked.warning) warning_text(*asked.warning);
   if (slot->has_uvs) {
     int mode = edit.mode == tiling::TilingMode::Auto ? 0 : 1;
     changed |= ImGui::RadioButton("auto##tiling", &mode, 0);

@@ -120,6 +120,7 @@ TilingRequest parse_tiling_request(const std::string& mode, const std::string& t
 
 // The outcome of one mesh's tiling: the parametrization, or the error that refused it.
 struct MeshTiling {
+  geometry::TriangleMesh mesh;  // what the coordinates were made for: tiling::tiling_mesh of the file's mesh
   std::optional<tiling::TileParametrization> result;
   std::string error;
 };
@@ -219,14 +220,13 @@ void print_tiling(const MeshTiling& mt, const tiling::TilingOptions& o, bool clo
 }
 
 // Every mesh of the model, in world space, as one mesh with its tile coordinates in uvs.
-geometry::TriangleMesh merged_tiled_mesh(const scene::Scene& s, const std::vector<MeshTiling>& tilings,
-                                         const tiling::TilingOptions& options, const std::string& name) {
+geometry::TriangleMesh merged_tiled_mesh(const scene::Scene& s, const std::vector<MeshTiling>& tilings, const std::string& name) {
   geometry::TriangleMesh out;
   out.name = name;
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     // repeat 1: uvs = (t.x, -t.y), one UV unit per tile (tiling::apply); a material with
     // repeat = 1 then draws exactly the engine's tiles.
-    const geometry::TriangleMesh m = tiling::apply(tiling::tiling_mesh(s.meshes[i].mesh, options), *tilings[i].result, 1.0);
+    const geometry::TriangleMesh m = tiling::apply(tilings[i].mesh, *tilings[i].result, 1.0);
     const auto base = std::uint32_t(out.positions.size());
     out.positions.insert(out.positions.end(), m.positions.begin(), m.positions.end());
     out.normals.insert(out.normals.end(), m.normals.begin(), m.normals.end());
@@ -279,7 +279,8 @@ int main(int argc, char** argv) {
         // One mesh refused (non-manifold, empty) is reported and the others still measured;
         // the exit status says so, and --write writes nothing.
         try {
-          tilings[i].result = tiling::parametrize(tiling::tiling_mesh(m.mesh, request.options), request.options, file + ": " + m.element);
+          tilings[i].mesh = tiling::tiling_mesh(m.mesh, request.options);
+          tilings[i].result = tiling::parametrize(tilings[i].mesh, request.options, file + ": " + m.element);
         } catch (const Error& e) {
           tilings[i].error = e.what();
           tiling_failed = true;
@@ -337,7 +338,7 @@ int main(int argc, char** argv) {
       if (s.meshes.empty())
         throw Error(ErrorId::CommandLine, file, "--write: the file has no triangle meshes to write", "a glTF with at least one triangle mesh");
       const std::string name = s.meshes.size() == 1 ? s.meshes[0].name : std::filesystem::path(file).stem().string();
-      const geometry::TriangleMesh merged = merged_tiled_mesh(s, tilings, request.options, name);
+      const geometry::TriangleMesh merged = merged_tiled_mesh(s, tilings, name);
       scene::GlbWriteOptions wo;
       wo.generator = "mesotile-inspect --tiling auto";
       // The coordinates were made for tiling: a loader keeps them (with the material's repeat)

@@ -55,12 +55,11 @@ ObjectTiling apply_tiling(geometry::TriangleMesh& mesh, const material::Material
   cones.clear();
   if (record.mode == tiling::TilingMode::Auto) {
     try {
-      const geometry::TriangleMesh base = tiling::tiling_mesh(mesh, material.tiling.options);
-      const tiling::TileParametrization t = tiling::parametrize_cached(base, material.tiling.options, what, cache_dir);
-      mesh = tiling::apply(base, t, material.tiling.repeat);
-      for (const tiling::Cone& c : t.cones) cones.push_back(c.position);
-      record.stats = t.stats;
-      record.cones = t.cones.size();
+      tiling::TiledMesh tiled = tiling::tile_cached(mesh, material.tiling.options, material.tiling.repeat, what, cache_dir);
+      mesh = std::move(tiled.mesh);
+      for (const tiling::Cone& c : tiled.tiling.cones) cones.push_back(c.position);
+      record.stats = tiled.tiling.stats;
+      record.cones = tiled.tiling.cones.size();
     } catch (const Error& e) {
       // A surface the tiling refuses (non-manifold): the model's own UVs where it has them.
       if (mesh.uvs.size() != mesh.vertex_count()) throw;

@@ -75,4 +75,13 @@ geometry::TriangleMesh apply(const geometry::TriangleMesh& mesh, const TileParam
   return out;
 }
 
+TiledMesh tile_cached(const geometry::TriangleMesh& mesh, const TilingOptions& options, double repeat, const std::string& what,
+                      const fs::path& cache_dir) {
+  const geometry::TriangleMesh base = tiling_mesh(mesh, options);
+  TiledMesh out;
+  out.tiling = parametrize_cached(base, options, what, cache_dir);
+  out.mesh = apply(base, out.tiling, repeat);
+  return out;
+}
+
 }  // namespace mesotile::tiling

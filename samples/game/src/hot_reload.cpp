@@ -90,11 +90,10 @@ TilingRebuild::TilingRebuild(geometry::TriangleMesh source, TilingRequest reques
   thread_ = std::thread([this] {
     try {
       if (request_.mode == tiling::TilingMode::Auto) {
-        const geometry::TriangleMesh base = tiling::tiling_mesh(source_, request_.options);
-        const tiling::TileParametrization t = tiling::parametrize_cached(base, request_.options, what_, cache_dir_);
-        mesh_ = tiling::apply(base, t, request_.repeat);
-        for (const tiling::Cone& c : t.cones) cones_.push_back(c.position);
-        stats_ = t.stats;
+        tiling::TiledMesh tiled = tiling::tile_cached(source_, request_.options, request_.repeat, what_, cache_dir_);
+        mesh_ = std::move(tiled.mesh);
+        for (const tiling::Cone& c : tiled.tiling.cones) cones_.push_back(c.position);
+        stats_ = tiled.tiling.stats;
       } else {
         // The loader's check for uv mode (Box.glb has no UVs): refused here, the old mesh stays.
         geometry::require_vdm_attributes(source_, what_);

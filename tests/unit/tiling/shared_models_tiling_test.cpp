@@ -336,7 +336,7 @@ TEST(TilingGeneratedMeshes, EveryGeneratedMeshTilesSeamlessly) {
       // 1.284); the other genus-0 meshes keep the field from the x axis.
       {"uv_sphere.glb", 0.1, 0.975, 1.25, 0},     {"torus.glb", 0.1, 0.99, 1.25, 0},
       {"torus_knot.glb", 0.1, 0.99, 1.21, 0},     {"genus2.glb", 0.1, 0.97, 1.30, 0},
-      {"rounded_box.glb", 0.1, 0.99, 1.11, 0},    {"capsule.glb", 0.1, 0.98, 1.30, 0},
+      {"rounded_box.glb", 0.1, 0.99, 1.11, 0},    {"capsule.glb", 0.1, 0.98, 1.29, 0},
       {"gallery_floor.glb", 0.1, 0.99, 1.01, 0},  {"gallery_wall.glb", 0.1, 0.99, 1.03, 0},
       {"pedestal.glb", 0.1, 0.99, 1.10, 0},
   };

@@ -31,12 +31,12 @@ struct ObjectTiling {
 
 // Gives `mesh` (world space, prepared) the tile coordinates `material` asks for, by the
 // precedence object > material > model hint > auto (scene::effective_tiling_mode). Auto mode:
-// tiling::parametrize_cached in `cache_dir` and tiling::apply, with the cones' positions in
-// `cones`; a surface the tiling refuses falls back to the mesh's own UVs with a warning. Uv mode
-// (and that fallback): Error(MeshInvalid) naming `what` when the mesh has no UVs, and the UV
-// anisotropy warning unless `warn` is false (the loader says it once per file and primitive,
-// however many objects use them). The loader and the fidelity cases tile through it; the game rebuilds with
-// tiling::parametrize_cached and tiling::apply on ObjectTiling::source (samples/game/src/hot_reload.h).
+// tiling::tile_cached in `cache_dir` (the material's tiling.refine included), with the cones'
+// positions in `cones`; a surface the tiling refuses falls back to the mesh's own UVs with a
+// warning. Uv mode (and that fallback): Error(MeshInvalid) naming `what` when the mesh has no
+// UVs, and the UV anisotropy warning unless `warn` is false (the loader says it once per file and
+// primitive, however many objects use them). The loader and the fidelity cases tile through it;
+// the game rebuilds with tiling::tile_cached on ObjectTiling::source (samples/game/src/hot_reload.h).
 ObjectTiling apply_tiling(geometry::TriangleMesh& mesh, const material::Material& material,
                           std::optional<tiling::TilingMode> object_mode, std::optional<tiling::TilingMode> model_hint,
                           const geometry::SurfaceReport& surface, const std::string& what, const fs::path& cache_dir,

@@ -149,4 +149,14 @@ double median_edge_tiles(const geometry::TriangleMesh& mesh, const TilingOptions
 // (geometry::prepare_surface). Every mode and the shadow pass then read the same vertex stream.
 geometry::TriangleMesh apply(const geometry::TriangleMesh& mesh, const TileParametrization& tiling, double repeat);
 
+// A model in auto mode as the renderer draws it: tiling_mesh(mesh, options), parametrized
+// through the cache and applied with `repeat`. The scene loader and the game's rebuilds tile
+// through it.
+struct TiledMesh {
+  geometry::TriangleMesh mesh;  // apply()'s vertex stream
+  TileParametrization tiling;   // of tiling_mesh(mesh, options)
+};
+TiledMesh tile_cached(const geometry::TriangleMesh& mesh, const TilingOptions& options, double repeat, const std::string& what,
+                      const fs::path& cache_dir = {});
+
 }  // namespace mesotile::tiling

@@ -103,9 +103,11 @@ TilingRequest parse_tiling_request(const std::string& mode, const std::string& t
       throw Error(ErrorId::CommandLine, "", "--cone-merge '" + cone_merge + "'", "tiles in [0, 2]: 0 never merges cones, the default 0.7");
     r.options.cone_merge = v;
   }
-  if (!refine.empty()) {
+  r.options.refine = tiling::kRefineAuto;  // as a material's default
+  if (!refine.empty() && refine != "auto") {
     if (refine != "0" && refine != "1" && refine != "2" && refine != "3")
-      throw Error(ErrorId::CommandLine, "", "--refine '" + refine + "'", "0 to 3 levels of midpoint subdivision before the tiling (default 0)");
+      throw Error(ErrorId::CommandLine, "", "--refine '" + refine + "'",
+                  "auto (the default: the level chosen by measuring the tiling) or 0 to 3 levels of midpoint subdivision before the tiling");
     r.options.refine = std::atoi(refine.c_str());
   }
   if (!write.empty()) {
@@ -120,7 +122,7 @@ TilingRequest parse_tiling_request(const std::string& mode, const std::string& t
 
 // The outcome of one mesh's tiling: the parametrization, or the error that refused it.
 struct MeshTiling {
-  geometry::TriangleMesh mesh;  // what the coordinates were made for: tiling::tiling_mesh of the file's mesh
+  geometry::TriangleMesh mesh;  // what the coordinates were made for: the file's mesh at the refinement made
   std::optional<tiling::TileParametrization> result;
   std::string error;
 };
@@ -131,12 +133,28 @@ json tiling_json(const MeshTiling& mt, const tiling::TilingOptions& o, bool clos
               {"symmetry", o.symmetry},
               {"align", tiling::alignment_name(o.align)},
               {"hard_edges", tiling::hard_edges_name(o.hard_edges)},
-              {"refine", o.refine}};
+              {"refine", o.refine == tiling::kRefineAuto ? json("auto") : json(o.refine)}};
   if (!mt.result) {
     out["error"] = mt.error;
     return out;
   }
   const auto& t = *mt.result;
+  // The level made (the one chosen with auto) and, with auto, what each level measured.
+  out["refine_levels"] = t.options.refine;
+  if (!t.refine_measured.empty()) {
+    json levels = json::array();
+    for (std::size_t l = 0; l < t.refine_measured.size(); ++l) {
+      const tiling::TilingStats& m = t.refine_measured[l];
+      levels.push_back({{"levels", l},
+                        {"triangles", m.faces},
+                        {"scale_within_20", m.scale_within_20},
+                        {"anisotropy_95", m.anisotropy_95},
+                        {"flipped_faces", m.flipped_faces},
+                        {"degenerate_faces", m.degenerate_faces},
+                        {"seconds", m.seconds}});
+    }
+    out["refine_measured"] = std::move(levels);
+  }
   const auto& s = t.stats;
   json cones = json::array();
   for (const auto& c : t.cones)
@@ -179,7 +197,9 @@ json tiling_json(const MeshTiling& mt, const tiling::TilingOptions& o, bool clos
 void print_tiling(const MeshTiling& mt, const tiling::TilingOptions& o, bool closed) {
   std::cout << "  tiling auto (tile " << o.tile_size << " m, symmetry " << o.symmetry << ", align " << tiling::alignment_name(o.align)
             << ", hard edges " << tiling::hard_edges_name(o.hard_edges);
-  if (o.refine > 0) std::cout << ", refined " << o.refine << (o.refine == 1 ? " level: " : " levels: ") << (mt.result ? mt.result->stats.faces : 0) << " triangles";
+  const int levels = mt.result ? mt.result->options.refine : o.refine;
+  if (o.refine == tiling::kRefineAuto) std::cout << ", refine auto";
+  if (levels > 0) std::cout << ", refined " << levels << (levels == 1 ? " level: " : " levels: ") << (mt.result ? mt.result->stats.faces : 0) << " triangles";
   std::cout << ")";
   if (!mt.result) {
     std::cout << ": refused\n    " << mt.error << "\n";
@@ -216,6 +236,13 @@ void print_tiling(const MeshTiling& mt, const tiling::TilingOptions& o, bool clo
             << "    tile width median " << s.tile_width_median << " m, " << std::fixed << std::setprecision(1) << 100 * s.scale_within_20
             << std::defaultfloat << std::setprecision(6) << "% of the area within 20% of " << o.tile_size << " m; anisotropy p95 "
             << s.anisotropy_95 << "\n";
+  for (std::size_t l = 0; l < t.refine_measured.size(); ++l) {
+    const tiling::TilingStats& m = t.refine_measured[l];
+    std::cout << (l == 0 ? "    refine auto measured: " : "                          ") << l << (l == 1 ? " level,  " : " levels, ")
+              << m.faces << " triangles, " << std::fixed << std::setprecision(1) << 100 * m.scale_within_20 << "% within 20%, p95 "
+              << std::setprecision(3) << m.anisotropy_95 << ", " << m.flipped_faces + m.degenerate_faces << " folded, " << m.seconds
+              << " s" << std::defaultfloat << std::setprecision(6) << (int(l) == t.options.refine ? " (kept)" : "") << "\n";
+  }
   for (const auto& w : t.warnings) std::cout << "    warning: " << w << "\n";
 }
 
@@ -259,8 +286,9 @@ int main(int argc, char** argv) {
   app.add_option("--cone-merge", cone_merge,
                  "with --tiling auto: where the coordinates fold, merge the field's cones within up to this many tiles (default 0.7; 0: never)");
   app.add_option("--refine", refine,
-                 "with --tiling auto: levels of midpoint subdivision of each mesh before its tile coordinates are made, 0 to 3 "
-                 "(default 0; for coarse models, docs/TILING.md \"Coarse models\"; --write writes the subdivided mesh)");
+                 "with --tiling auto: levels of midpoint subdivision of each mesh before its tile coordinates are made: auto (the "
+                 "default, chosen by measuring the tiling, as a material's tiling.refine) or 0 to 3 (for coarse models, "
+                 "docs/TILING.md \"Coarse models\"; --write writes the subdivided mesh)");
   app.add_option("--write", write, "with --tiling auto: write every mesh, merged into one in world space, with the tile coordinates as TEXCOORD_0 (.glb)");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -279,8 +307,9 @@ int main(int argc, char** argv) {
         // One mesh refused (non-manifold, empty) is reported and the others still measured;
         // the exit status says so, and --write writes nothing.
         try {
-          tilings[i].mesh = tiling::tiling_mesh(m.mesh, request.options);
-          tilings[i].result = tiling::parametrize(tilings[i].mesh, request.options, file + ": " + m.element);
+          tiling::RefinedTiling refined = tiling::parametrize_refined(m.mesh, request.options, file + ": " + m.element, nullptr);
+          tilings[i].mesh = std::move(refined.mesh);
+          tilings[i].result = std::move(refined.tiling);
         } catch (const Error& e) {
           tilings[i].error = e.what();
           tiling_failed = true;

@@ -247,4 +247,26 @@ TEST(ModelUvs, EveryCornerOfTheTiledStreamKeepsItsModelUv) {
     EXPECT_NE(tiled.uvs[tiled.indices[c]], source.uvs[source.indices[c]]) << "the stream's own uvs are the tile coordinates";
   }
   EXPECT_TRUE(render::carried_uvs(geometry::TriangleMesh{}, tiled).empty()) << "a source without UVs gives none";
+
+  // Through tiling.refine: the tiled mesh has four times the corners; each keeps the UV of the
+  // refined source's corner (a midpoint's halfway between its edge's ends).
+  tiling::TilingOptions o;
+  o.refine = 1;
+  const geometry::TriangleMesh fine = tiling::tiling_mesh(source, o);
+  tiling::TileParametrization ft;
+  for (std::size_t c = 0; c < fine.indices.size(); ++c) ft.corner_tiles.push_back(glm::vec2(float(c) + 0.25f, 0.25f));
+  const geometry::TriangleMesh fine_tiled = tiling::apply(fine, ft, 1.0);
+  const std::vector<glm::vec2> fine_uvs = render::carried_uvs(source, fine_tiled);
+  ASSERT_EQ(fine_uvs.size(), fine_tiled.vertex_count());
+  for (std::size_t c = 0; c < fine.indices.size(); ++c) EXPECT_EQ(fine_uvs[fine_tiled.indices[c]], fine.uvs[fine.indices[c]]) << "corner " << c;
+  bool halfway = false;  // some corner is a midpoint, not a source vertex
+  for (std::size_t c = 0; c < fine.indices.size(); ++c)
+    if (fine.indices[c] >= source.vertex_count()) {
+      halfway = true;
+      break;
+    }
+  EXPECT_TRUE(halfway);
+  geometry::TriangleMesh odd = fine_tiled;
+  odd.indices.resize(odd.indices.size() - 3);
+  EXPECT_TRUE(render::carried_uvs(source, odd).empty()) << "not a refinement of the source: none";
 }

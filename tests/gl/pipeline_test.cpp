@@ -9,6 +9,7 @@
 #include <mesotile/render/capture.h>
 #include <mesotile/render/scene_loader.h>
 
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 
@@ -159,6 +160,30 @@ TEST_F(PipelineTest, AMaterialsRefineDrawsTheModelSubdivided) {
   EXPECT_EQ(t.stats.faces, 4 * t.source.triangle_count());
   EXPECT_EQ(t.stats.defect_edges, 0u);
   EXPECT_EQ(loaded.renderer->object(t.object_index).mesh.triangle_count(), 4 * t.source.triangle_count());
+}
+
+// The materials' default, tiling.refine = "auto", through the scene loader: the shipped
+// pebbles-genus2 scene (the frame at its scale, 0.30 m pebbles) misses the anisotropy bound as it is
+// (p95 1.317, measured 2026-12-25) and one level lowers it by 3.3% (1.273): the loader draws the
+// refined mesh and says so in the record. The bricks-torus scene misses the bounds too (within 20%
+// 0.888, p95 1.462), but its median edge is 0.18 tiles (the torus at scale 0.84 under 0.30 m
+// bricks), under tiling::kRefineAutoMinEdgeTiles: no level is tried and it is drawn as it is.
+TEST_F(PipelineTest, TheDefaultRefineDrawsAModelRefinedOnlyWhereTheTilingGains) {
+  const auto genus2 = render::load_scene(paths::asset_dir() / "scenes" / "pebbles-genus2.toml");
+  ASSERT_EQ(genus2.tilings.size(), 1u);
+  const render::ObjectTiling& g = genus2.tilings[0];
+  EXPECT_EQ(g.options.refine, tiling::kRefineAuto) << "the material sets no refine";
+  EXPECT_EQ(g.refine_levels, 1);
+  EXPECT_EQ(g.stats.faces, 4 * g.source.triangle_count());
+  EXPECT_LE(g.stats.anisotropy_95, 1.3);
+  EXPECT_EQ(genus2.renderer->object(g.object_index).mesh.triangle_count(), 4 * g.source.triangle_count());
+  const auto torus = render::load_scene(paths::asset_dir() / "scenes" / "bricks-torus.toml");
+  ASSERT_EQ(torus.tilings.size(), 1u);
+  std::printf("bricks torus: within20 %.3f, p95 %.3f, %zu faces\n", torus.tilings[0].stats.scale_within_20,
+              torus.tilings[0].stats.anisotropy_95, torus.tilings[0].stats.faces);
+  EXPECT_FALSE(tiling::meets_tiling_bounds(torus.tilings[0].stats));
+  EXPECT_EQ(torus.tilings[0].refine_levels, 0);
+  EXPECT_EQ(torus.renderer->object(torus.tilings[0].object_index).mesh.triangle_count(), torus.tilings[0].source.triangle_count());
 }
 
 // A primitive's surface warnings are said once per scene load, however many objects use its

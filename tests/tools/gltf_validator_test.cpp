@@ -90,7 +90,7 @@ void expect_written_tiling_matches(const fs::path& out, const nlohmann::json& re
   std::size_t triangles = 0;
   // The model's triangles, four times over for every level of --refine (written subdivided).
   for (const auto& mesh : report.at("meshes"))
-    triangles += mesh.at("triangles").get<std::size_t>() << (2 * mesh.at("tiling").value("refine", 0));
+    triangles += mesh.at("triangles").get<std::size_t>() << (2 * mesh.at("tiling").value("refine_levels", 0));
   EXPECT_EQ(m.mesh.triangle_count(), triangles);
   if (report.at("meshes").size() != 1) return;  // measure() compares with one mesh's report
   std::vector<glm::vec2> corners(m.mesh.indices.size());

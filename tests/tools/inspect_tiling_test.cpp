@@ -51,7 +51,7 @@ TEST(InspectTiling, BadValuesAreCommandLineErrorsNamingTheOption) {
                         Case{"--hard-edges cut" + write, "--hard-edges without --tiling auto"},
                         Case{"--tiling auto --cone-merge 3" + write, "--cone-merge '3' (expected: tiles in [0, 2]"},
                         Case{"--cone-merge 0" + write, "--cone-merge without --tiling auto"},
-                        Case{"--tiling auto --refine 4" + write, "--refine '4' (expected: 0 to 3 levels of midpoint subdivision"},
+                        Case{"--tiling auto --refine 4" + write, "--refine '4' (expected: auto (the default: the level chosen by measuring the tiling) or 0 to 3 levels"},
                         Case{"--tiling auto --refine one" + write, "--refine 'one'"},
                         Case{"--refine 1" + write, "--refine without --tiling auto"},
                         Case{"--tiling sometimes", "--tiling 'sometimes' (expected: auto"},
@@ -88,9 +88,15 @@ TEST(InspectTiling, MeshWithoutUvsGetsTileCoordinatesAndTheJsonHoldsTheReport) {
   EXPECT_DOUBLE_EQ(t.at("tile_size").get<double>(), 0.1) << "inspect's default tile size";
   EXPECT_EQ(t.at("symmetry").get<int>(), 4);
   EXPECT_EQ(t.at("align"), "smooth");
-  EXPECT_EQ(t.at("refine").get<int>(), 0);
+  EXPECT_EQ(t.at("refine"), "auto") << "as a material's default";
+  // The level made, and what each level measured: the kept one is the report's.
+  const int levels = t.at("refine_levels").get<int>();
+  ASSERT_GT(int(t.at("refine_measured").size()), levels);
+  EXPECT_EQ(t.at("refine_measured")[std::size_t(levels)].at("triangles"), t.at("faces"));
+  EXPECT_EQ(t.at("refine_measured")[std::size_t(levels)].at("anisotropy_95"), t.at("anisotropy_95"));
+  EXPECT_EQ(t.at("refine_measured")[0].at("triangles"), mesh.at("triangles"));
   EXPECT_GT(t.at("median_edge_tiles").get<double>(), 0.0);
-  EXPECT_EQ(t.at("faces").get<std::size_t>(), mesh.at("triangles").get<std::size_t>());
+  EXPECT_EQ(t.at("faces").get<std::size_t>(), mesh.at("triangles").get<std::size_t>() << (2 * levels));
   EXPECT_EQ(t.at("cone_count").get<std::size_t>(), t.at("cones").size());
   // The sphere does not fold, so its cones are the field's own (docs/TILING.md, "Cones a fraction of a tile apart").
   EXPECT_TRUE(t.at("cones_merged_within").is_null());
@@ -116,7 +122,8 @@ TEST(InspectTiling, MeshWithoutUvsGetsTileCoordinatesAndTheJsonHoldsTheReport) {
   // The text report says the same, in words.
   const auto text = test::inspect(test::sh_quote(in.string()) + " --tiling auto --symmetry 2");
   ASSERT_EQ(text.status, 0) << text.both();
-  EXPECT_NE(text.out.find("tiling auto (tile 0.1 m, symmetry 2, align smooth, hard edges auto)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("tiling auto (tile 0.1 m, symmetry 2, align smooth, hard edges auto, refine auto)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("refine auto measured: 0 levels, "), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("(Poincare-Hopf holds)"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("no UVs (not needed with --tiling auto)"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("the model's median edge "), std::string::npos) << text.out;
@@ -127,6 +134,8 @@ TEST(InspectTiling, MeshWithoutUvsGetsTileCoordinatesAndTheJsonHoldsTheReport) {
   const auto refined_report = nlohmann::json::parse(refined.out);
   const auto& rm = refined_report.at("meshes").at(0);
   EXPECT_EQ(rm.at("tiling").at("refine").get<int>(), 1);
+  EXPECT_EQ(rm.at("tiling").at("refine_levels").get<int>(), 1);
+  EXPECT_FALSE(rm.at("tiling").contains("refine_measured")) << "a level given by number is not a choice";
   EXPECT_EQ(rm.at("tiling").at("faces").get<std::size_t>(), 4 * rm.at("triangles").get<std::size_t>());
   EXPECT_EQ(rm.at("tiling").at("defect_edges").get<std::size_t>(), 0u);
 }

@@ -89,9 +89,10 @@ std::string explain_material(const Material& m) {
     << "hard_edges = " << quoted(tiling::hard_edges_name(tl.options.hard_edges))
     << "  # auto | cut | continue: at the model's hard edges (split normals, >= 30 degrees) the pattern starts again (cut) "
        "or runs on with cones at the corners (continue); auto: cut for symmetry 1 and 2\n"
-    << "refine = " << tl.options.refine
-    << "  # 0 to 3: levels of midpoint subdivision of the model before its tile coordinates are made (4x the triangles each), "
-       "for coarse models whose triangles are about a tile wide\n\n"
+    << "refine = " << (tl.options.refine == tiling::kRefineAuto ? std::string("\"auto\"") : std::to_string(tl.options.refine))
+    << "  # \"auto\" | 0 to 3: levels of midpoint subdivision of the model before its tile coordinates are made (4x the triangles "
+       "each), for coarse models whose triangles are about a tile wide; auto: refined while the tiling misses its bounds and a "
+       "level measurably helps, up to 2 levels and 50k triangles\n\n"
     << "[bake]\n"
     << "texels = " << b.texels << "  # table texels along x, [4, 2048]\n"
     << "polar_angles = " << b.polar_angles << "  # [2, 64]\n"

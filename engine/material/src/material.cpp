@@ -164,8 +164,16 @@ Material parse_material(std::string_view text, const fs::path& path) {
   for (tiling::HardEdges h : {tiling::HardEdges::Auto, tiling::HardEdges::Cut, tiling::HardEdges::Continue})
     hard_edges.push_back(tiling::hard_edges_name(h));
   tl.options.hard_edges = *tiling::parse_hard_edges(r.choice("tiling.hard_edges", tiling::hard_edges_name(defaults.hard_edges), hard_edges));
-  // Levels of midpoint subdivision before the tiling, for coarse models (each 4x the triangles).
-  tl.options.refine = int(r.integer("tiling.refine", defaults.refine, 0, 3));
+  // Levels of midpoint subdivision before the tiling, for coarse models (each 4x the triangles):
+  // "auto" (the default) chooses by measuring the tiling (tiling::parametrize_refined), or 0 to 3.
+  if (const toml::node* n = r.node("tiling.refine"); n && n->is_string()) {
+    if (*n->value<std::string>() != "auto")
+      r.fail(ErrorId::ConfigRange, "tiling.refine", cat("tiling.refine = \"", *n->value<std::string>(), "\" is not allowed"),
+             "\"auto\" (the level chosen by measuring the tiling) or 0 to 3 levels");
+    tl.options.refine = tiling::kRefineAuto;
+  } else {
+    tl.options.refine = int(r.integer("tiling.refine", tiling::kRefineAuto, 0, tiling::kRefineMax));
+  }
 
   // [bake]
   vdm::BakeParameters& b = m.bake.parameters;

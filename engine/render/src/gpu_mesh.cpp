@@ -1,4 +1,5 @@
 #include <mesotile/core/error.h>
+#include <mesotile/geometry/subdivision.h>
 #include <mesotile/render/gpu_mesh.h>
 
 #include "vertex_array.h"
@@ -23,9 +24,16 @@ struct Vertex {
 }  // namespace
 
 std::vector<glm::vec2> carried_uvs(const geometry::TriangleMesh& source, const geometry::TriangleMesh& tiled) {
-  if (source.uvs.size() != source.vertex_count() || source.indices.size() != tiled.indices.size()) return {};
+  if (source.uvs.size() != source.vertex_count() || source.indices.empty()) return {};
+  int levels = 0;
+  while (levels <= 3 && (source.indices.size() << (2 * levels)) < tiled.indices.size()) ++levels;
+  if ((source.indices.size() << (2 * levels)) != tiled.indices.size()) return {};
+  // subdivide_linear orders the children's corners by their parent's, so corner c of the refined
+  // source is corner c of the mesh the tiling refined and applied.
+  const geometry::TriangleMesh refined = levels > 0 ? geometry::subdivide_linear(source, levels) : geometry::TriangleMesh{};
+  const geometry::TriangleMesh& from = levels > 0 ? refined : source;
   std::vector<glm::vec2> out(tiled.vertex_count(), glm::vec2(0.0f));
-  for (std::size_t c = 0; c < tiled.indices.size(); ++c) out[tiled.indices[c]] = source.uvs[source.indices[c]];
+  for (std::size_t c = 0; c < tiled.indices.size(); ++c) out[tiled.indices[c]] = from.uvs[from.indices[c]];
   return out;
 }
 

@@ -60,6 +60,14 @@ ObjectTiling apply_tiling(geometry::TriangleMesh& mesh, const material::Material
       for (const tiling::Cone& c : tiled.tiling.cones) cones.push_back(c.position);
       record.stats = tiled.tiling.stats;
       record.cones = tiled.tiling.cones.size();
+      record.refine_levels = tiled.tiling.options.refine;
+      if (material.tiling.options.refine == tiling::kRefineAuto && record.refine_levels > 0) {
+        const tiling::TilingStats& coarse = tiled.tiling.refine_measured.front();
+        log::info(what, ": refined ", record.refine_levels, record.refine_levels == 1 ? " level" : " levels",
+                  " before tiling (tiling.refine = \"auto\"): ", coarse.faces, " -> ", tiled.tiling.stats.faces,
+                  " triangles, anisotropy p95 ", coarse.anisotropy_95, " -> ", tiled.tiling.stats.anisotropy_95, ", within 20% ",
+                  coarse.scale_within_20, " -> ", tiled.tiling.stats.scale_within_20, " (tiling.refine = 0 keeps the model as it is)");
+      }
     } catch (const Error& e) {
       // A surface the tiling refuses (non-manifold): the model's own UVs where it has them.
       if (mesh.uvs.size() != mesh.vertex_count()) throw;

@@ -12,8 +12,54 @@
 namespace mesotile::tiling {
 
 geometry::TriangleMesh tiling_mesh(const geometry::TriangleMesh& mesh, const TilingOptions& options) {
-  MESOTILE_ASSERT(options.refine >= 0 && options.refine <= 3, "tiling.refine is 0 to 3");
+  MESOTILE_ASSERT(options.refine >= 0 && options.refine <= kRefineMax, "tiling.refine is 0 to 3 here (auto: parametrize_refined)");
   return options.refine > 0 ? geometry::subdivide_linear(mesh, options.refine) : mesh;
+}
+
+bool meets_tiling_bounds(const TilingStats& s) {
+  return s.scale_within_20 >= 0.95 && s.anisotropy_95 <= 1.3 && s.flipped_faces == 0 && s.degenerate_faces == 0;
+}
+
+bool refinement_helps(const TilingStats& coarser, const TilingStats& finer) {
+  const std::size_t folds_c = coarser.flipped_faces + coarser.degenerate_faces;
+  const std::size_t folds_f = finer.flipped_faces + finer.degenerate_faces;
+  if (folds_f > folds_c || finer.scale_within_20 < coarser.scale_within_20 - 0.005) return false;
+  return folds_f < folds_c || finer.anisotropy_95 <= 0.97 * coarser.anisotropy_95 ||
+         (finer.scale_within_20 >= coarser.scale_within_20 + 0.01 && finer.anisotropy_95 <= 1.01 * coarser.anisotropy_95);
+}
+
+RefinedTiling parametrize_refined(const geometry::TriangleMesh& mesh, const TilingOptions& options, const std::string& what,
+                                  const fs::path* cache_dir) {
+  const auto make = [&](const geometry::TriangleMesh& m, const TilingOptions& o) {
+    return cache_dir ? parametrize_cached(m, o, what, *cache_dir) : parametrize(m, o, what);
+  };
+  RefinedTiling out;
+  if (options.refine != kRefineAuto) {
+    out.mesh = tiling_mesh(mesh, options);
+    out.tiling = make(out.mesh, options);
+    return out;
+  }
+  // The measured choice (docs/TILING.md, "Coarse models: the level by measurement").
+  TilingOptions level = options;
+  level.refine = 0;
+  out.mesh = mesh;
+  out.tiling = make(out.mesh, level);
+  std::vector<TilingStats> measured{out.tiling.stats};
+  const bool coarse = median_edge_tiles(mesh, options) >= kRefineAutoMinEdgeTiles;
+  while (coarse && level.refine < kRefineAutoMax && !meets_tiling_bounds(out.tiling.stats) &&
+         out.mesh.triangle_count() * 4 <= kRefineAutoTriangles) {
+    TilingOptions next = level;
+    next.refine = level.refine + 1;
+    geometry::TriangleMesh finer = geometry::subdivide_linear(out.mesh, 1);
+    TileParametrization t = make(finer, next);
+    measured.push_back(t.stats);
+    if (!refinement_helps(out.tiling.stats, t.stats)) break;
+    level = next;
+    out.mesh = std::move(finer);
+    out.tiling = std::move(t);
+  }
+  out.tiling.refine_measured = std::move(measured);
+  return out;
 }
 
 double median_edge_tiles(const geometry::TriangleMesh& mesh, const TilingOptions& options) {
@@ -77,10 +123,10 @@ geometry::TriangleMesh apply(const geometry::TriangleMesh& mesh, const TileParam
 
 TiledMesh tile_cached(const geometry::TriangleMesh& mesh, const TilingOptions& options, double repeat, const std::string& what,
                       const fs::path& cache_dir) {
-  const geometry::TriangleMesh base = tiling_mesh(mesh, options);
+  RefinedTiling refined = parametrize_refined(mesh, options, what, &cache_dir);
   TiledMesh out;
-  out.tiling = parametrize_cached(base, options, what, cache_dir);
-  out.mesh = apply(base, out.tiling, repeat);
+  out.mesh = apply(refined.mesh, refined.tiling, repeat);
+  out.tiling = std::move(refined.tiling);
   return out;
 }
 

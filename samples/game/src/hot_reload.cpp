@@ -94,6 +94,7 @@ TilingRebuild::TilingRebuild(geometry::TriangleMesh source, TilingRequest reques
         mesh_ = std::move(tiled.mesh);
         for (const tiling::Cone& c : tiled.tiling.cones) cones_.push_back(c.position);
         stats_ = tiled.tiling.stats;
+        refine_levels_ = tiled.tiling.options.refine;
       } else {
         // The loader's check for uv mode (Box.glb has no UVs): refused here, the old mesh stays.
         geometry::require_vdm_attributes(source_, what_);

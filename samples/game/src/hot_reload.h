@@ -110,6 +110,7 @@ class TilingRebuild {
   geometry::TriangleMesh take_mesh() { return std::move(mesh_); }
   const std::vector<glm::vec3>& cones() const { return cones_; }
   const tiling::TilingStats& stats() const { return stats_; }
+  int refine_levels() const { return refine_levels_; }  // made (chosen, with refine auto)
 
  private:
   geometry::TriangleMesh source_;
@@ -121,6 +122,7 @@ class TilingRebuild {
   geometry::TriangleMesh mesh_;
   std::vector<glm::vec3> cones_;
   tiling::TilingStats stats_;
+  int refine_levels_ = 0;
   std::string error_;
   std::thread thread_;
 };

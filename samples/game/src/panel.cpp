@@ -171,9 +171,10 @@ void tiling_editor(const GameState& state, World& world, std::size_t object) {
       changed = true;
     }
     // Midpoint subdivision before the tiling, for coarse models (docs/TILING.md, "Coarse models").
-    int refine = edit.options.refine;
-    if (ImGui::Combo("refine", &refine, "0 (the model as it is)\0" "1 (4x the triangles)\0" "2 (16x)\0" "3 (64x)\0")) {
-      edit.options.refine = refine;
+    // The combo's first entry is auto (tiling::kRefineAuto = -1), then 0 to 3 levels.
+    int refine = edit.options.refine + 1;
+    if (ImGui::Combo("refine", &refine, "auto (measured: up to 2 levels, 50k triangles)\0" "0 (the model as it is)\0" "1 (4x the triangles)\0" "2 (16x)\0" "3 (64x)\0")) {
+      edit.options.refine = refine - 1;
       changed = true;
     }
   }
@@ -194,8 +195,9 @@ void tiling_editor(const GameState& state, World& world, std::size_t object) {
                        record->options.tile_size, record->options.symmetry, tiling::alignment_name(record->options.align),
                        record->cones, st.defect_edges, st.flipped_faces, st.crease_edges);
     ImGui::TextWrapped("tile width within 20%% of the tile size on %.1f%% of the area (median %.3f m), anisotropy p95 %.2f; "
-                       "%zu triangles tiled in %.2f s",
-                       100.0 * st.scale_within_20, st.tile_width_median, st.anisotropy_95, st.faces, st.seconds);
+                       "%zu triangles (%d levels of refinement%s) tiled in %.2f s",
+                       100.0 * st.scale_within_20, st.tile_width_median, st.anisotropy_95, st.faces, record->refine_levels,
+                       record->options.refine == tiling::kRefineAuto ? ", chosen" : "", st.seconds);
   }
   if (!slot->error.empty()) error_text(slot->error);
 }

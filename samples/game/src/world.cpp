@@ -284,12 +284,13 @@ void World::finish_tiling(std::size_t index) {
     const TilingRequest& request = job.request();
     char took[32];
     std::snprintf(took, sizeof took, "%.2f s", job.seconds());
-    scene_->renderer->set_mesh(record.object_index, job.take_mesh(), job.cones());
+    scene_->renderer->set_mesh(record.object_index, job.take_mesh(), job.cones(), &record.source);
     record.mode = request.mode;
     record.options = request.options;
     record.repeat = request.repeat;
     record.stats = request.mode == tiling::TilingMode::Auto ? job.stats() : tiling::TilingStats{};
     record.cones = request.mode == tiling::TilingMode::Auto ? job.cones().size() : 0;
+    record.refine_levels = request.mode == tiling::TilingMode::Auto ? job.refine_levels() : 0;
     t.error.clear();
     ++t.version;
     if (request.mode == tiling::TilingMode::Auto)

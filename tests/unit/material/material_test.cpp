@@ -166,9 +166,13 @@ TEST(MaterialTiling, ParsesEveryKey) {
   EXPECT_EQ(c.tiling.options.hard_edges, tiling::HardEdges::Auto) << "unset: cut for symmetry 1 and 2, continue for 4";
   const Material h = load_material(test::write_text(dir / "h.toml", kHeader + "[tiling]\nhard_edges = \"cut\"\n"));
   EXPECT_EQ(h.tiling.options.hard_edges, tiling::HardEdges::Cut);
-  EXPECT_EQ(h.tiling.options.refine, 0) << "unset: the model as it is";
+  EXPECT_EQ(h.tiling.options.refine, tiling::kRefineAuto) << "unset: the level chosen by measurement";
   const Material r = load_material(test::write_text(dir / "r.toml", kHeader + "[tiling]\nrefine = 2\n"));
   EXPECT_EQ(r.tiling.options.refine, 2);
+  const Material r0 = load_material(test::write_text(dir / "r0.toml", kHeader + "[tiling]\nrefine = 0\n"));
+  EXPECT_EQ(r0.tiling.options.refine, 0) << "the model as it is";
+  const Material ra = load_material(test::write_text(dir / "ra.toml", kHeader + "[tiling]\nrefine = \"auto\"\n"));
+  EXPECT_EQ(ra.tiling.options.refine, tiling::kRefineAuto);
 }
 
 TEST(MaterialTiling, ExplainShowsTheKeysAndParsesToTheSame) {
@@ -188,6 +192,11 @@ TEST(MaterialTiling, ExplainShowsTheKeysAndParsesToTheSame) {
   EXPECT_EQ(again.tiling.options.hard_edges, m.tiling.options.hard_edges);
   EXPECT_EQ(again.tiling.options.refine, 1);
   EXPECT_EQ(explain_material(again).substr(text.find('\n')), text.substr(text.find('\n')));
+  // The default, "auto", is written as the string it is read from.
+  const Material d = load_material(test::write_text(dir / "c.toml", kHeader));
+  const std::string auto_text = explain_material(d);
+  EXPECT_NE(auto_text.find("refine = \"auto\""), std::string::npos) << auto_text;
+  EXPECT_EQ(load_material(test::write_text(dir / "d.toml", auto_text)).tiling.options.refine, tiling::kRefineAuto);
 }
 
 TEST(MaterialTiling, BadValuesNameTheLineKeyAndWhatIsAllowed) {
@@ -223,6 +232,8 @@ TEST(MaterialTiling, BadValuesNameTheLineKeyAndWhatIsAllowed) {
       {"refine = 4\n", ErrorId::ConfigRange, "tiling.refine = 4 is out of range"},
       {"refine = -1\n", ErrorId::ConfigRange, "[0, 3]"},
       {"refine = 1.5\n", ErrorId::ConfigType, "tiling.refine is a number"},
+      {"refine = \"always\"\n", ErrorId::ConfigRange, "tiling.refine = \"always\" is not allowed"},
+      {"refine = \"always\"\n", ErrorId::ConfigRange, "\"auto\" (the level chosen by measuring the tiling) or 0 to 3 levels"},
       {"mode = \"atlas\"\n", ErrorId::ConfigRange, "tiling.mode = \"atlas\" is not allowed"},
       {"mode = \"Auto\"\n", ErrorId::ConfigRange, "one of \"auto\" \"uv\""},
       {"mode = true\n", ErrorId::ConfigType, "tiling.mode is a boolean"},

@@ -418,6 +418,76 @@ TEST(TilingSharedModels, RefinementLowersFoxsStretch) {
   EXPECT_EQ(t.stats.defect_edges, 0u);
 }
 
+// tiling.refine = "auto", the materials' default (parametrize_refined; docs/TILING.md, "Coarse
+// models: the level by measurement"). Measured 2026-12-25: the shared torus knot at 3 m tiles misses
+// the anisotropy bound as it is (p95 1.398) and with one level (1.301), and meets it with two
+// (1.243, 46080 triangles); Fox at 10 units gains with each level (within 20% 0.878, 0.920, 0.937;
+// p95 2.276, 1.885, 1.883: the second kept for its +0.017 of area) and stops at kRefineAutoMax.
+// Bounds: the level, the levels measured, the knot's p95 1.26 and Fox's 0.93 / 1.9 (the measured
+// values' margins), and the chosen level's coordinates bit for bit those of the level given by
+// number (the choice adds no other change).
+TEST(TilingSharedModels, AutoRefinementRefinesCoarseModelsWhileItHelps) {
+  const auto knot = shared_mesh("models/torusknot.gltf");
+  const auto fox = shared_mesh("models/Fox.glb");
+  if (!knot || !fox) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
+  TilingOptions o = test::with(3.0, 4, Alignment::Smooth);
+  o.refine = kRefineAuto;
+  const RefinedTiling k = parametrize_refined(*knot, o, "knot", nullptr);
+  std::printf("knot auto: %d levels, %zu faces, p95", k.tiling.options.refine, k.tiling.stats.faces);
+  for (const TilingStats& m : k.tiling.refine_measured) std::printf(" %.3f", m.anisotropy_95);
+  std::printf("\n");
+  EXPECT_EQ(k.tiling.options.refine, 2);
+  ASSERT_EQ(k.tiling.refine_measured.size(), 3u);
+  EXPECT_GT(k.tiling.refine_measured[0].anisotropy_95, 1.3) << "level 0 misses: the reason to refine";
+  EXPECT_EQ(k.mesh.triangle_count(), 16 * knot->triangle_count());
+  EXPECT_LE(k.tiling.stats.anisotropy_95, 1.26);
+  EXPECT_TRUE(meets_tiling_bounds(k.tiling.stats));
+  TilingOptions two = o;
+  two.refine = 2;
+  const TileParametrization given = parametrize(tiling_mesh(*knot, two), two, "knot refined 2");
+  EXPECT_EQ(given.corner_tiles, k.tiling.corner_tiles) << "auto's level 2 is refine = 2";
+
+  o = test::with(10.0, 4, Alignment::Smooth);
+  o.refine = kRefineAuto;
+  const RefinedTiling f = parametrize_refined(*fox, o, "fox", nullptr);
+  std::printf("fox auto: %d levels, within20 %.3f, p95 %.3f\n", f.tiling.options.refine, f.tiling.stats.scale_within_20,
+              f.tiling.stats.anisotropy_95);
+  EXPECT_EQ(f.tiling.options.refine, kRefineAutoMax);
+  EXPECT_EQ(f.tiling.refine_measured.size(), std::size_t(kRefineAutoMax) + 1) << "no level past kRefineAutoMax is tried";
+  EXPECT_GE(f.tiling.stats.scale_within_20, 0.93);
+  EXPECT_LE(f.tiling.stats.anisotropy_95, 1.9);
+  EXPECT_EQ(f.tiling.stats.flipped_faces + f.tiling.stats.degenerate_faces, 0u);
+}
+
+// Where refining does not help, auto keeps the model as it is. Measured 2026-12-25: Spot with the
+// bricks of materials/model-look (0.15 m, symmetry 2, up) misses the scale bound (0.853 within
+// 20%) and one level lowers it to 0.806: tried and refused. Spot at 0.8 m tiles (the crate's) has a
+// median edge of 0.06 tiles, tiles larger than its features: not tried at all (a level there
+// measured 129 folded triangles and 22 s). The geosphere at 2.5 m meets the bounds as it is: not
+// tried. Bounds: the level and the count of levels measured, and the coordinates those of
+// parametrize() on the mesh itself.
+TEST(TilingSharedModels, AutoRefinementKeepsTheModelWhereRefiningDoesNotHelp) {
+  const auto spot = shared_spot();
+  const auto geosphere = shared_mesh("models/geosphere.gltf");
+  if (!spot || !geosphere) GTEST_SKIP() << "../shared/assets is absent (fresh clone): third-party models not available";
+  struct Case {
+    const geometry::TriangleMesh* mesh;
+    TilingOptions options;
+    std::size_t measured;
+  };
+  for (Case c : {Case{&*spot, test::with(0.15, 2, Alignment::Up), 2}, Case{&*spot, test::with(0.8, 2, Alignment::Up), 1},
+                 Case{&*geosphere, test::with(2.5, 4, Alignment::Smooth), 1}}) {
+    SCOPED_TRACE(c.options.tile_size);
+    const TilingOptions as_is = c.options;
+    c.options.refine = kRefineAuto;
+    const RefinedTiling r = parametrize_refined(*c.mesh, c.options, "auto", nullptr);
+    EXPECT_EQ(r.tiling.options.refine, 0);
+    EXPECT_EQ(r.tiling.refine_measured.size(), c.measured);
+    EXPECT_EQ(r.mesh.indices, c.mesh->indices);
+    EXPECT_EQ(r.tiling.corner_tiles, parametrize(*c.mesh, as_is, "as is").corner_tiles);
+  }
+}
+
 // The smooth scale of the Poisson target (parametrization.cpp, ScaleSmoother; docs/TILING.md, "The
 // smooth scale") on a mesh that needs no shared asset: the generated uv sphere, 8 cones at 0.1 m
 // tiles. With a fixed tile size its target is far from integrable around the cones: anisotropy p95

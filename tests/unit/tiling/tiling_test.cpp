@@ -370,6 +370,45 @@ TEST(TilingApply, GivesTheRendererTileCoordinatesAndMatchingFrames) {
   EXPECT_NEAR(widths[widths.size() / 2], 0.1f, 0.015f);  // per-vertex means over fans: within 15%
 }
 
+// The two rules of tiling.refine = "auto" (tiling.h), on stats made by hand: the bounds, and when
+// a finer level counts as better (fewer folds; or p95 3% lower; or 0.01 more area within 20% at a p95
+// at most 1% higher; never more folds or 0.005 less area).
+TEST(TilingRefineAuto, BoundsAndTheRuleForABetterLevel) {
+  TilingStats good;
+  good.scale_within_20 = 0.95;
+  good.anisotropy_95 = 1.3;
+  EXPECT_TRUE(meets_tiling_bounds(good));
+  TilingStats s = good;
+  s.scale_within_20 = 0.949;
+  EXPECT_FALSE(meets_tiling_bounds(s));
+  s = good;
+  s.anisotropy_95 = 1.301;
+  EXPECT_FALSE(meets_tiling_bounds(s));
+  s = good;
+  s.degenerate_faces = 1;
+  EXPECT_FALSE(meets_tiling_bounds(s));
+
+  TilingStats coarse;
+  coarse.scale_within_20 = 0.90;
+  coarse.anisotropy_95 = 2.0;
+  coarse.flipped_faces = 4;
+  const auto finer = [&](double w20, double p95, std::size_t folds) {
+    TilingStats f;
+    f.scale_within_20 = w20;
+    f.anisotropy_95 = p95;
+    f.flipped_faces = folds;
+    return refinement_helps(coarse, f);
+  };
+  EXPECT_TRUE(finer(0.90, 2.5, 3)) << "fewer folds";
+  EXPECT_FALSE(finer(0.99, 1.0, 5)) << "more folds";
+  EXPECT_TRUE(finer(0.90, 1.94, 4)) << "p95 3% lower";
+  EXPECT_FALSE(finer(0.90, 1.95, 4)) << "p95 2.5% lower";
+  EXPECT_TRUE(finer(0.91, 2.02, 4)) << "+0.01 within 20% at p95 +1%";
+  EXPECT_FALSE(finer(0.91, 2.03, 4)) << "+0.01 within 20% at p95 +1.5%";
+  EXPECT_FALSE(finer(0.894, 1.5, 4)) << "0.006 less area within 20%";
+  EXPECT_TRUE(finer(0.896, 1.5, 4)) << "0.004 less, p95 25% lower";
+}
+
 TEST(TilingNames, ParseAndPrint) {
   EXPECT_EQ(parse_tiling_mode("auto"), TilingMode::Auto);
   EXPECT_EQ(parse_tiling_mode("uv"), TilingMode::Uv);

@@ -10,7 +10,10 @@ namespace mesotile::render {
 
 // The source mesh's UVs carried onto the mesh tiling::apply made from it (which keeps its corners
 // in order and splits vertices only): per vertex of `tiled`, the UV of the source vertex it came
-// from. Empty when the source has no UVs or the meshes are not source and copy.
+// from. Where the tiling refined the source first (tiling.refine: `tiled` has 4, 16 or 64 times
+// its corners), the UVs are those of the source refined as the tiling refined it
+// (geometry::subdivide_linear: midpoints' UVs halfway). Empty when the source has no UVs or the
+// meshes are not source and copy.
 std::vector<glm::vec2> carried_uvs(const geometry::TriangleMesh& source, const geometry::TriangleMesh& tiled);
 
 class GpuMesh {

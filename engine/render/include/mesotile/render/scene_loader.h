@@ -19,14 +19,14 @@ struct ObjectTiling {
   std::string object;               // the renderer's object name
   std::size_t object_index = 0;     // SceneRenderer::object(i)
   // The primitive as loaded (world space, prepared, with the model's own UVs), so that the
-  // coordinates can be rebuilt with other options (tiling::tiling_mesh, tiling::parametrize and
-  // tiling::apply).
+  // coordinates can be rebuilt with other options (tiling::tile_cached).
   geometry::TriangleMesh source;
   tiling::TilingMode mode = tiling::TilingMode::Uv;
   tiling::TilingOptions options;    // the material's (auto mode)
   double repeat = 1.0;              // the material's (uv mode)
   tiling::TilingStats stats;        // auto mode: what the tiling measured
   std::size_t cones = 0;
+  int refine_levels = 0;            // auto mode: the levels of subdivision made (chosen, with tiling.refine = "auto")
 };
 
 // Gives `mesh` (world space, prepared) the tile coordinates `material` asks for, by the

@@ -74,7 +74,10 @@ class SceneRenderer {
   // Replaces an object's mesh (same space as add()'s) and its tiling cones, e.g. after its tile
   // coordinates were rebuilt: uploads the new vertex stream, drops its reference mesh (rebuilt on
   // demand from the new mesh) and the cached shadow map, and recomputes the scene bounds.
-  void set_mesh(std::size_t index, geometry::TriangleMesh mesh, std::vector<glm::vec3> cones);
+  // `source`: the mesh the new one was tiled from (render::ObjectTiling::source), whose UVs a
+  // model look reads (carried_uvs, through any refinement); null: the object's current mesh.
+  void set_mesh(std::size_t index, geometry::TriangleMesh mesh, std::vector<glm::vec3> cones,
+                const geometry::TriangleMesh* source = nullptr);
   // Drops every cached reference mesh (after a material's depth or repeat changed).
   void invalidate_references();
   const geometry::Bounds& bounds() const { return bounds_; }

@@ -49,6 +49,19 @@ std::optional<TilingMode> parse_tiling_mode(std::string_view name);
 std::optional<Alignment> parse_alignment(std::string_view name);
 std::optional<HardEdges> parse_hard_edges(std::string_view name);
 
+// TilingOptions::refine = kRefineAuto: refine while the tiling misses the scale or anisotropy bound
+// and one more level measurably helps, within a triangle budget (parametrize_refined).
+inline constexpr int kRefineAuto = -1;
+inline constexpr int kRefineMax = 3;
+// The automatic choice makes at most kRefineAutoMax levels, none with more triangles than
+// kRefineAutoTriangles (each level is 4x the triangles to tile and to draw; 50k keeps the refined
+// tiling near a second and a half; a third level measured slower by 5-10x and no better).
+inline constexpr int kRefineAutoMax = 2;
+inline constexpr std::size_t kRefineAutoTriangles = 50000;
+// ...and does not refine models whose median edge is under this many tiles: their tiles are
+// larger than the model's features, which no resolution fixes (docs/TILING.md, "Coarse models").
+inline constexpr double kRefineAutoMinEdgeTiles = 0.2;
+
 struct TilingOptions {
   double tile_size = 0.25;  // metres: the world width of one tile
   int symmetry = 4;         // N: the tile looks the same turned by 360/N degrees (1, 2 or 4)
@@ -69,7 +82,9 @@ struct TilingOptions {
   // each 4x the triangles; the shape does not change): on a coarse model whose triangles are
   // about a tile wide, each cone's one-ring is a large share of the area and stretched by
   // construction, and a finer mesh gives the coordinates room (docs/TILING.md, "Coarse models").
-  // Callers parametrize and apply to tiling_mesh(mesh, options).
+  // kRefineAuto: the level is chosen by measuring the tiling (parametrize_refined; materials'
+  // default). Callers parametrize and apply to tiling_mesh(mesh, options), or through
+  // parametrize_refined / tile_cached, which resolve kRefineAuto.
   int refine = 0;
   // Whether hard edges are cut with these options (Auto resolved by the symmetry).
   bool cuts_hard_edges() const { return hard_edges == HardEdges::Cut || (hard_edges == HardEdges::Auto && symmetry < 4); }
@@ -105,13 +120,16 @@ struct TilingStats {
 };
 
 struct TileParametrization {
-  TilingOptions options;
+  TilingOptions options;  // as made: with tiling.refine = "auto", the level chosen
   // Tile coordinates of every triangle corner, three per triangle in the mesh's index order.
   std::vector<glm::vec2> corner_tiles;
   std::vector<Cone> cones;
   std::vector<std::uint32_t> defect_edges;  // as welded vertex pairs, two entries per edge
   TilingStats stats;
   std::vector<std::string> warnings;        // fallbacks taken (open boundary, components, ...)
+  // With tiling.refine = "auto" (parametrize_refined): the stats of every level measured, from 0;
+  // options.refine says which was kept. Empty for a level given by number.
+  std::vector<TilingStats> refine_measured;
 };
 
 // Builds tile coordinates for `mesh` (positions and indices; normals only to find hard edges;
@@ -135,9 +153,32 @@ TilingStats measure(const geometry::TriangleMesh& mesh, const std::vector<glm::v
                     const TilingOptions& options);
 
 // The mesh the tile coordinates are made for and drawn on: `mesh` itself, or its midpoint
-// subdivision with options.refine levels (geometry::subdivide_linear). What parametrize() and
-// apply() take.
+// subdivision with options.refine levels (geometry::subdivide_linear; 0 to 3, not kRefineAuto).
+// What parametrize() and apply() take.
 geometry::TriangleMesh tiling_mesh(const geometry::TriangleMesh& mesh, const TilingOptions& options);
+
+// Whether a tiling meets the bounds docs/TILING.md holds every model to: tile width within 20% on
+// 95% of the area, anisotropy p95 at most 1.3, nothing flipped or of zero area.
+bool meets_tiling_bounds(const TilingStats& stats);
+
+// Whether level `finer`'s tiling is measurably better than `coarser`'s: no more folded faces, no
+// less area within 20% (0.005), and fewer folds, or a p95 at least 3% lower, or 0.01 more area
+// within 20% at a p95 no more than 1% higher.
+bool refinement_helps(const TilingStats& coarser, const TilingStats& finer);
+
+// The mesh the coordinates were made for and the coordinates. With options.refine 0 to 3, the
+// tiling of tiling_mesh(mesh, options). With kRefineAuto, the level chosen by measurement: from
+// 0, the next level is made while the last one misses the bounds (meets_tiling_bounds), the model's
+// median edge is at least kRefineAutoMinEdgeTiles, the next level has at most kRefineAutoTriangles
+// and kRefineAutoMax is not reached; it is kept where refinement_helps, else the choice stops.
+// `cache_dir` null: every level parametrized anew; else through parametrize_cached (empty: the
+// atlas directory), each level under its own key.
+struct RefinedTiling {
+  geometry::TriangleMesh mesh;  // tiling_mesh at the level made
+  TileParametrization tiling;
+};
+RefinedTiling parametrize_refined(const geometry::TriangleMesh& mesh, const TilingOptions& options, const std::string& what,
+                                  const fs::path* cache_dir);
 
 // The median length of the mesh's triangle edges, in units of options.tile_size: about 1 on a
 // model whose triangles are a tile wide, where tiling.refine helps (docs/TILING.md).
@@ -149,12 +190,11 @@ double median_edge_tiles(const geometry::TriangleMesh& mesh, const TilingOptions
 // (geometry::prepare_surface). Every mode and the shadow pass then read the same vertex stream.
 geometry::TriangleMesh apply(const geometry::TriangleMesh& mesh, const TileParametrization& tiling, double repeat);
 
-// A model in auto mode as the renderer draws it: tiling_mesh(mesh, options), parametrized
-// through the cache and applied with `repeat`. The scene loader and the game's rebuilds tile
-// through it.
+// A model in auto mode as the renderer draws it: parametrize_refined through the cache, applied
+// with `repeat`. The scene loader and the game's rebuilds tile through it.
 struct TiledMesh {
   geometry::TriangleMesh mesh;  // apply()'s vertex stream
-  TileParametrization tiling;   // of tiling_mesh(mesh, options)
+  TileParametrization tiling;   // of the refined mesh (parametrize_refined)
 };
 TiledMesh tile_cached(const geometry::TriangleMesh& mesh, const TilingOptions& options, double repeat, const std::string& what,
                       const fs::path& cache_dir = {});

@@ -122,7 +122,7 @@ TEST(InspectTiling, MeshWithoutUvsGetsTileCoordinatesAndTheJsonHoldsTheReport) {
   // The text report says the same, in words.
   const auto text = test::inspect(test::sh_quote(in.string()) + " --tiling auto --symmetry 2");
   ASSERT_EQ(text.status, 0) << text.both();
-  EXPECT_NE(text.out.find("tiling auto (tile 0.1 m, symmetry 2, align smooth, hard edges auto, refine auto)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("tiling auto (tile 0.1 m, symmetry 2, align smooth, hard edges auto, refine auto"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("refine auto measured: 0 levels, "), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("(Poincare-Hopf holds)"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("no UVs (not needed with --tiling auto)"), std::string::npos) << text.out;

@@ -35,7 +35,8 @@ namespace {
 // post-process and the cone merge allow 12% more anisotropy p95 for fewer folds (10% before),
 // and both tries of a cone-merge round are judged. 14: the smooth quarter-turn field also starts
 // from the world's cube and keeps it where it has no more cones and needs less conformal scale.
-constexpr std::uint32_t kTilingVersion = 14;
+// 15: the smooth half-turn field likewise from the regular tetrahedron's parallel line field.
+constexpr std::uint32_t kTilingVersion = 15;
 constexpr char kMagic[8] = {'M', 'T', 'T', 'I', 'L', 'I', 'N', 'G'};
 static_assert(std::is_trivially_copyable_v<TilingStats> && std::is_trivially_copyable_v<Cone>);
 

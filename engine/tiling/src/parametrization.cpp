@@ -32,6 +32,7 @@
 #include <Eigen/CholmodSupport>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -775,6 +776,38 @@ class ComponentSolver {
     CholeskyBase solver_;
   };
 
+  // The regular tetrahedron at alternate corners of the world's cube; face k lies opposite corner k.
+  static constexpr std::array<glm::dvec3, 4> kTetrahedron = {glm::dvec3(1, 1, 1), glm::dvec3(1, -1, -1), glm::dvec3(-1, 1, -1),
+                                                             glm::dvec3(-1, -1, 1)};
+
+  // A parallel line field on the tetrahedron, one direction per face (face k opposite corner k):
+  // unfolded into the plane of face 3 across its three edges, the surface is a triangle twice the
+  // size whose boundary halves are glued by half turns about their midpoints, so one constant
+  // direction there is a line field continuous across every edge, turning by pi around each
+  // corner (an angle deficit of pi: a half cone). Folding face 3's plane onto face k about their
+  // edge keeps a direction's part along the edge and carries the perpendicular that leaves face 3
+  // to the perpendicular that enters face k.
+  static std::array<glm::dvec3, 4> tetrahedron_line_field() {
+    const auto corner = [](int k) { return glm::normalize(kTetrahedron[std::size_t(k)]); };
+    const glm::dvec3 c3 = corner(3);
+    const glm::dvec3 u = glm::normalize(corner(1) - corner(0));  // in face 3 (corners 0, 1, 2), along an edge
+    std::array<glm::dvec3, 4> out{};
+    out[3] = u;
+    for (int k = 0; k < 3; ++k) {
+      // Face k shares with face 3 the edge of the two corners other than k and 3.
+      const int a = (k + 1) % 3, b = (k + 2) % 3;
+      const glm::dvec3 pa = corner(a), pb = corner(b), along = glm::normalize(pb - pa);
+      const auto inward = [&](const glm::dvec3& opposite) {
+        const glm::dvec3 d = opposite - pa;
+        return glm::normalize(d - glm::dot(d, along) * along);
+      };
+      const glm::dvec3 leaving3 = -inward(corner(k));  // face 3's perpendicular away from its corner k
+      const glm::dvec3 entering_k = inward(c3);        // face k's perpendicular toward its corner 3
+      out[std::size_t(k)] = glm::dot(u, along) * along + glm::dot(u, leaving3) * entering_k;
+    }
+    return out;
+  }
+
   void solve_field_for_transport() {
     const int faces = int(faces_.size());
     // The Hermitian form in complex arithmetic (half the unknowns of its real embedding: the
@@ -848,7 +881,7 @@ class ComponentSolver {
       const bool sphere = std::none_of(boundary_.begin(), boundary_.end(), [](char b) { return b != 0; }) &&
                           std::ptrdiff_t(vertices_.size()) - std::ptrdiff_t(edges_.size()) + faces == 2;
       std::future<std::unique_ptr<ConformalScale>> conformal;
-      if (n_ == 4 && sphere && !merged_)
+      if ((n_ == 4 || n_ == 2) && sphere && !merged_)
         conformal = std::async(alone_ ? std::launch::async : std::launch::deferred,
                                [this] { return std::make_unique<ConformalScale>(*this); });
       const auto diffuse = [&](Eigen::VectorXcd& v) {
@@ -894,38 +927,69 @@ class ComponentSolver {
       // sphere's topology, where eight quarter cones can sit at a cube's corners: on genus 2 at
       // coarse tiles the cube's field measured smoother and folded more (75 triangles against 18
       // at 0.45 m). Not where merged cones are prescribed (merge_close_cones): both starts give them.
+      // For half-turn tiles the same trap puts a uv sphere's four half cones on its equator and a
+      // geosphere's in one plane (anisotropy p95 1.76 and 1.93 at 0.1 m), and the second start is
+      // the regular tetrahedron's: its four corners are cones of angle pi, where half cones sit.
       if (conformal.valid()) {
         timer_.mark("field:solve");
-        Eigen::VectorXcd cube(faces);
-        for (int i = 0; i < faces; ++i) {
-          const FaceFrame& fr = frames_[faces_[std::size_t(i)]];
-          const glm::dvec3 a = glm::abs(fr.n);
-          const int major = a.x >= a.y ? (a.x >= a.z ? 0 : 2) : (a.y >= a.z ? 1 : 2);
-          glm::dvec3 axis(0);
-          axis[(major + 1) % 3] = 1;
-          cube[i] = std::polar(1.0, n_ * std::atan2(glm::dot(axis, fr.e2), glm::dot(axis, fr.e1)));
-        }
-        diffuse(cube);
+        const std::array<glm::dvec3, 4> tetra_face_direction = tetrahedron_line_field();
+        // The start: the cube (N = 4), or the tetrahedron at alternate corners of the world's cube
+        // (sign +1) or at the other four (-1) (N = 2: a sphere turned against the world is served
+        // by one of the two better than by the other, the conformal scale says which).
+        const auto polyhedron_start = [&](double sign) {
+          Eigen::VectorXcd v(faces);
+          for (int i = 0; i < faces; ++i) {
+            const FaceFrame& fr = frames_[faces_[std::size_t(i)]];
+            glm::dvec3 axis(0);
+            if (n_ == 4) {
+              const glm::dvec3 a = glm::abs(fr.n);
+              const int major = a.x >= a.y ? (a.x >= a.z ? 0 : 2) : (a.y >= a.z ? 1 : 2);
+              axis[(major + 1) % 3] = 1;
+            } else {
+              // The tetrahedron's face the normal points to (the corner it points away from).
+              const glm::dvec3 n = sign * fr.n;
+              int face = 0;
+              for (int k = 1; k < 4; ++k)
+                if (glm::dot(n, kTetrahedron[std::size_t(k)]) < glm::dot(n, kTetrahedron[std::size_t(face)])) face = k;
+              axis = sign * tetra_face_direction[std::size_t(face)];
+            }
+            v[i] = std::polar(1.0, n_ * std::atan2(glm::dot(axis, fr.e2), glm::dot(axis, fr.e1)));
+          }
+          diffuse(v);
+          return v;
+        };
         const auto cones_of = [&](const Eigen::VectorXcd& v) {
           std::vector<double> angles(static_cast<std::size_t>(faces));
           for (int i = 0; i < faces; ++i) angles[std::size_t(i)] = std::arg(v[i]) / n_;
           return vertex_indices(angles);
         };
-        const std::vector<int> from_axis = cones_of(u), from_cube = cones_of(cube);
         const auto total = [](const std::vector<int>& k) {
           int sum = 0;
           for (int x : k) sum += std::abs(x);
           return sum;
         };
-        timer_.mark("field:cube");
-        if (from_axis != from_cube && total(from_cube) <= total(from_axis)) {
-          const std::unique_ptr<ConformalScale> scale = conformal.get();
-          const std::optional<double> axis_spread = scale->spread(from_axis), cube_spread = scale->spread(from_cube);
+        const std::vector<int> from_axis = cones_of(u);
+        std::unique_ptr<ConformalScale> scale;
+        std::optional<double> best_spread;
+        for (const double sign : n_ == 4 ? std::vector<double>{1.0} : std::vector<double>{1.0, -1.0}) {
+          Eigen::VectorXcd start = polyhedron_start(sign);
+          const std::vector<int> from_start = cones_of(start);
+          timer_.mark("field:cube");
+          if (from_start == from_axis || total(from_start) > total(from_axis)) continue;
+          if (!scale) {
+            scale = conformal.get();
+            best_spread = scale->spread(from_axis);
+            if (!best_spread) break;
+          }
+          const std::optional<double> spread = scale->spread(from_start);
           timer_.mark("field:conformal-scale");
-          if (axis_spread && cube_spread) {
-            log::debug(what_, ": smooth field from the x axis: ", total(from_axis), " cones' quarters, conformal scale spread ",
-                       *axis_spread, "; from the cube: ", total(from_cube), ", ", *cube_spread);
-            if (*cube_spread < *axis_spread) u = std::move(cube);
+          if (!spread) break;
+          log::debug(what_, ": smooth field from the x axis or the start before: conformal scale spread ", *best_spread, "; from the ",
+                     n_ == 4 ? "cube" : sign > 0 ? "tetrahedron" : "other tetrahedron", ": ", total(from_start), " cones' ",
+                     n_ == 4 ? "quarters, " : "halves, ", *spread);
+          if (*spread < *best_spread) {
+            best_spread = spread;
+            u = std::move(start);
           }
         }
       }

@@ -134,6 +134,47 @@ TEST(Tiling, UvSpheresSmoothFieldKeepsItsConesApart) {
   }
 }
 
+// The same trap for half-turn tiles (symmetry 2, smooth) and its second start, the regular
+// tetrahedron's parallel line field, at alternate corners of the world's cube or at the other four
+// (parametrization.cpp, tetrahedron_line_field; docs/TILING.md, "Two starts for the smooth
+// field"). From the x axis alone the four half cones of a uv sphere end on a great circle, a
+// square (on the generated 64 x 32: 79% of the area within 20% of the tile size, anisotropy p95
+// 1.77, measured 2026-12-25); from a tetrahedron they keep near its corners (0.97, 1.56).
+// Measured on the spheres of the test above: the tetrahedron spanned by the four cones'
+// directions 0.85-0.97 of the regular one's volume (a great circle's square: 0), within 20% 0.91
+// to 0.97, p95 1.54-1.78. Bounds: four cones, at least 0.8 of the regular volume, within 20% at
+// least 0.9, p95 at most 1.8, no fold; the generated capsule (four half cones within 0.07 of its
+// axis, 15% of its area within 20%) at least 0.95 within 20%.
+TEST(Tiling, HalfTurnSmoothFieldPutsASpheresFourConesAtATetrahedron) {
+  const glm::mat4 turned = glm::rotate(glm::mat4(1.0f), glm::radians(37.0f), glm::normalize(glm::vec3(1, 2, 3)));
+  const double regular = 8.0 / (9.0 * std::sqrt(3.0));  // the volume of the regular tetrahedron in the unit sphere
+  for (const auto& [segments, rings] : {std::pair{32, 16}, {48, 24}, {64, 32}, {96, 48}}) {
+    for (const bool turn : {false, true}) {
+      auto m = geometry::make_uv_sphere(1.0f, segments, rings);
+      if (turn) m.transform(turned);
+      const auto t = parametrize(m, with(0.1, 2, Alignment::Smooth), "sphere");
+      const std::string what = std::to_string(segments) + " x " + std::to_string(rings) + (turn ? ", turned" : "");
+      ASSERT_EQ(t.cones.size(), 4u) << what;
+      std::array<glm::dvec3, 4> d;
+      for (std::size_t i = 0; i < 4; ++i) d[i] = glm::normalize(glm::dvec3(t.cones[i].position));
+      const double volume = std::abs(glm::dot(d[1] - d[0], glm::cross(d[2] - d[0], d[3] - d[0]))) / 6.0;
+      std::printf("uv sphere %s, symmetry 2: the cones' tetrahedron %.2f of the regular one, within20 %.3f, aniso95 %.3f\n", what.c_str(),
+                  volume / regular, t.stats.scale_within_20, t.stats.anisotropy_95);
+      EXPECT_GE(volume / regular, 0.8) << what;
+      EXPECT_GE(t.stats.scale_within_20, 0.9) << what;
+      EXPECT_LE(t.stats.anisotropy_95, 1.8) << what;
+      EXPECT_EQ(t.stats.flipped_faces + t.stats.degenerate_faces, 0u) << what;
+    }
+  }
+  const auto capsule = geometry::make_capsule(0.3f, 0.8f, 48, 12, 16, 4);
+  const auto c = parametrize(capsule, with(0.1, 2, Alignment::Smooth), "capsule");
+  std::printf("capsule, symmetry 2: %zu cones, within20 %.3f, aniso95 %.3f\n", c.cones.size(), c.stats.scale_within_20,
+              c.stats.anisotropy_95);
+  EXPECT_EQ(c.cones.size(), 4u);
+  EXPECT_GE(c.stats.scale_within_20, 0.95);
+  EXPECT_EQ(c.stats.flipped_faces + c.stats.degenerate_faces, 0u);
+}
+
 TEST(Tiling, MergedPoleSingularitiesAreSplit) {
   // A capsule's linear field concentrates the cap's whole index (+1) on the pole vertex, where a
   // seamless parametrization collapses; the split turns it into cones of +1/4.

@@ -1,4 +1,5 @@
 #include <mesotile/core/error.h>
+#include <mesotile/core/log.h>
 #include <mesotile/geometry/subdivision.h>
 #include <mesotile/geometry/surface.h>
 #include <mesotile/geometry/tangents.h>
@@ -6,6 +7,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <sstream>
 #include <unordered_map>
 #include <vector>
 
@@ -51,7 +53,17 @@ RefinedTiling parametrize_refined(const geometry::TriangleMesh& mesh, const Tili
     TilingOptions next = level;
     next.refine = level.refine + 1;
     geometry::TriangleMesh finer = geometry::subdivide_linear(out.mesh, 1);
-    TileParametrization t = make(finer, next);
+    TileParametrization t;
+    try {
+      t = make(finer, next);
+    } catch (const Error& e) {
+      // A level the tiling refuses (its system did not factor) leaves the one before, which worked.
+      std::ostringstream w;
+      w << "tiling.refine = \"auto\": level " << next.refine << " refused (" << e.what() << "); kept level " << level.refine;
+      log::warn(what, ": ", w.str());
+      out.tiling.warnings.push_back(w.str());
+      break;
+    }
     measured.push_back(t.stats);
     if (!refinement_helps(out.tiling.stats, t.stats)) break;
     level = next;

@@ -195,9 +195,10 @@ void tiling_editor(const GameState& state, World& world, std::size_t object) {
                        record->options.tile_size, record->options.symmetry, tiling::alignment_name(record->options.align),
                        record->cones, st.defect_edges, st.flipped_faces, st.crease_edges);
     ImGui::TextWrapped("tile width within 20%% of the tile size on %.1f%% of the area (median %.3f m), anisotropy p95 %.2f; "
-                       "%zu triangles (%d levels of refinement%s) tiled in %.2f s",
+                       "%zu triangles (%d %s of refinement%s) tiled in %.2f s",
                        100.0 * st.scale_within_20, st.tile_width_median, st.anisotropy_95, st.faces, record->refine_levels,
-                       record->options.refine == tiling::kRefineAuto ? ", chosen" : "", st.seconds);
+                       record->refine_levels == 1 ? "level" : "levels", record->options.refine == tiling::kRefineAuto ? ", chosen" : "",
+                       st.seconds);
   }
   if (!slot->error.empty()) error_text(slot->error);
 }

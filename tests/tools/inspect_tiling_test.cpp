@@ -136,6 +136,14 @@ TEST(InspectTiling, MeshWithoutUvsGetsTileCoordinatesAndTheJsonHoldsTheReport) {
   EXPECT_EQ(rm.at("tiling").at("refine").get<int>(), 1);
   EXPECT_EQ(rm.at("tiling").at("refine_levels").get<int>(), 1);
   EXPECT_FALSE(rm.at("tiling").contains("refine_measured")) << "a level given by number is not a choice";
+  // --refine auto, said: the default's report.
+  const auto said = test::inspect(test::sh_quote(in.string()) + " --tiling auto --refine auto --json");
+  ASSERT_EQ(said.status, 0) << said.both();
+  const auto said_report = nlohmann::json::parse(said.out);
+  const auto& st = said_report.at("meshes").at(0).at("tiling");
+  EXPECT_EQ(st.at("refine"), "auto");
+  EXPECT_EQ(st.at("refine_levels"), t.at("refine_levels"));
+  EXPECT_EQ(st.at("refine_measured").size(), t.at("refine_measured").size());
   EXPECT_EQ(rm.at("tiling").at("faces").get<std::size_t>(), 4 * rm.at("triangles").get<std::size_t>());
   EXPECT_EQ(rm.at("tiling").at("defect_edges").get<std::size_t>(), 0u);
 }

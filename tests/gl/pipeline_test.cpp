@@ -162,6 +162,44 @@ TEST_F(PipelineTest, AMaterialsRefineDrawsTheModelSubdivided) {
   EXPECT_EQ(loaded.renderer->object(t.object_index).mesh.triangle_count(), 4 * t.source.triangle_count());
 }
 
+// A model look (textures = "model") through the game's rebuild at another refinement: the new
+// mesh has four times the corners of the one drawn, and the model's UVs come from the object's
+// source (SceneRenderer::set_mesh), refined as the tiling refined it, and so they do on the way
+// back to fewer; before 2026-12-25d the rebuild carried them from the mesh drawn, which another
+// refinement does not match corner for corner, and left none (the tile coordinates were read in
+// their place).
+TEST_F(PipelineTest, AModelLookKeepsTheModelsUvsThroughARebuildAtAnotherRefinement) {
+  const fs::path dir = scratch() / "look_refine";
+  fs::create_directories(dir);
+  std::ostringstream text;
+  text << "name = \"look capsule\"\n\n[[objects]]\nname = \"capsule\"\ngltf = \""
+       << (paths::asset_dir() / "meshes" / "capsule.glb").generic_string() << "\"\nmaterial = \""
+       << (paths::material_dir() / "model-look" / "bricks.toml").generic_string() << "\"\n";
+  write_file_atomic(dir / "capsule.toml", text.str());
+  auto loaded = render::load_scene(dir / "capsule.toml");
+  ASSERT_EQ(loaded.tilings.size(), 1u);
+  const render::ObjectTiling& t = loaded.tilings[0];
+  ASSERT_TRUE(loaded.renderer->object(t.object_index).model_look) << "the material reads the model's textures";
+  ASSERT_EQ(t.source.uvs.size(), t.source.vertex_count()) << "the capsule has UVs of its own";
+  tiling::TilingOptions o = t.options;
+  o.refine = t.refine_levels + 1;
+  tiling::TiledMesh rebuilt = tiling::tile_cached(t.source, o, t.repeat, "capsule", scratch() / "look_refine_cache");
+  ASSERT_EQ(rebuilt.mesh.indices.size(), loaded.renderer->object(t.object_index).mesh.indices.size() * 4);
+  const std::vector<glm::vec2> expected = render::carried_uvs(t.source, rebuilt.mesh);
+  ASSERT_EQ(expected.size(), rebuilt.mesh.vertex_count());
+  loaded.renderer->set_mesh(t.object_index, std::move(rebuilt.mesh), {}, t.source);
+  const render::SceneObject& drawn = loaded.renderer->object(t.object_index);
+  EXPECT_EQ(drawn.model_uvs, expected);
+  EXPECT_NE(drawn.model_uvs, drawn.mesh.uvs) << "the model's UVs, not the tile coordinates";
+  // And back to fewer corners, which no mesh drawn since can give.
+  o.refine = t.refine_levels;
+  tiling::TiledMesh back = tiling::tile_cached(t.source, o, t.repeat, "capsule", scratch() / "look_refine_cache");
+  const std::vector<glm::vec2> expected_back = render::carried_uvs(t.source, back.mesh);
+  ASSERT_EQ(expected_back.size(), back.mesh.vertex_count());
+  loaded.renderer->set_mesh(t.object_index, std::move(back.mesh), {}, t.source);
+  EXPECT_EQ(loaded.renderer->object(t.object_index).model_uvs, expected_back);
+}
+
 // The materials' default, tiling.refine = "auto", through the scene loader: the shipped
 // pebbles-genus2 scene (the frame at its scale, 0.30 m pebbles) misses the anisotropy bound as it is
 // (p95 1.317, measured 2026-12-25) and one level lowers it by 3.3% (1.273): the loader draws the

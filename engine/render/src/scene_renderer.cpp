@@ -150,19 +150,13 @@ void SceneRenderer::add(SceneObject object) {
 }
 
 void SceneRenderer::set_mesh(std::size_t index, geometry::TriangleMesh mesh, std::vector<glm::vec3> cones,
-                             const geometry::TriangleMesh* source) {
+                             const geometry::TriangleMesh& source) {
   MESOTILE_ASSERT(index < objects_.size(), "object index");
   Entry& entry = *objects_[index];
   // Upload first: should it throw, the object keeps drawing its old mesh.
   // The model's own UVs follow the new vertex stream when it was tiled from the same source.
   std::vector<glm::vec2> model_uvs;
-  if (entry.object.model_look && source) {
-    model_uvs = carried_uvs(*source, mesh);
-  } else if (entry.object.model_look && !entry.object.model_uvs.empty()) {
-    geometry::TriangleMesh current = entry.object.mesh;
-    current.uvs = entry.object.model_uvs;
-    model_uvs = carried_uvs(current, mesh);
-  }
+  if (entry.object.model_look) model_uvs = carried_uvs(source, mesh);
   entry.base = std::make_unique<GpuMesh>(mesh, model_uvs);
   entry.object.model_uvs = std::move(model_uvs);
   entry.object.mesh = std::move(mesh);

@@ -284,7 +284,7 @@ void World::finish_tiling(std::size_t index) {
     const TilingRequest& request = job.request();
     char took[32];
     std::snprintf(took, sizeof took, "%.2f s", job.seconds());
-    scene_->renderer->set_mesh(record.object_index, job.take_mesh(), job.cones(), &record.source);
+    scene_->renderer->set_mesh(record.object_index, job.take_mesh(), job.cones(), record.source);
     record.mode = request.mode;
     record.options = request.options;
     record.repeat = request.repeat;

@@ -75,9 +75,8 @@ class SceneRenderer {
   // coordinates were rebuilt: uploads the new vertex stream, drops its reference mesh (rebuilt on
   // demand from the new mesh) and the cached shadow map, and recomputes the scene bounds.
   // `source`: the mesh the new one was tiled from (render::ObjectTiling::source), whose UVs a
-  // model look reads (carried_uvs, through any refinement); null: the object's current mesh.
-  void set_mesh(std::size_t index, geometry::TriangleMesh mesh, std::vector<glm::vec3> cones,
-                const geometry::TriangleMesh* source = nullptr);
+  // model look reads (carried_uvs, through any refinement).
+  void set_mesh(std::size_t index, geometry::TriangleMesh mesh, std::vector<glm::vec3> cones, const geometry::TriangleMesh& source);
   // Drops every cached reference mesh (after a material's depth or repeat changed).
   void invalidate_references();
   const geometry::Bounds& bounds() const { return bounds_; }
